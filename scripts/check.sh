@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The test command: sets up a fresh machine, then runs every check CI runs, in CI's order.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
+
+step() { printf '\n== check: %s\n' "$*"; }
+
+step "setup"
+bash scripts/setup.sh
+
+step "format"
+cargo fmt --all --check
+
+step "clippy (native, wasm32)"
+cargo clippy --workspace --all-targets --release -- -D warnings
+cargo clippy --lib --tests --release --target wasm32-unknown-unknown -- -D warnings
+
+step "native tests (release)"
+cargo test --workspace --release
+
+step "benches compile"
+cargo check --benches --release
+
+for extra in scripts/check.d/*.sh; do
+  [ -e "$extra" ] || continue
+  step "$(basename "$extra" .sh)"
+  bash "$extra"
+done
+step "all checks passed"

@@ -1,0 +1,92 @@
+//! The planar serial arm and its forward kinematics, scalar and batched.
+
+use candle_core::{Device, Tensor};
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+
+use crate::Result;
+
+/// Number of joints (and links) of the arm.
+pub const DOF: usize = 3;
+
+/// A planar serial arm with its base at the origin and relative joint angles.
+///
+/// Joint `j`'s absolute angle is `θ0 + … + θj`; link `j` has length `lengths[j]` metres.
+/// The checked points are the ends of the links: p1, p2 and the end effector.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Arm {
+    /// Link lengths in metres, base to tip.
+    pub lengths: [f32; DOF],
+}
+
+impl Default for Arm {
+    /// The paper's arm: three links of 1.0 m.
+    fn default() -> Self {
+        Self {
+            lengths: [1.0; DOF],
+        }
+    }
+}
+
+impl Arm {
+    /// An arm with the given link lengths (metres).
+    pub fn new(lengths: [f32; DOF]) -> Self {
+        Self { lengths }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        DOF
+    }
+
+    /// Total reach in metres: the sum of the link lengths.
+    pub fn reach(&self) -> f32 {
+        self.lengths.iter().sum()
+    }
+
+    /// The checked points p1, p2 and the end effector (metres) for relative angles `theta` (radians).
+    ///
+    /// ```
+    /// let arm = ldl_ik::Arm::default();
+    /// let [_, _, ee] = arm.joint_positions(&[0.0, 0.0, 0.0]);
+    /// assert!((ee - glam::Vec2::new(3.0, 0.0)).length() < 1e-6);
+    /// ```
+    pub fn joint_positions(&self, theta: &[f32; DOF]) -> [Vec2; DOF] {
+        let mut phi = 0.0f32;
+        let mut p = Vec2::ZERO;
+        std::array::from_fn(|j| {
+            phi += theta[j];
+            p += self.lengths[j] * Vec2::from_angle(phi);
+            p
+        })
+    }
+
+    /// The end effector position (metres).
+    pub fn end_effector(&self, theta: &[f32; DOF]) -> Vec2 {
+        self.joint_positions(theta)[DOF - 1]
+    }
+
+    /// The same forward kinematics as [`Arm::joint_positions`], batched and differentiable.
+    ///
+    /// `theta` is `[N, DOF]`; returns `(x, y)`, each `[N, DOF]`, column `j` the point at the end of link `j`.
+    pub fn joint_positions_tensor(&self, theta: &Tensor) -> Result<(Tensor, Tensor)> {
+        let dev = theta.device();
+        let upper = upper_ones(dev)?;
+        let lengths = Tensor::new(&self.lengths, dev)?.unsqueeze(0)?;
+        let phi = theta.matmul(&upper)?;
+        let x = phi.cos()?.broadcast_mul(&lengths)?.matmul(&upper)?;
+        let y = phi.sin()?.broadcast_mul(&lengths)?.matmul(&upper)?;
+        Ok((x, y))
+    }
+}
+
+/// `U[i][j] = 1` for `i <= j`: `v · U` is the running sum of `v`.
+fn upper_ones(dev: &Device) -> Result<Tensor> {
+    let mut u = [[0f32; DOF]; DOF];
+    for (i, row) in u.iter_mut().enumerate() {
+        for v in row.iter_mut().skip(i) {
+            *v = 1.0;
+        }
+    }
+    Ok(Tensor::new(&u, dev)?)
+}

@@ -1,0 +1,85 @@
+//! The one error type of the core.
+
+/// Everything that can go wrong in the core, each variant saying what was expected and what came.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A value that must be finite was NaN or infinite.
+    #[error("{what} must be finite, found {value}")]
+    NonFinite { what: &'static str, value: f32 },
+
+    /// A value was outside the range it must lie in.
+    #[error("{what} must lie in {min}..={max}, found {value}")]
+    OutOfRange {
+        what: &'static str,
+        min: f32,
+        max: f32,
+        value: f32,
+    },
+
+    /// More obstacles than the 20-value encoding has slots for.
+    #[error("at most {max} obstacles fit the encoding, found {found}")]
+    TooManyObstacles { max: usize, found: usize },
+
+    /// A flat buffer whose length is not what its layout requires.
+    #[error("{what}: expected a length that is {expected}, found {found}")]
+    BadLength {
+        what: &'static str,
+        expected: String,
+        found: usize,
+    },
+
+    /// A task name that is not one of the five.
+    #[error("unknown task {found:?}; expected one of p, p-jl, p-jl-1s, p-jl-4s, p-jl-4d")]
+    UnknownTask { found: String },
+
+    /// A model file without our metadata, and no task named to interpret it.
+    #[error(
+        "model file has no ldl-ik metadata and names no task; name the task (e.g. --task p-jl)"
+    )]
+    TaskRequired,
+
+    /// A model file whose bytes are not a valid safetensors container.
+    #[error("model file is not valid safetensors: {reason}")]
+    MalformedFile { reason: String },
+
+    /// A tensor the architecture needs is absent from the model file.
+    #[error("model file lacks tensor {tensor:?}")]
+    MissingTensor { tensor: String },
+
+    /// A tensor of the wrong shape.
+    #[error("tensor {tensor:?}: expected shape {expected:?}, found {found:?}")]
+    ShapeMismatch {
+        tensor: String,
+        expected: Vec<usize>,
+        found: Vec<usize>,
+    },
+
+    /// A tensor of the wrong element type.
+    #[error("tensor {tensor:?}: expected dtype F32, found {found}")]
+    DtypeMismatch { tensor: String, found: String },
+
+    /// A weight that is NaN or infinite.
+    #[error("tensor {tensor:?} holds a non-finite value at index {index}")]
+    NonFiniteWeight { tensor: String, index: usize },
+
+    /// Metadata that does not parse or contradicts the tensors.
+    #[error("bad model metadata: {reason}")]
+    BadMetadata { reason: String },
+
+    /// An error from candle.
+    #[error(transparent)]
+    Candle(#[from] candle_core::Error),
+}
+
+/// Result with the core's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(what: &'static str, value: f32) -> Result<f32> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { what, value })
+    }
+}

@@ -1,0 +1,31 @@
+#![doc = include_str!("../README.md")]
+
+mod arm;
+mod checkpoint;
+mod encoding;
+mod error;
+mod metrics;
+mod model;
+mod obstacle;
+mod penalty;
+mod solver;
+mod task;
+
+#[cfg(target_arch = "wasm32")]
+mod web;
+
+pub use arm::{Arm, DOF};
+pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
+pub use encoding::{
+    decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
+};
+pub use error::{Error, Result};
+pub use metrics::{quantile, Outcome, Summary, Violations};
+pub use model::{Architecture, Mlp};
+pub use obstacle::{collides, Circle, Obstacle};
+pub use penalty::{
+    constraint_values, constraint_values_tensor, joint_limit_violation, obstacle_violation,
+    position_term, Slopes,
+};
+pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
+pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

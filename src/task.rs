@@ -1,0 +1,329 @@
+//! The five tasks of the paper as data, their problems, and the seeded instance sampler (Sec. 3.4).
+
+use std::f32::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+use glam::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::arm::{Arm, DOF};
+use crate::error::{finite, Error, Result};
+use crate::obstacle::{collides, Circle, Obstacle};
+use crate::penalty::Slopes;
+
+/// Largest |coordinate| (metres) accepted for a goal or an obstacle centre, and the largest radius.
+pub const COORD_LIMIT: f32 = 10.0;
+
+/// One of the paper's five tasks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TaskId {
+    /// Position only.
+    #[serde(rename = "p")]
+    P,
+    /// Position and joint limits.
+    #[serde(rename = "p-jl")]
+    PJl,
+    /// Position, joint limits, one static obstacle.
+    #[serde(rename = "p-jl-1s")]
+    PJl1s,
+    /// Position, joint limits, four static obstacles.
+    #[serde(rename = "p-jl-4s")]
+    PJl4s,
+    /// Position, joint limits, four dynamic obstacles.
+    #[serde(rename = "p-jl-4d")]
+    PJl4d,
+}
+
+impl TaskId {
+    /// All five, in the paper's order.
+    pub const ALL: [TaskId; 5] = [
+        TaskId::P,
+        TaskId::PJl,
+        TaskId::PJl1s,
+        TaskId::PJl4s,
+        TaskId::PJl4d,
+    ];
+
+    /// The short name used in file names, flags and the page (`p-jl-4d`).
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskId::P => "p",
+            TaskId::PJl => "p-jl",
+            TaskId::PJl1s => "p-jl-1s",
+            TaskId::PJl4s => "p-jl-4s",
+            TaskId::PJl4d => "p-jl-4d",
+        }
+    }
+
+    /// The paper's label (`P + JL + 4D`).
+    pub fn label(self) -> &'static str {
+        match self {
+            TaskId::P => "P",
+            TaskId::PJl => "P + JL",
+            TaskId::PJl1s => "P + JL + 1S",
+            TaskId::PJl4s => "P + JL + 4S",
+            TaskId::PJl4d => "P + JL + 4D",
+        }
+    }
+
+    /// The task's full definition.
+    pub fn task(self) -> Task {
+        Task::new(self)
+    }
+}
+
+impl fmt::Display for TaskId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for TaskId {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        TaskId::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| Error::UnknownTask {
+                found: s.to_owned(),
+            })
+    }
+}
+
+/// How dynamic obstacles are drawn for each instance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DynamicObstacles {
+    /// How many per instance.
+    pub count: usize,
+    /// Centres are uniform in `[-half_box, half_box]²` (metres).
+    pub half_box: f32,
+    /// Radius of each (metres).
+    pub radius: f32,
+}
+
+/// A task: its joint limits, its obstacles, and the paper's penalty slopes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Task {
+    /// Which task.
+    pub id: TaskId,
+    /// Angles are sampled in `[-joint_range, joint_range]` (radians).
+    pub joint_range: f32,
+    /// Whether `|θj| <= joint_range` is a constraint (false only for `p`).
+    pub limits_enforced: bool,
+    /// The value of the encoding's limit inputs (`±limit_input`, radians).
+    pub limit_input: f32,
+    /// The task's fixed obstacles.
+    pub static_obstacles: Vec<Circle>,
+    /// Obstacles drawn per instance, if any.
+    pub dynamic: Option<DynamicObstacles>,
+    /// The paper's slopes for the joint-limit penalty.
+    pub joint_slopes: Slopes,
+    /// The paper's slopes for the obstacle penalty.
+    pub obstacle_slopes: Slopes,
+}
+
+impl Task {
+    /// The task exactly as the original implementation defined it.
+    pub fn new(id: TaskId) -> Self {
+        let two_thirds_pi = 2.0 * PI / 3.0;
+        let static_at = |centres: &[(f32, f32)]| {
+            centres
+                .iter()
+                .map(|&(x, y)| Circle {
+                    center: Vec2::new(x, y),
+                    radius: 0.4,
+                })
+                .collect()
+        };
+        // The original fed the literal 3.14159 (not π) as task p's limit inputs.
+        #[allow(clippy::approx_constant)]
+        let (joint_range, limits_enforced, limit_input) = match id {
+            TaskId::P => (PI, false, 3.14159),
+            _ => (two_thirds_pi, true, 2.094395),
+        };
+        let static_obstacles = match id {
+            TaskId::PJl1s => static_at(&[(0.6, 0.6)]),
+            // The original code's slot order; the checkpoint is sensitive to it (44 cm error otherwise).
+            TaskId::PJl4s => static_at(&[(0.7, 0.7), (-0.7, 0.7), (0.7, -0.7), (-0.7, -0.7)]),
+            _ => Vec::new(),
+        };
+        let dynamic = (id == TaskId::PJl4d).then_some(DynamicObstacles {
+            count: 4,
+            half_box: 1.2,
+            radius: 0.4,
+        });
+        let joint_satisfied = if id == TaskId::PJl { 0.001 } else { 0.005 };
+        Self {
+            id,
+            joint_range,
+            limits_enforced,
+            limit_input,
+            static_obstacles,
+            dynamic,
+            joint_slopes: Slopes {
+                satisfied: joint_satisfied,
+                violated: 1.0,
+            },
+            obstacle_slopes: Slopes {
+                satisfied: 0.005,
+                violated: 1.0,
+            },
+        }
+    }
+
+    /// Obstacles per instance (static plus dynamic).
+    pub fn obstacle_count(&self) -> usize {
+        self.static_obstacles.len() + self.dynamic.map_or(0, |d| d.count)
+    }
+
+    /// Constraints per instance: position, one per limited joint, one per obstacle and checked point.
+    pub fn constraint_count(&self) -> usize {
+        1 + if self.limits_enforced { DOF } else { 0 } + DOF * self.obstacle_count()
+    }
+
+    /// The joint limit θmax (radians) if the task enforces one.
+    pub fn joint_limit(&self) -> Option<f32> {
+        self.limits_enforced.then_some(self.joint_range)
+    }
+
+    /// A checked problem of this task: the goal and the instance's dynamic obstacles
+    /// (the static ones are the task's own).
+    pub fn problem(&self, goal: Vec2, dynamic: &[Circle]) -> Result<Problem> {
+        let expected = self.dynamic.map_or(0, |d| d.count);
+        if dynamic.len() > expected {
+            return Err(Error::TooManyObstacles {
+                max: expected,
+                found: dynamic.len(),
+            });
+        }
+        let obstacles = self
+            .static_obstacles
+            .iter()
+            .map(|&circle| (circle, false))
+            .chain(dynamic.iter().map(|&circle| (circle, true)))
+            .map(|(circle, dynamic)| {
+                check_coord("obstacle x", circle.center.x)?;
+                check_coord("obstacle y", circle.center.y)?;
+                let circle = Circle::try_new(circle.center, circle.radius)?;
+                check_coord("obstacle radius", circle.radius)?;
+                Ok(Obstacle { circle, dynamic })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        check_coord("goal x", goal.x)?;
+        check_coord("goal y", goal.y)?;
+        Ok(Problem { goal, obstacles })
+    }
+
+    /// One instance per Sec. 3.4, with every obstacle re-checked on every draw.
+    pub fn sample(&self, arm: &Arm, rng: &mut impl Rng) -> Instance {
+        let range = self.joint_range;
+        let statics: Vec<Obstacle> = self
+            .static_obstacles
+            .iter()
+            .map(|&circle| Obstacle {
+                circle,
+                dynamic: false,
+            })
+            .collect();
+        let (theta, points) = loop {
+            let theta: [f32; DOF] = std::array::from_fn(|_| rng.random_range(-range..=range));
+            let points = arm.joint_positions(&theta);
+            if !collides(&points, &statics) {
+                break (theta, points);
+            }
+        };
+        let mut obstacles = statics;
+        if let Some(d) = self.dynamic {
+            for _ in 0..d.count {
+                let circle = loop {
+                    let c = Vec2::new(
+                        rng.random_range(-d.half_box..=d.half_box),
+                        rng.random_range(-d.half_box..=d.half_box),
+                    );
+                    let circle = Circle {
+                        center: c,
+                        radius: d.radius,
+                    };
+                    if !circle.contains(Vec2::ZERO) && !points.iter().any(|&p| circle.contains(p)) {
+                        break circle;
+                    }
+                };
+                obstacles.push(Obstacle {
+                    circle,
+                    dynamic: true,
+                });
+            }
+        }
+        Instance {
+            problem: Problem {
+                goal: points[DOF - 1],
+                obstacles,
+            },
+            theta,
+        }
+    }
+
+    /// `n` instances drawn from `seed` (ChaCha8): the same seed gives the same instances everywhere.
+    pub fn sample_many(&self, arm: &Arm, n: usize, seed: u64) -> Vec<Instance> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n).map(|_| self.sample(arm, &mut rng)).collect()
+    }
+}
+
+fn check_coord(what: &'static str, value: f32) -> Result<()> {
+    finite(what, value)?;
+    if value.abs() > COORD_LIMIT {
+        return Err(Error::OutOfRange {
+            what,
+            min: -COORD_LIMIT,
+            max: COORD_LIMIT,
+            value,
+        });
+    }
+    Ok(())
+}
+
+/// What the network is asked: reach `goal` (metres) avoiding `obstacles`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Problem {
+    /// Desired end-effector position (metres).
+    pub goal: Vec2,
+    /// Static obstacles first, then dynamic ones; at most four in all.
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// A sampled problem with the angles that generated it (proof that it is feasible).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Instance {
+    /// The problem.
+    pub problem: Problem,
+    /// Angles (radians) that solve it within the limits and without collision.
+    pub theta: [f32; DOF],
+}
+
+/// Which stream of instances a seed is for. The three never share a sampler seed, whatever
+/// the run seeds: training, validation (multiplier updates) and test (`eval`) stay disjoint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Split {
+    /// Training instances.
+    Train,
+    /// Validation instances, used for the multiplier updates.
+    Validation,
+    /// Fresh instances for evaluation.
+    Test,
+}
+
+impl Split {
+    /// The sampler seed of this split for a run seed.
+    pub fn seed(self, run_seed: u64) -> u64 {
+        let base = run_seed.wrapping_mul(3);
+        match self {
+            Split::Train => base,
+            Split::Validation => base.wrapping_add(1),
+            Split::Test => base.wrapping_add(2),
+        }
+    }
+}

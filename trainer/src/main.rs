@@ -1,0 +1,61 @@
+//! `trainer`: generates data, trains with Lagrangian dual learning, evaluates and solves.
+
+mod eval;
+mod solve;
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use ldl_ik::{Solver, TaskId};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "trainer",
+    about = "Lagrangian dual learning for constrained planar IK"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Scores a model on fresh instances of its task.
+    Eval(eval::Args),
+    /// Solves JSON-lines problems with a model.
+    Solve(solve::Args),
+}
+
+/// Options every model-reading command shares.
+#[derive(Debug, clap::Args)]
+pub struct ModelArgs {
+    /// Model file (ours, or a paper checkpoint with --task).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Task name; required for files without ldl-ik metadata.
+    #[arg(long)]
+    pub task: Option<TaskId>,
+}
+
+impl ModelArgs {
+    /// Reads and validates the model file.
+    pub fn load(&self) -> Result<Solver> {
+        let bytes = std::fs::read(&self.model)
+            .with_context(|| format!("reading model file {}", self.model.display()))?;
+        Solver::from_bytes(&bytes, self.task)
+            .with_context(|| format!("loading model file {}", self.model.display()))
+    }
+}
+
+fn main() -> Result<()> {
+    // candle re-reads the thread count on every matmul unless this is set; one thread is
+    // fastest for this small network on two cores. Set before any candle work.
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        std::env::set_var("RAYON_NUM_THREADS", "1");
+    }
+    match Cli::parse().command {
+        Command::Eval(args) => eval::run(&args),
+        Command::Solve(args) => solve::run(&args),
+    }
+}

@@ -1,0 +1,112 @@
+//! `trainer solve`: JSON lines of problems in, JSON lines of angles out, in order.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use glam::Vec2;
+use ldl_ik::{Circle, Problem, Solver, Task};
+use serde::{Deserialize, Serialize};
+
+use crate::ModelArgs;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// JSON lines `{"goal":[x,y],"obstacles":[[x,y,r],...]}` ("-" for stdin).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Where to write one `{"theta":[a,b,c]}` line per input line ("-" for stdout).
+    #[arg(long)]
+    pub output: PathBuf,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Line {
+    goal: [f32; 2],
+    #[serde(default)]
+    obstacles: Option<Vec<[f32; 3]>>,
+}
+
+#[derive(Debug, Serialize)]
+struct Answer {
+    theta: [f32; 3],
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let solver = args.model.load()?;
+    let input: Box<dyn BufRead> = if args.input.as_os_str() == "-" {
+        Box::new(BufReader::new(std::io::stdin()))
+    } else {
+        let f = std::fs::File::open(&args.input)
+            .with_context(|| format!("opening input {}", args.input.display()))?;
+        Box::new(BufReader::new(f))
+    };
+    let mut problems = Vec::new();
+    let mut errors = Vec::new();
+    for (i, line) in input.lines().enumerate() {
+        let line = line.with_context(|| format!("reading input line {}", i + 1))?;
+        match parse_line(solver.task(), &line) {
+            Ok(p) => problems.push(p),
+            Err(e) => errors.push(format!("line {}: {e:#}", i + 1)),
+        }
+    }
+    if !errors.is_empty() {
+        bail!(
+            "{} bad input line(s), nothing written:\n{}",
+            errors.len(),
+            errors.join("\n")
+        );
+    }
+    let solutions = solve_all(&solver, &problems)?;
+    let mut text = String::new();
+    for s in &solutions {
+        text.push_str(&serde_json::to_string(&Answer { theta: *s })?);
+        text.push('\n');
+    }
+    if args.output.as_os_str() == "-" {
+        std::io::stdout().write_all(text.as_bytes())?;
+    } else {
+        std::fs::write(&args.output, text)
+            .with_context(|| format!("writing output {}", args.output.display()))?;
+    }
+    Ok(())
+}
+
+fn solve_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<[f32; 3]>> {
+    let mut out = Vec::with_capacity(problems.len());
+    for chunk in problems.chunks(1024) {
+        out.extend(solver.solve_batch(chunk)?.iter().map(|s| s.theta));
+    }
+    Ok(out)
+}
+
+/// One input line as a problem of `task`.
+fn parse_line(task: &Task, line: &str) -> Result<Problem> {
+    let parsed: Line = serde_json::from_str(line).context("not a problem object")?;
+    let goal = Vec2::from(parsed.goal);
+    let given: Vec<Circle> = parsed
+        .obstacles
+        .unwrap_or_default()
+        .iter()
+        .map(|&[x, y, r]| Circle::try_new(Vec2::new(x, y), r))
+        .collect::<ldl_ik::Result<_>>()?;
+    let dynamic = if task.dynamic.is_some() {
+        given
+    } else {
+        if !given.is_empty() && given != task.static_obstacles {
+            bail!(
+                "task {} has fixed obstacles {:?}; omit \"obstacles\" or give exactly those",
+                task.id,
+                task.static_obstacles
+                    .iter()
+                    .map(|c| [c.center.x, c.center.y, c.radius])
+                    .collect::<Vec<_>>()
+            );
+        }
+        Vec::new()
+    };
+    Ok(task.problem(goal, &dynamic)?)
+}
