@@ -1,1 +1,383 @@
 //! The wasm facade: the only module that names wasm-bindgen.
+//!
+//! JS sees a `Solver` (load a model file, run the raw network, solve one goal, or a whole grid of
+//! goals in one batch for the page's heat map) and a `Solution` with typed-array getters. Inputs
+//! are checked here or in the core; every failure is a `JsError` carrying the core's message.
+
+use glam::Vec2;
+use wasm_bindgen::prelude::*;
+
+use crate::arm::DOF;
+use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
+use crate::error::Error;
+use crate::obstacle::Circle;
+use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
+use crate::task::{Problem, TaskId};
+
+/// Values per obstacle on the JS side: x, y, r (metres).
+const TRIPLE: usize = 3;
+/// Largest heat-map side accepted by [`Solver::error_grid`] (cells per axis).
+const MAX_GRID_SIDE: u32 = 512;
+
+#[wasm_bindgen(start)]
+fn start() {
+    console_error_panic_hook::set_once();
+}
+
+fn js(e: Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// A loaded model ready to solve its task.
+#[wasm_bindgen]
+#[derive(Debug)]
+pub struct Solver {
+    inner: CoreSolver,
+}
+
+#[wasm_bindgen]
+impl Solver {
+    /// Loads a model file: one of ours (self-describing), or a paper checkpoint with `task` named.
+    #[wasm_bindgen(js_name = fromBytes)]
+    pub fn from_bytes(bytes: &[u8], task: Option<String>) -> Result<Solver, JsError> {
+        let task = task.map(|t| t.parse::<TaskId>()).transpose().map_err(js)?;
+        let inner = CoreSolver::from_bytes(bytes, task).map_err(js)?;
+        Ok(Solver { inner })
+    }
+
+    /// The raw network on `N` encoded 20-value rows: `N × 3` angles (radians), best head per row.
+    pub fn forward(&self, rows: &[f32]) -> Result<Vec<f32>, JsError> {
+        self.inner.forward(rows).map_err(js)
+    }
+
+    /// Solves one goal (metres) with the given dynamic obstacles (`x, y, r` triples, metres);
+    /// a task's static obstacles are its own and are not passed.
+    pub fn solve(&self, goal_x: f32, goal_y: f32, obstacles: &[f32]) -> Result<Solution, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        self.solve_problem(&problem)
+    }
+
+    /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
+    /// over `[xmin, xmax] × [ymin, ymax]` (cell centres, row-major from `ymin`), in one batch.
+    #[wasm_bindgen(js_name = errorGrid)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn error_grid(
+        &self,
+        obstacles: &[f32],
+        xmin: f32,
+        xmax: f32,
+        ymin: f32,
+        ymax: f32,
+        nx: u32,
+        ny: u32,
+    ) -> Result<Vec<f32>, JsError> {
+        Ok(self
+            .solve_grid(obstacles, xmin, xmax, ymin, ymax, nx, ny)?
+            .errors)
+    }
+
+    /// [`Solver::error_grid`] plus, per cell, whether the solution violates a constraint.
+    #[wasm_bindgen(js_name = solveGrid)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_grid(
+        &self,
+        obstacles: &[f32],
+        xmin: f32,
+        xmax: f32,
+        ymin: f32,
+        ymax: f32,
+        nx: u32,
+        ny: u32,
+    ) -> Result<Grid, JsError> {
+        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        Ok(Grid {
+            errors: solutions.iter().map(|s| s.outcome.error_m).collect(),
+            violated: solutions
+                .iter()
+                .map(|s| u8::from(!s.outcome.violations.none()))
+                .collect(),
+        })
+    }
+
+    /// The task's short name (`p-jl-4d`).
+    #[wasm_bindgen(getter)]
+    pub fn task(&self) -> String {
+        self.inner.task().id.name().to_owned()
+    }
+
+    /// The task's label as in the paper (`P + JL + 4D`).
+    #[wasm_bindgen(getter, js_name = taskLabel)]
+    pub fn task_label(&self) -> String {
+        self.inner.task().id.label().to_owned()
+    }
+
+    /// Hypotheses the network proposes per goal.
+    #[wasm_bindgen(getter)]
+    pub fn heads(&self) -> usize {
+        self.inner.model().meta.architecture.heads
+    }
+
+    /// Hidden layers of the network.
+    #[wasm_bindgen(getter)]
+    pub fn depth(&self) -> usize {
+        self.inner.model().meta.architecture.depth
+    }
+
+    /// Units per hidden layer.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> usize {
+        self.inner.model().meta.architecture.width
+    }
+
+    /// Trainable parameters of the network.
+    #[wasm_bindgen(getter)]
+    pub fn parameters(&self) -> usize {
+        self.inner.model().meta.architecture.parameters()
+    }
+
+    /// The final Lagrange multipliers in constraint order: position, one per limited joint,
+    /// then three per obstacle (p1, p2, end effector). Empty if the file has none.
+    #[wasm_bindgen(getter)]
+    pub fn multipliers(&self) -> Vec<f32> {
+        self.inner.model().meta.multipliers.clone()
+    }
+
+    /// The task's static obstacles as `x, y, r` triples (metres).
+    #[wasm_bindgen(getter, js_name = staticObstacles)]
+    pub fn static_obstacles(&self) -> Vec<f32> {
+        triples(&self.inner.task().static_obstacles)
+    }
+
+    /// How many dynamic obstacles `solve` accepts (4 for `p-jl-4d`, 0 otherwise).
+    #[wasm_bindgen(getter, js_name = maxDynamicObstacles)]
+    pub fn max_dynamic_obstacles(&self) -> usize {
+        self.inner.task().dynamic.map_or(0, |d| d.count)
+    }
+
+    /// The radius (metres) of the task's dynamic obstacles in training, if it has any.
+    #[wasm_bindgen(getter, js_name = trainingRadius)]
+    pub fn training_radius(&self) -> Option<f32> {
+        self.inner.task().dynamic.map(|d| d.radius)
+    }
+
+    /// θmax (radians) if the task limits the joints to `|θj| ≤ θmax`, else `undefined`.
+    #[wasm_bindgen(getter, js_name = jointLimit)]
+    pub fn joint_limit(&self) -> Option<f32> {
+        self.inner.task().joint_limit()
+    }
+
+    /// Link lengths (metres), base to tip.
+    #[wasm_bindgen(getter, js_name = linkLengths)]
+    pub fn link_lengths(&self) -> Vec<f32> {
+        self.inner.arm().lengths.to_vec()
+    }
+
+    /// Where the model came from: `ours`, `paper-recipe` or `paper-checkpoint`.
+    #[wasm_bindgen(getter)]
+    pub fn origin(&self) -> String {
+        self.inner.model().meta.origin.clone()
+    }
+}
+
+impl Solver {
+    /// The checked problem for a goal and JS obstacle triples.
+    fn problem(&self, goal_x: f32, goal_y: f32, obstacles: &[f32]) -> Result<Problem, JsError> {
+        let dynamic = self.dynamic(obstacles)?;
+        self.inner
+            .task()
+            .problem(Vec2::new(goal_x, goal_y), &dynamic)
+            .map_err(js)
+    }
+
+    /// Solves a checked problem; `solve` and any refined variant share this.
+    fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
+        Ok(Solution::from(self.inner.solve(problem).map_err(js)?))
+    }
+
+    /// Solutions for the goals at the cell centres of a grid over `[xmin, xmax, ymin, ymax]`.
+    fn grid(
+        &self,
+        obstacles: &[f32],
+        bounds: [f32; 4],
+        nx: u32,
+        ny: u32,
+    ) -> Result<Vec<CoreSolution>, JsError> {
+        for (what, v) in ["xmin", "xmax", "ymin", "ymax"].into_iter().zip(bounds) {
+            if !v.is_finite() {
+                return Err(js(Error::NonFinite { what, value: v }));
+            }
+        }
+        let [xmin, xmax, ymin, ymax] = bounds;
+        if xmin >= xmax || ymin >= ymax {
+            return Err(JsError::new(&format!(
+                "grid: need xmin < xmax and ymin < ymax, found x {xmin}..{xmax}, y {ymin}..{ymax}"
+            )));
+        }
+        for (what, n) in [("nx", nx), ("ny", ny)] {
+            if n == 0 || n > MAX_GRID_SIDE {
+                return Err(JsError::new(&format!(
+                    "grid: {what} must lie in 1..={MAX_GRID_SIDE}, found {n}"
+                )));
+            }
+        }
+        let dynamic = self.dynamic(obstacles)?;
+        let (dx, dy) = ((xmax - xmin) / nx as f32, (ymax - ymin) / ny as f32);
+        let task = self.inner.task();
+        let mut problems = Vec::with_capacity((nx * ny) as usize);
+        for j in 0..ny {
+            for i in 0..nx {
+                let goal = Vec2::new(xmin + (i as f32 + 0.5) * dx, ymin + (j as f32 + 0.5) * dy);
+                problems.push(task.problem(goal, &dynamic).map_err(js)?);
+            }
+        }
+        self.inner.solve_batch(&problems).map_err(js)
+    }
+
+    /// Parses `x, y, r` triples into circles, with messages that name the obstacle.
+    fn dynamic(&self, obstacles: &[f32]) -> Result<Vec<Circle>, JsError> {
+        if !obstacles.len().is_multiple_of(TRIPLE) {
+            return Err(js(Error::BadLength {
+                what: "obstacles (x, y, r triples)",
+                expected: format!("a multiple of {TRIPLE}"),
+                found: obstacles.len(),
+            }));
+        }
+        let n = obstacles.len() / TRIPLE;
+        let max = self.max_dynamic_obstacles();
+        if n > max {
+            return Err(JsError::new(&format!(
+                "task {} takes at most {max} dynamic obstacles (the encoding has {MAX_OBSTACLES} \
+                 slots, static ones included), found {n}",
+                self.task()
+            )));
+        }
+        obstacles
+            .chunks_exact(TRIPLE)
+            .enumerate()
+            .map(|(k, o)| {
+                if let Some(&v) = o.iter().find(|v| !v.is_finite()) {
+                    return Err(JsError::new(&format!(
+                        "obstacle {k}: x, y and r must be finite, found {v}"
+                    )));
+                }
+                if o[2] <= 0.0 {
+                    return Err(JsError::new(&format!(
+                        "obstacle {k}: radius must be positive, found {}",
+                        o[2]
+                    )));
+                }
+                Circle::try_new(Vec2::new(o[0], o[1]), o[2]).map_err(js)
+            })
+            .collect()
+    }
+}
+
+/// A solved goal: angles, joint points, error and violated constraints.
+#[wasm_bindgen]
+#[derive(Clone, Copy, Debug)]
+pub struct Solution {
+    inner: CoreSolution,
+}
+
+impl From<CoreSolution> for Solution {
+    fn from(inner: CoreSolution) -> Self {
+        Self { inner }
+    }
+}
+
+#[wasm_bindgen]
+impl Solution {
+    /// Relative joint angles θ0, θ1, θ2 (radians).
+    #[wasm_bindgen(getter)]
+    pub fn theta(&self) -> Vec<f32> {
+        self.inner.theta.to_vec()
+    }
+
+    /// p1, p2 and the end effector as `x, y` pairs (metres).
+    #[wasm_bindgen(getter)]
+    pub fn points(&self) -> Vec<f32> {
+        self.inner.points.iter().flat_map(|p| [p.x, p.y]).collect()
+    }
+
+    /// Euclidean end-effector error (metres).
+    #[wasm_bindgen(getter)]
+    pub fn error(&self) -> f32 {
+        self.inner.outcome.error_m
+    }
+
+    /// 1 where joint `j` is past its limit, else 0.
+    #[wasm_bindgen(getter, js_name = jointLimit)]
+    pub fn joint_limit(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .joint_limit
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// 1 where checked point `j` (p1, p2, end effector) is inside an obstacle, else 0.
+    #[wasm_bindgen(getter)]
+    pub fn collision(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .collision
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// Whether no constraint is violated.
+    #[wasm_bindgen(getter)]
+    pub fn feasible(&self) -> bool {
+        self.inner.outcome.violations.none()
+    }
+
+    /// Which of the network's hypotheses was chosen.
+    #[wasm_bindgen(getter)]
+    pub fn head(&self) -> usize {
+        self.inner.head
+    }
+}
+
+/// A heat-map grid: per cell the end-effector error and whether a constraint is violated.
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Grid {
+    errors: Vec<f32>,
+    violated: Vec<u8>,
+}
+
+#[wasm_bindgen]
+impl Grid {
+    /// End-effector error per cell (metres), row-major from `ymin`.
+    #[wasm_bindgen(getter)]
+    pub fn errors(&self) -> Vec<f32> {
+        self.errors.clone()
+    }
+
+    /// 1 where the cell's solution violates a joint limit or collides, else 0.
+    #[wasm_bindgen(getter)]
+    pub fn violated(&self) -> Vec<u8> {
+        self.violated.clone()
+    }
+}
+
+fn triples(circles: &[Circle]) -> Vec<f32> {
+    circles
+        .iter()
+        .flat_map(|c| [c.center.x, c.center.y, c.radius])
+        .collect()
+}
+
+/// Values per encoded row, for JS code that builds rows for `forward`.
+#[wasm_bindgen(js_name = inputDim)]
+pub fn input_dim() -> usize {
+    INPUT_DIM
+}
+
+/// Joints of the arm.
+#[wasm_bindgen]
+pub fn dof() -> usize {
+    DOF
+}

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the page's wasm (release; +simd128 comes from .cargo/config.toml) into www/pkg/ and
+# prints the shipped sizes: wasm + JS gzipped (budget 400 KB) and each model file (budget 300 KB).
+set -euo pipefail
+shopt -s nullglob
+cd "$(dirname "$0")/.."
+
+nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown
+wasm-bindgen --target web --no-typescript --out-dir www/pkg \
+  target/wasm32-unknown-unknown/release/ldl_ik.wasm
+
+gz() { gzip -9 -c "$1" | wc -c; }
+kb() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1024 }'; }
+wasm=$(gz www/pkg/ldl_ik_bg.wasm)
+glue=$(gz www/pkg/ldl_ik.js)
+page=0
+for f in www/*.js www/*.html www/*.css; do page=$((page + $(gz "$f"))); done
+total=$((wasm + glue + page))
+printf 'size: wasm %d B raw, %d B gzipped; wasm-bindgen JS %d B gzipped; page JS/HTML/CSS %d B gzipped\n' \
+  "$(wc -c < www/pkg/ldl_ik_bg.wasm)" "$wasm" "$glue" "$page"
+printf 'size: wasm + JS gzipped total %d B (%s KB; budget 400 KB)\n' "$total" "$(kb "$total")"
+status=0
+if [ "$total" -gt $((400 * 1024)) ]; then
+  echo "size: FAIL wasm + JS gzipped exceeds 400 KB" >&2
+  status=1
+fi
+found=0
+for f in www/models/*/*.safetensors; do
+  [ -e "$f" ] || continue
+  found=1
+  bytes=$(wc -c < "$f")
+  printf 'size: model %-40s %7d B (%s KB; budget 300 KB)\n' "$f" "$bytes" "$(kb "$bytes")"
+  if [ "$bytes" -gt $((300 * 1024)) ]; then
+    echo "size: FAIL $f exceeds 300 KB" >&2
+    status=1
+  fi
+done
+[ "$found" = 1 ] || echo "size: no model files under www/models/ yet (the trainer commits them)"
+exit "$status"

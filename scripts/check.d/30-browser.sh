@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The real-browser test of the demo page (Playwright + Debian's Chromium): builds the wasm
+# (prints wasm + JS gzipped size and each model file's size, failing past the budgets), then
+# drags, switches, embeds, and prints per-frame times. Screenshots: target/browser/.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
+
+bash scripts/build-wasm.sh
+for task in p p-jl p-jl-1s p-jl-4s p-jl-4d; do
+  for origin in ours paper-recipe; do
+    f=www/models/$origin/$task.safetensors
+    [ -f "$f" ] || { echo "browser test: $f is missing (the trainer commits it)" >&2; exit 1; }
+  done
+done
+if [ ! -d tests/browser/node_modules/playwright-core ]; then
+  (cd tests/browser && npm ci --no-audit --no-fund)
+fi
+node tests/browser/demo.test.mjs

@@ -1,0 +1,319 @@
+// Real-browser test of the demo page: Playwright (playwright-core) driving Debian's Chromium.
+//
+//   node tests/browser/demo.test.mjs        (needs www/pkg from scripts/build-wasm.sh)
+//
+// Serves www/ with scripts/serve.py, then: drags the target with the mouse and checks the drawn
+// end effector ends within 5 cm of it for the `p` model; drags an obstacle and checks the
+// solution changes; switches models; uses the keyboard; turns on the heat map; checks the JS
+// API's errors; loads the embedding page (the element twice plus the iframe page); measures
+// per-frame times over a 5-second drag; fails on any console error, page error or failed
+// request. Screenshots go to target/browser/.
+//
+// IK_MODEL_ORIGIN / IK_COMPARE_ORIGIN pick the model folders (default ours / paper-recipe);
+// IK_MODELS_DIR serves /models/ from another folder (development, before models are committed).
+import { spawn } from 'node:child_process';
+import { mkdirSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const OUT = path.join(ROOT, 'target', 'browser');
+const ORIGIN = process.env.IK_MODEL_ORIGIN ?? 'ours';
+const COMPARE = process.env.IK_COMPARE_ORIGIN ?? 'paper-recipe';
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const ARGS = [
+  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run',
+];
+const TOLERANCE_M = 0.05;
+const DRAG_SECONDS = 5;
+const P99_BOUND_MS = 100;
+
+let failures = 0;
+const check = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+};
+const quantile = (xs, q) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.min(s.length - 1, Math.floor(q * s.length))] : NaN;
+};
+const stats = (xs) =>
+  `n ${xs.length}, median ${quantile(xs, 0.5).toFixed(2)} ms, p95 ${quantile(xs, 0.95).toFixed(2)} ms, ` +
+  `p99 ${quantile(xs, 0.99).toFixed(2)} ms, max ${Math.max(...xs).toFixed(2)} ms`;
+
+function serve() {
+  return new Promise((resolve, reject) => {
+    const extra = process.env.IK_MODELS_DIR ? ['--models', process.env.IK_MODELS_DIR] : [];
+    const child = spawn('python3', [path.join(ROOT, 'scripts/serve.py'), '--port', '0', ...extra], {
+      stdio: ['ignore', 'pipe', 'inherit'],
+    });
+    child.on('error', reject);
+    child.stdout.setEncoding('utf8');
+    child.stdout.on('data', (text) => {
+      const m = text.match(/serving (http:\/\/\S+)/);
+      if (m) resolve({ child, url: m[1] });
+    });
+    child.on('exit', (code) => reject(new Error(`scripts/serve.py exited with ${code}`)));
+  });
+}
+
+async function main() {
+  mkdirSync(OUT, { recursive: true });
+  const { child, url } = await serve();
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS });
+  try {
+    await run(browser, url);
+  } finally {
+    await browser.close();
+    child.kill();
+  }
+}
+
+function watch(page, problems) {
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  page.on('response', (r) => {
+    if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`);
+  });
+}
+
+async function waitReady(target, sel, model) {
+  await target.waitForFunction(
+    ([sel, model]) => {
+      const e = document.querySelector(sel);
+      if (e?.dataset.state === 'error') throw new Error(e.shadowRoot.querySelector('.status').textContent);
+      return e?.dataset.state === 'ready' && (!model || e.dataset.model === model) && e.dataset.eeX !== undefined;
+    },
+    [sel, model],
+    { timeout: 30000 },
+  );
+}
+
+const data = (target, sel) => target.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), sel);
+const client = (page, sel, x, y) => page.evaluate(([sel, x, y]) => document.querySelector(sel).toClient(x, y), [sel, x, y]);
+const frames = (page, n = 2) =>
+  page.evaluate((n) => new Promise((r) => { const f = (k) => (k ? requestAnimationFrame(() => f(k - 1)) : r()); f(n); }), n);
+
+async function drag(page, from, to, steps = 25) {
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps });
+  await page.mouse.up();
+  await frames(page);
+}
+
+async function select(page, name, value) {
+  await page.locator(`ik-demo select[name=${name}]`).first().selectOption(value);
+}
+
+async function run(browser, url) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 1000 }, deviceScaleFactor: 2 });
+  const page = await context.newPage();
+  const problems = [];
+  watch(page, problems);
+  const EL = 'ik-demo';
+
+  await page.goto(`${url}index.html`);
+  await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
+  check(await page.evaluate(() => crossOriginIsolated), 'page is cross-origin isolated (fine-grained timers)');
+
+  // 1. Task p: drag the target, the drawn end effector must end within 5 cm of it.
+  await select(page, 'task', 'p');
+  await waitReady(page, EL, `${ORIGIN}/p`);
+  for (const target of [[1.4, 1.1], [-0.9, 1.7], [0.5, -2.1]]) {
+    const here = await data(page, EL);
+    const a = await client(page, EL, Number(here.goalX), Number(here.goalY));
+    const b = await client(page, EL, target[0], target[1]);
+    await drag(page, a, b);
+    const d = await data(page, EL);
+    const goalMiss = Math.hypot(d.goalX - target[0], d.goalY - target[1]);
+    const eeMiss = Math.hypot(d.eeX - d.goalX, d.eeY - d.goalY);
+    check(goalMiss < 0.02, `target dragged to (${target}) lands at (${d.goalX}, ${d.goalY})`);
+    check(eeMiss < TOLERANCE_M, `p: drawn end effector (${d.eeX}, ${d.eeY}) within 5 cm of the target: ${(eeMiss * 100).toFixed(2)} cm`);
+  }
+
+  // 2. Keyboard: arrows move the target by 2 cm, Tab moves on to the next handle.
+  {
+    const before = await data(page, EL);
+    await page.locator('ik-demo canvas').focus();
+    for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+    await frames(page);
+    const after = await data(page, EL);
+    check(Math.abs(after.goalX - before.goalX - 0.1) < 1e-3, `arrow keys move the target: x ${before.goalX} → ${after.goalX}`);
+  }
+
+  // 3. Task p-jl-4d: dragging an obstacle changes the solution; the keyboard moves an obstacle.
+  await select(page, 'task', 'p-jl-4d');
+  await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
+  {
+    const before = await data(page, EL);
+    const [ox, oy] = before.obstacles.split(';')[0].split(',').map(Number);
+    const th = before.theta.split(',').map(Number);
+    // Onto the middle of the arm's second link.
+    const p1 = [Math.cos(th[0]), Math.sin(th[0])];
+    const p2 = [p1[0] + Math.cos(th[0] + th[1]), p1[1] + Math.sin(th[0] + th[1])];
+    const dest = [(p1[0] + p2[0]) / 2, (p1[1] + p2[1]) / 2];
+    await drag(page, await client(page, EL, ox, oy), await client(page, EL, dest[0], dest[1]));
+    const after = await data(page, EL);
+    const [nx, ny] = after.obstacles.split(';')[0].split(',').map(Number);
+    check(Math.hypot(nx - dest[0], ny - dest[1]) < 0.02, `obstacle 1 dragged from (${ox}, ${oy}) to (${nx}, ${ny})`);
+    const dTheta = Math.max(...after.theta.split(',').map((t, j) => Math.abs(t - th[j])));
+    check(dTheta > 0.01, `the solution changes when the obstacle moves: max |Δθ| ${dTheta.toFixed(3)} rad`);
+
+    // The drag selected obstacle 1; Shift+Tab goes back to the target, Tab on to obstacle 1 again.
+    await page.locator('ik-demo canvas').focus();
+    await page.keyboard.press('Shift+Tab');
+    await frames(page);
+    const atGoal = (await data(page, EL)).selected;
+    await page.keyboard.press('Tab');
+    await page.keyboard.press('Shift+ArrowUp');
+    await page.keyboard.press('+');
+    await frames(page);
+    const keyed = await data(page, EL);
+    const o = keyed.obstacles.split(';')[0].split(',').map(Number);
+    check(atGoal === '0' && keyed.selected === '1', `Shift+Tab selects the target, Tab obstacle 1 (selected ${atGoal} → ${keyed.selected})`);
+    check(Math.abs(o[1] - ny - 0.1) < 1e-3 && Math.abs(o[2] - 0.42) < 1e-3, `Shift+↑ moves obstacle 1 by 10 cm, + grows it by 2 cm: ${keyed.obstacles.split(';')[0]}`);
+  }
+
+  // 4. Switch models, then overlay the other one.
+  {
+    const ours = await data(page, EL);
+    await select(page, 'model', COMPARE);
+    await waitReady(page, EL, `${COMPARE}/p-jl-4d`);
+    const other = await data(page, EL);
+    check(other.goalX === ours.goalX && other.obstacles === ours.obstacles, 'switching models keeps the target and obstacles');
+    check(other.theta !== ours.theta, `the ${COMPARE} model answers differently: θ ${ours.theta} → ${other.theta}`);
+    await select(page, 'compare', ORIGIN);
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.compareEeX !== undefined);
+    const both = await data(page, EL);
+    check(Math.abs(both.compareEeX - ours.eeX) < 1e-3, `compare overlay draws the ${ORIGIN} arm: its end effector ${both.compareEeX} = ${ours.eeX}`);
+    await select(page, 'model', ORIGIN);
+    await select(page, 'compare', COMPARE);
+    await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
+  }
+
+  // 5. Heat map: computed in the worker, recomputed when an obstacle moves.
+  {
+    await page.locator('ik-demo input[name=heatmap]').check();
+    await page.waitForFunction(() => Number(document.querySelector('ik-demo').dataset.heatmapCount) >= 1, null, { timeout: 30000 });
+    const n0 = Number((await data(page, EL)).heatmapCount);
+    const d = await data(page, EL);
+    const [ox, oy] = d.obstacles.split(';')[1].split(',').map(Number);
+    await drag(page, await client(page, EL, ox, oy), await client(page, EL, ox - 0.3, oy + 0.2));
+    await page.waitForFunction((n) => Number(document.querySelector('ik-demo').dataset.heatmapCount) > n, n0, { timeout: 30000 });
+    check(true, `heat map recomputed after the obstacle moved (${n0} → ${(await data(page, EL)).heatmapCount} grids)`);
+  }
+
+  // 6. The JS API rejects bad input with clear errors.
+  {
+    const errs = await page.evaluate(async (origin) => {
+      const { Solver } = await import('./pkg/ldl_ik.js');
+      const bytes = new Uint8Array(await (await fetch(`models/${origin}/p-jl-4d.safetensors`)).arrayBuffer());
+      const s = Solver.fromBytes(bytes, 'p-jl-4d');
+      const tryIt = (f) => { try { f(); return 'no error'; } catch (e) { return `${e.constructor.name}: ${e.message}`; } };
+      const ok = s.forward(new Float32Array(40)).length;
+      return {
+        forwardOk: ok,
+        malformed: tryIt(() => Solver.fromBytes(new Uint8Array([1, 2, 3]), 'p')),
+        task: tryIt(() => Solver.fromBytes(bytes, 'q')),
+        rows: tryIt(() => s.forward(new Float32Array(21))),
+        nan: tryIt(() => s.solve(NaN, 0, new Float32Array())),
+        five: tryIt(() => s.solve(1, 1, new Float32Array(15).fill(0.5))),
+        radius: tryIt(() => s.solve(1, 1, new Float32Array([1, 1, -0.2]))),
+        triples: tryIt(() => s.solve(1, 1, new Float32Array([1, 1]))),
+      };
+    }, ORIGIN);
+    check(errs.forwardOk === 6, `forward on 2 rows gives 6 angles`);
+    for (const [k, v] of Object.entries(errs)) {
+      if (k === 'forwardOk') continue;
+      check(v.startsWith('Error: '), `bad input (${k}) → ${v}`);
+    }
+  }
+
+  await page.locator('ik-demo canvas').blur();
+  await frames(page, 4);
+  await page.screenshot({ path: path.join(OUT, 'demo.png'), fullPage: false });
+  console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'demo.png'))}`);
+
+  // 7. Frame times during a scripted 5-second drag of an obstacle, heat map on.
+  {
+    const d = await data(page, EL);
+    const [ox, oy] = d.obstacles.split(';')[2].split(',').map(Number);
+    const c = await client(page, EL, ox, oy);
+    await page.evaluate(() => {
+      window.__intervals = [];
+      let last = performance.now();
+      const tick = (t) => { window.__intervals.push(t - last); last = t; if (window.__recording) requestAnimationFrame(tick); };
+      window.__recording = true;
+      requestAnimationFrame((t) => { last = t; requestAnimationFrame(tick); });
+    });
+    const before = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
+    const n0 = Number(d.heatmapCount);
+    await page.mouse.move(c.x, c.y);
+    await page.mouse.down();
+    const t0 = Date.now();
+    let moves = 0;
+    while (Date.now() - t0 < DRAG_SECONDS * 1000) {
+      const a = ((Date.now() - t0) / 1000) * 2 * Math.PI * 0.5;
+      const p = await client(page, EL, ox + 0.5 * Math.sin(a), oy + 0.5 * (1 - Math.cos(a)));
+      await page.mouse.move(p.x, p.y);
+      moves += 1;
+    }
+    await page.mouse.up();
+    const intervals = await page.evaluate(() => { window.__recording = false; return window.__intervals.slice(1); });
+    const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(before);
+    const grids = Number((await data(page, EL)).heatmapCount) - n0;
+    console.log(`frames: ${DRAG_SECONDS} s obstacle drag, ${moves} pointer moves, heat map on (${grids} grids recomputed meanwhile)`);
+    console.log(`frames: work per frame (solve + draw): ${stats(work)}`);
+    console.log(`frames: interval between animation frames: ${stats(intervals)}`);
+    console.log(`frames: ${work.filter((t) => t > 16).length} of ${work.length} frames took more than 16 ms of work`);
+    console.log(`frames: solve time readout ${(await data(page, EL)).solveUs} µs (mean of last 30)`);
+    check(work.length > 50, `at least 50 frames drawn during the drag (${work.length})`);
+    check(quantile(work, 0.99) < P99_BOUND_MS, `p99 work per frame < ${P99_BOUND_MS} ms`);
+    check(quantile(intervals, 0.99) < 2 * P99_BOUND_MS, `p99 frame interval < ${2 * P99_BOUND_MS} ms`);
+  }
+
+  // 8. Embedding: the element twice on one page, and the iframe page.
+  {
+    const embed = await context.newPage();
+    watch(embed, problems);
+    await embed.setViewportSize({ width: 1280, height: 1300 });
+    await embed.goto(`${url}embed-test.html`);
+    await waitReady(embed, '#first', `${ORIGIN}/p-jl-4d`);
+    await waitReady(embed, '#second', `${COMPARE}/p-jl`);
+    const frame = embed.frames().find((f) => f.url().includes('embed.html'));
+    await waitReady(frame, 'ik-demo', `${ORIGIN}/p-jl-4s`);
+    const second0 = await data(embed, '#second');
+    const first0 = await data(embed, '#first');
+    const from = await client(embed, '#first', Number(first0.goalX), Number(first0.goalY));
+    const to = await client(embed, '#first', -1.0, -1.5);
+    await drag(embed, from, to);
+    const first1 = await data(embed, '#first');
+    const second1 = await data(embed, '#second');
+    check(Math.hypot(Number(first1.goalX) + 1.0, Number(first1.goalY) + 1.5) < 0.02, `first element: target dragged to (${first1.goalX}, ${first1.goalY})`);
+    check(second1.goalX === second0.goalX && second0.goalX === '-1.2000', 'second element keeps its own target (goal attribute)');
+    check(second1.compareEeX !== undefined, 'second element overlays the compared model');
+    const f = await data(frame, 'ik-demo');
+    check(f.goalX === '0.2000' && f.goalY === '2.2000', 'iframe page reads its URL parameters');
+    await frames(embed, 4);
+    await embed.screenshot({ path: path.join(OUT, 'embed-test.png'), fullPage: true });
+    console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'embed-test.png'))}`);
+  }
+
+  check(problems.length === 0, `no console errors, page errors or failed requests${problems.length ? ':\n  ' + problems.join('\n  ') : ''}`);
+}
+
+main()
+  .then(() => {
+    console.log(failures ? `browser test: ${failures} check(s) FAILED` : 'browser test: all checks passed');
+    process.exit(failures ? 1 : 0);
+  })
+  .catch((e) => {
+    console.error(`browser test: ${e.stack ?? e}`);
+    process.exit(1);
+  });
