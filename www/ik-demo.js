@@ -5,7 +5,8 @@
 //
 // Attributes: task (p, p-jl, p-jl-1s, p-jl-4s, p-jl-4d), model (ours | paper-recipe |
 // paper-checkpoints), compare (a second model drawn as a ghost arm, or none), heatmap (present =
-// on), controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
+// on), refine (present = network + numerical refinement, with the network-only arm drawn too,
+// when the wasm build has solveRefined), controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
 // models (base URL of the model folders; default ./models/ next to this file).
 //
 // Test hooks on the element: data-state (loading | ready | error), data-model ("ours/p"),
@@ -23,8 +24,8 @@ export const TASKS = [
 ];
 
 export const ORIGINS = [
-  { id: 'ours', label: 'ours (trained here)' },
-  { id: 'paper-recipe', label: "paper's recipe (trained here)" },
+  { id: 'ours', label: 'ours' },
+  { id: 'paper-recipe', label: "paper's recipe" },
   { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
 ];
 
@@ -82,7 +83,7 @@ const STYLE = `
 * { box-sizing: border-box; }
 .wrap { container-type: inline-size; }
 .grid { display: grid; grid-template-columns: 1fr; gap: 12px; }
-@container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 300px; } }
+@container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } }
 .stage { position: relative; min-width: 0; }
 canvas { display: block; width: min(100%, 78vh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: none;
   border-radius: 10px; background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
@@ -137,6 +138,7 @@ const TEMPLATE = `
       <span><i class="sw" style="background:rgba(22,163,74,.3)"></i>allowed joint range</span>
       <span><i class="sw" style="background:#dc2626"></i>constraint broken</span>
       <span class="ghost-key" hidden><i class="sw" style="background:#7c3aed"></i><b class="ghost-name"></b></span>
+      <span class="net-key" hidden><i class="sw" style="background:#94a3b8"></i>network alone (before refinement)</span>
       <span class="heat-key" hidden><i class="sw ramp"></i>error 1 mm → 10 cm+ (goal placed there)</span>
     </div>
   </div>
@@ -144,12 +146,11 @@ const TEMPLATE = `
     <div class="row">
       <label>Task <select name="task"></select></label>
     </div>
-    <div class="row">
-      <label>Model <select name="model"></select></label>
-      <label>Compare with <select name="compare"></select></label>
-    </div>
+    <div class="row"><label>Model <select name="model"></select></label></div>
+    <div class="row"><label>Compare with (dashed purple arm) <select name="compare"></select></label></div>
     <div class="row">
       <label class="check"><input type="checkbox" name="heatmap"> error heat map</label>
+      <label class="check" hidden data-refine-row><input type="checkbox" name="refine"> refine numerically</label>
     </div>
     <div class="row">
       <button name="add" type="button">Add obstacle</button>
@@ -164,6 +165,7 @@ const TEMPLATE = `
       <dt>Constraints</dt><dd data-r="violations">–</dd>
       <dt>Solve time</dt><dd data-r="time">–</dd>
       <dt class="r-head">Hypothesis</dt><dd class="r-head" data-r="head">–</dd>
+      <dt class="r-net">Network alone</dt><dd class="r-net" data-r="net">–</dd>
       <dt class="r-ghost">Compared arm</dt><dd class="r-ghost" data-r="ghost">–</dd>
     </dl>
     <h3>Multipliers λ of this model</h3>
@@ -175,7 +177,7 @@ const TEMPLATE = `
 </div></div>`;
 
 export class IkDemo extends HTMLElement {
-  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'models', 'goal', 'obstacles', 'origins'];
+  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'goal', 'obstacles', 'origins'];
 
   constructor() {
     super();
@@ -189,6 +191,10 @@ export class IkDemo extends HTMLElement {
       model: $('select[name=model]'),
       compare: $('select[name=compare]'),
       heatmap: $('input[name=heatmap]'),
+      refine: $('input[name=refine]'),
+      refineRow: $('[data-refine-row]'),
+      netKey: $('.net-key'),
+      netRows: [...root.querySelectorAll('.r-net')],
       add: $('button[name=add]'),
       remove: $('button[name=remove]'),
       radius: $('input[name=radius]'),
@@ -223,8 +229,19 @@ export class IkDemo extends HTMLElement {
     this.readPlacement();
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this.ui.canvas);
-    this.fillSelects();
-    this.reload();
+    this.scheduleReload();
+  }
+
+  /** Loads once for a burst of attribute changes (e.g. URL parameters applied right after upgrade). */
+  scheduleReload() {
+    if (this.reloadQueued) return;
+    this.reloadQueued = true;
+    queueMicrotask(() => {
+      this.reloadQueued = false;
+      if (!this.isConnected) return;
+      this.fillSelects();
+      this.reload();
+    });
   }
 
   disconnectedCallback() {
@@ -238,13 +255,14 @@ export class IkDemo extends HTMLElement {
   attributeChangedCallback(name, oldValue, newValue) {
     if (!this.isConnected || oldValue === newValue) return;
     if (name === 'heatmap') this.setHeatmap(newValue !== null);
+    else if (name === 'refine') {
+      this.ui.refine.checked = newValue !== null;
+      this.schedule();
+    }
     else if (name === 'goal' || name === 'obstacles') {
       this.readPlacement();
       this.changed(true);
-    } else {
-      this.fillSelects();
-      this.reload();
-    }
+    } else this.scheduleReload();
   }
 
   /** Reads the goal ("x,y") and obstacles ("x,y,r;…") attributes, metres. */
@@ -286,6 +304,7 @@ export class IkDemo extends HTMLElement {
     ui.model.addEventListener('change', () => this.setAttribute('model', ui.model.value));
     ui.compare.addEventListener('change', () => this.setAttribute('compare', ui.compare.value));
     ui.heatmap.addEventListener('change', () => this.toggleAttribute('heatmap', ui.heatmap.checked));
+    ui.refine.addEventListener('change', () => this.toggleAttribute('refine', ui.refine.checked));
     ui.add.addEventListener('click', () => this.addObstacle());
     ui.remove.addEventListener('click', () => this.removeSelected());
     ui.radius.addEventListener('input', () => {
@@ -318,6 +337,16 @@ export class IkDemo extends HTMLElement {
     ui.compare.innerHTML = `<option value="none">nothing</option>` + opts(origins.filter((o) => o.id !== this.origin));
     ui.compare.value = this.compareOrigin ?? 'none';
     ui.heatmap.checked = this.hasAttribute('heatmap');
+    ui.refine.checked = this.hasAttribute('refine');
+  }
+
+  /** Whether this wasm build offers the numerical refinement. */
+  get canRefine() {
+    return typeof this.primary?.solver.solveRefined === 'function';
+  }
+
+  get refining() {
+    return this.canRefine && this.hasAttribute('refine');
   }
 
   async reload() {
@@ -336,6 +365,7 @@ export class IkDemo extends HTMLElement {
       this.ghost = g && { ...g, key: `${this.compareOrigin}/${task}`, label: originLabel(this.compareOrigin) };
       if (previousTask !== task) this.resetObstaclesFor(p.solver);
       this.solveTimes = [];
+      this.warmUp(p.solver);
       this.showStatus(null);
       this.dataset.model = this.primary.key;
       this.dataset.task = task;
@@ -350,6 +380,12 @@ export class IkDemo extends HTMLElement {
       this.dataset.state = 'error';
       this.showStatus(`${err.message ?? err}`, true);
     }
+  }
+
+  /** A few untimed solves, so the readout does not show the first calls' one-off costs. */
+  warmUp(solver) {
+    const obstacles = new Float32Array(DEFAULT_DYNAMIC.slice(0, solver.maxDynamicObstacles).flat());
+    for (let k = 0; k < 20; k++) solver.solve(0.5 + 0.05 * k, 1.0, obstacles).free();
   }
 
   resetObstaclesFor(solver) {
@@ -375,6 +411,7 @@ export class IkDemo extends HTMLElement {
     ui.r.model.textContent = `${s.taskLabel} · ${s.depth}×${s.width}, ${s.heads} head${s.heads > 1 ? 's' : ''}, ${s.parameters.toLocaleString('en')} weights`;
     ui.headRows.forEach((e) => (e.hidden = s.heads < 2));
     ui.ghostRows.forEach((e) => (e.hidden = !this.ghost));
+    ui.refineRow.hidden = !this.canRefine;
     ui.ghostKey.hidden = !this.ghost;
     if (this.ghost) ui.ghostName.textContent = `compared: ${this.ghost.label}`;
     const lambda = [...s.multipliers];
@@ -442,8 +479,8 @@ export class IkDemo extends HTMLElement {
     return this.ui.canvas.getBoundingClientRect().width / (2 * VIEW);
   }
 
-  hit(w) {
-    const tol = 12 / this.pxPerMetre();
+  hit(w, touch = false) {
+    const tol = (touch ? 24 : 12) / this.pxPerMetre();
     if (Math.hypot(w[0] - this.goal[0], w[1] - this.goal[1]) < tol) return { handle: 0, mode: 'move' };
     for (let k = this.dynamic.length - 1; k >= 0; k--) {
       const [x, y, r] = this.dynamic[k];
@@ -457,7 +494,7 @@ export class IkDemo extends HTMLElement {
   pointerDown(e) {
     if (!this.primary || e.button > 0) return;
     const w = this.toWorld(e);
-    let h = this.hit(w);
+    let h = this.hit(w, e.pointerType !== 'mouse');
     if (!h) {
       this.goal = [clamp(w[0], -VIEW, VIEW), clamp(w[1], -VIEW, VIEW)];
       h = { handle: 0, mode: 'move' };
@@ -652,9 +689,11 @@ export class IkDemo extends HTMLElement {
     }
   }
 
-  solveWith(solver, obstacles) {
+  solveWith(solver, obstacles, refined = false) {
     const t0 = performance.now();
-    const s = solver.solve(this.goal[0], this.goal[1], obstacles);
+    const s = refined
+      ? solver.solveRefined(this.goal[0], this.goal[1], obstacles)
+      : solver.solve(this.goal[0], this.goal[1], obstacles);
     const us = (performance.now() - t0) * 1000;
     const out = {
       theta: s.theta,
@@ -676,7 +715,9 @@ export class IkDemo extends HTMLElement {
     const t0 = performance.now();
     const obstacles = new Float32Array(this.dynamic.flat());
     try {
-      this.sol = this.solveWith(this.primary.solver, obstacles);
+      const refining = this.refining;
+      this.sol = this.solveWith(this.primary.solver, obstacles, refining);
+      this.netSol = refining ? this.solveWith(this.primary.solver, obstacles) : null;
       this.ghostSol = this.ghost ? this.solveWith(this.ghost.solver, obstacles) : null;
     } catch (err) {
       this.showStatus(`solve failed: ${err.message ?? err}`, true);
@@ -705,8 +746,14 @@ export class IkDemo extends HTMLElement {
     ui.r.violations.textContent = v.length ? v.join('; ') : 'all satisfied';
     ui.r.violations.className = v.length ? 'bad' : 'ok';
     const mean = this.solveTimes.reduce((a, b) => a + b, 0) / this.solveTimes.length;
-    ui.r.time.textContent = `${mean.toFixed(0)} µs (mean of last ${this.solveTimes.length})`;
+    ui.r.time.textContent = `${mean.toFixed(0)} µs (mean of last ${this.solveTimes.length})${this.netSol ? ', network + refinement' : ''}`;
     if (s.heads > 1) ui.r.head.textContent = `${sol.head + 1} of ${s.heads} (the one with the lowest error + violation score)`;
+    ui.netRows.forEach((e) => (e.hidden = !this.netSol));
+    ui.netKey.hidden = !this.netSol;
+    if (this.netSol) {
+      const g = this.netSol;
+      ui.r.net.textContent = `${fmtLen(g.error)}${g.feasible ? '' : ', breaks a constraint'}, ${g.us.toFixed(0)} µs`;
+    }
     if (this.ghostSol) {
       const g = this.ghostSol;
       ui.r.ghost.textContent = `${this.ghost.label}: ${fmtLen(g.error)}${g.feasible ? '' : ', breaks a constraint'}`;
@@ -730,6 +777,16 @@ export class IkDemo extends HTMLElement {
     d.obstacles = this.dynamic.map((o) => o.map((v) => v.toFixed(3)).join(',')).join(';');
     d.solveUs = mean.toFixed(1);
     d.selected = String(this.selected);
+    d.refined = String(!!this.netSol);
+    if (this.netSol) {
+      d.networkEeX = this.netSol.points[4].toFixed(4);
+      d.networkEeY = this.netSol.points[5].toFixed(4);
+      d.networkError = this.netSol.error.toFixed(5);
+    } else {
+      delete d.networkEeX;
+      delete d.networkEeY;
+      delete d.networkError;
+    }
     if (this.ghostSol) {
       d.compareEeX = this.ghostSol.points[4].toFixed(4);
       d.compareEeY = this.ghostSol.points[5].toFixed(4);
@@ -804,9 +861,10 @@ export class IkDemo extends HTMLElement {
       if (sel && focused) this.focusRing(X(x), Y(y), r * s + 6);
     });
 
-    // The compared arm, as a ghost under the main one.
-    if (this.ghostSol) this.arm(this.ghostSol, X, Y, s, true);
-    this.arm(sol, X, Y, s, false);
+    // The main arm, then the comparison arms over it, thin and dashed, so both stay visible.
+    this.arm(sol, X, Y, s, null);
+    if (this.netSol) this.arm(this.netSol, X, Y, s, '100,116,139');
+    if (this.ghostSol) this.arm(this.ghostSol, X, Y, s, '124,58,237');
 
     // Target and the miss.
     const [gx, gy] = [X(this.goal[0]), Y(this.goal[1])];
@@ -843,10 +901,10 @@ export class IkDemo extends HTMLElement {
     ctx.fillText('1 m', 14, size - 24);
   }
 
+  /** Draws an arm; `ghost` is an "r,g,b" colour for a dashed comparison arm, or null for the main one. */
   arm(sol, X, Y, s, ghost) {
     const { ctx } = this;
-    const solver = (ghost ? this.ghost : this.primary).solver;
-    const limit = solver.jointLimit;
+    const limit = this.primary.solver.jointLimit;
     const p = [[0, 0], [sol.points[0], sol.points[1]], [sol.points[2], sol.points[3]], [sol.points[4], sol.points[5]]];
     let phi = 0;
     if (!ghost && limit !== undefined) {
@@ -878,9 +936,9 @@ export class IkDemo extends HTMLElement {
     }
     ctx.lineCap = 'round';
     ctx.lineJoin = 'round';
-    ctx.strokeStyle = ghost ? 'rgba(124,58,237,0.7)' : '#1e293b';
-    ctx.lineWidth = ghost ? 5 : 8;
-    if (ghost) ctx.setLineDash([10, 6]);
+    ctx.strokeStyle = ghost ? `rgba(${ghost},0.9)` : '#1e293b';
+    ctx.lineWidth = ghost ? 3 : 8;
+    if (ghost) ctx.setLineDash([9, 5]);
     ctx.beginPath();
     ctx.moveTo(X(0), Y(0));
     for (let j = 1; j < 4; j++) ctx.lineTo(X(p[j][0]), Y(p[j][1]));
@@ -900,14 +958,14 @@ export class IkDemo extends HTMLElement {
     for (let j = 0; j < 4; j++) {
       const bad = j > 0 && sol.collision[j - 1];
       const limitBad = j < 3 && sol.jointLimit[j];
-      const r = ghost ? 4 : j === 3 ? 5 : 7;
+      const r = ghost ? 3.5 : j === 3 ? 5 : 7;
       if (bad && !ghost) this.circle(X(p[j][0]), Y(p[j][1]), 13, 'rgba(220,38,38,0.25)', null, 0);
       this.circle(
         X(p[j][0]),
         Y(p[j][1]),
         r,
-        bad || limitBad ? '#dc2626' : ghost ? '#ede9fe' : j === 3 ? '#1e293b' : '#fff',
-        ghost ? '#7c3aed' : bad || limitBad ? '#7f1d1d' : '#1e293b',
+        bad || limitBad ? '#dc2626' : ghost ? '#fff' : j === 3 ? '#1e293b' : '#fff',
+        ghost ? `rgb(${ghost})` : bad || limitBad ? '#7f1d1d' : '#1e293b',
         2,
       );
     }
@@ -942,7 +1000,7 @@ export class IkDemo extends HTMLElement {
 
 if (!customElements.get('ik-demo')) customElements.define('ik-demo', IkDemo);
 
-/** Copies URL parameters (task, model, compare, heatmap, controls, goal, obstacles, origins) onto an element. */
+/** Copies URL parameters (task, model, compare, heatmap, refine, controls, goal, obstacles, origins) onto an element. */
 export function applyUrlParams(el, search = location.search) {
   const q = new URLSearchParams(search);
   for (const name of ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'models']) {

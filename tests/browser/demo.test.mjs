@@ -197,6 +197,20 @@ async function run(browser, url) {
     await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
   }
 
+  // 4b. Refinement toggle (when the wasm build has solveRefined): refined and network-only arms together.
+  if (await page.evaluate(() => typeof document.querySelector('ik-demo').primary?.solver.solveRefined === 'function')) {
+    await page.locator('ik-demo input[name=refine]').check();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refined === 'true');
+    await frames(page);
+    const r = await data(page, EL);
+    check(r.networkEeX !== undefined, `refine on: network-only arm drawn too (hand at ${r.networkEeX}, ${r.networkEeY})`);
+    check(Number(r.error) <= Number(r.networkError) + 1e-6, `refined error ${(r.error * 1000).toFixed(3)} mm ≤ network alone ${(r.networkError * 1000).toFixed(3)} mm`);
+    await page.locator('ik-demo input[name=refine]').uncheck();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refined === 'false');
+  } else {
+    console.log('note: this wasm build has no solveRefined; the refine toggle is hidden');
+  }
+
   // 5. Heat map: computed in the worker, recomputed when an obstacle moves.
   {
     await page.locator('ik-demo input[name=heatmap]').check();
