@@ -16,11 +16,11 @@
 import init, { Solver } from './pkg/ldl_ik.js';
 
 export const TASKS = [
-  { id: 'p', label: 'P — position only' },
+  { id: 'p', label: 'P — reach only' },
   { id: 'p-jl', label: 'P + JL — joint limits' },
-  { id: 'p-jl-1s', label: 'P + JL + 1S — one fixed obstacle' },
-  { id: 'p-jl-4s', label: 'P + JL + 4S — four fixed obstacles' },
-  { id: 'p-jl-4d', label: 'P + JL + 4D — four movable obstacles' },
+  { id: 'p-jl-1s', label: 'P + JL + 1S — 1 fixed obstacle' },
+  { id: 'p-jl-4s', label: 'P + JL + 4S — 4 fixed obstacles' },
+  { id: 'p-jl-4d', label: 'P + JL + 4D — 4 moving obstacles' },
 ];
 
 export const ORIGINS = [
@@ -31,6 +31,7 @@ export const ORIGINS = [
 
 const VIEW = 3.3; // half-width of the drawn workspace (m)
 const HEAT_SIDE = 48; // heat-map cells per axis
+const HEAT_GAP_MS = 50; // least idle time of the worker between two grids
 const WEDGE_R = 0.3; // joint-limit wedge radius (m)
 const MIN_R = 0.05;
 const MAX_R = 1.0;
@@ -503,7 +504,7 @@ export class IkDemo extends HTMLElement {
     this.selected = h.handle;
     this.drag = { ...h, id: e.pointerId, dx: pos[0] - w[0], dy: pos[1] - w[1] };
     this.ui.canvas.setPointerCapture(e.pointerId);
-    this.ui.canvas.focus({ preventScroll: true });
+    if (e.pointerType === 'mouse') this.ui.canvas.focus({ preventScroll: true });
     e.preventDefault();
     this.changed(h.handle > 0);
   }
@@ -607,8 +608,18 @@ export class IkDemo extends HTMLElement {
   requestHeat() {
     const h = this.heat;
     if (!h.worker || !this.hasAttribute('heatmap') || !this.primary) return;
-    if (h.busy) {
+    if (h.busy || h.timer) {
       h.pending = true;
+      return;
+    }
+    // Leave the worker idle a little between grids, so on a machine with few cores it does not
+    // take the time the page needs to draw.
+    const wait = HEAT_GAP_MS - (performance.now() - (h.doneAt ?? -Infinity));
+    if (wait > 0) {
+      h.timer = setTimeout(() => {
+        h.timer = 0;
+        this.requestHeat();
+      }, wait);
       return;
     }
     h.busy = true;
@@ -632,6 +643,7 @@ export class IkDemo extends HTMLElement {
       this.showStatus(`heat map: ${msg.message}`, true);
       return;
     }
+    h.doneAt = performance.now();
     h.image = this.heatImage(msg);
     h.count += 1;
     h.ms = msg.ms;
@@ -658,7 +670,7 @@ export class IkDemo extends HTMLElement {
         let a;
         if (violated[src]) {
           rgb = [220, 38, 38];
-          a = 120;
+          a = 95;
         } else {
           const t = clamp(Math.log10(Math.max(errors[src], 1e-4) / 0.001) / 2, 0, 1);
           const k = t < 0.5 ? 0 : 1;
@@ -712,6 +724,7 @@ export class IkDemo extends HTMLElement {
   frame() {
     this.raf = 0;
     if (!this.primary || !this.cssSize) return;
+    if (Math.round(this.cssSize * (window.devicePixelRatio || 1)) !== this.ui.canvas.width) this.resize(); // zoom
     const t0 = performance.now();
     const obstacles = new Float32Array(this.dynamic.flat());
     try {
@@ -837,7 +850,8 @@ export class IkDemo extends HTMLElement {
     ctx.stroke();
     ctx.setLineDash([]);
     ctx.fillStyle = '#94a3b8';
-    ctx.fillText('reach of the arm', X(reach * Math.cos(0.8)) + 6, Y(reach * Math.sin(0.8)) - 4);
+    ctx.textAlign = 'right';
+    ctx.fillText('reach of the arm', X(reach * Math.SQRT1_2) - 4, Y(reach * Math.SQRT1_2) + 4);
 
     // Obstacles: which ones the drawn arm touches.
     const sol = this.sol;

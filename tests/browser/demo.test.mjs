@@ -111,6 +111,47 @@ async function select(page, name, value) {
   await page.locator(`ik-demo select[name=${name}]`).first().selectOption(value);
 }
 
+async function timedDrag(page, EL, label) {
+  const d = await data(page, EL);
+  const [ox, oy] = d.obstacles.split(';')[2].split(',').map(Number);
+  const c = await client(page, EL, ox, oy);
+  await page.evaluate(() => {
+    window.__intervals = [];
+    window.__recording = true;
+    let last = 0;
+    const tick = (t) => {
+      if (last) window.__intervals.push(t - last);
+      last = t;
+      if (window.__recording) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  const before = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
+  const n0 = Number(d.heatmapCount ?? 0);
+  await page.mouse.move(c.x, c.y);
+  await page.mouse.down();
+  const t0 = Date.now();
+  let moves = 0;
+  while (Date.now() - t0 < DRAG_SECONDS * 1000) {
+    const a = ((Date.now() - t0) / 1000) * Math.PI; // half a turn a second
+    const p = await client(page, EL, ox + 0.5 * Math.sin(a), oy + 0.5 * (1 - Math.cos(a)));
+    await page.mouse.move(p.x, p.y);
+    moves += 1;
+  }
+  await page.mouse.up();
+  const intervals = await page.evaluate(() => { window.__recording = false; return window.__intervals; });
+  const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(before);
+  const after = await data(page, EL);
+  const grids = Number(after.heatmapCount ?? 0) - n0;
+  console.log(`frames (${label}): ${DRAG_SECONDS} s obstacle drag, ${moves} pointer moves, ${grids} heat-map grids computed meanwhile`);
+  console.log(`frames (${label}): work per frame (solve + draw): ${stats(work)}`);
+  console.log(`frames (${label}): interval between animation frames: ${stats(intervals)}`);
+  console.log(`frames (${label}): ${work.filter((t) => t > 16).length} of ${work.length} frames took more than 16 ms of work; ` +
+    `${intervals.filter((t) => t > 17.5).length} of ${intervals.length} intervals exceeded one 60 Hz frame`);
+  console.log(`frames (${label}): solve-time readout ${after.solveUs} µs (mean of last 30)`);
+  return { work, intervals, grids };
+}
+
 async function run(browser, url) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 1000 }, deviceScaleFactor: 2 });
   const page = await context.newPage();
@@ -154,10 +195,9 @@ async function run(browser, url) {
     const before = await data(page, EL);
     const [ox, oy] = before.obstacles.split(';')[0].split(',').map(Number);
     const th = before.theta.split(',').map(Number);
-    // Onto the middle of the arm's second link.
+    // Onto the arm's elbow p2 (a checked point), so the old answer would collide.
     const p1 = [Math.cos(th[0]), Math.sin(th[0])];
-    const p2 = [p1[0] + Math.cos(th[0] + th[1]), p1[1] + Math.sin(th[0] + th[1])];
-    const dest = [(p1[0] + p2[0]) / 2, (p1[1] + p2[1]) / 2];
+    const dest = [p1[0] + Math.cos(th[0] + th[1]), p1[1] + Math.sin(th[0] + th[1])];
     await drag(page, await client(page, EL, ox, oy), await client(page, EL, dest[0], dest[1]));
     const after = await data(page, EL);
     const [nx, ny] = after.obstacles.split(';')[0].split(',').map(Number);
@@ -254,42 +294,42 @@ async function run(browser, url) {
   await page.screenshot({ path: path.join(OUT, 'demo.png'), fullPage: false });
   console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'demo.png'))}`);
 
-  // 7. Frame times during a scripted 5-second drag of an obstacle, heat map on.
+  // 7. Frame times during a scripted 5-second obstacle drag, heat map off, then on.
   {
-    const d = await data(page, EL);
-    const [ox, oy] = d.obstacles.split(';')[2].split(',').map(Number);
-    const c = await client(page, EL, ox, oy);
-    await page.evaluate(() => {
-      window.__intervals = [];
-      let last = performance.now();
-      const tick = (t) => { window.__intervals.push(t - last); last = t; if (window.__recording) requestAnimationFrame(tick); };
-      window.__recording = true;
-      requestAnimationFrame((t) => { last = t; requestAnimationFrame(tick); });
-    });
-    const before = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
-    const n0 = Number(d.heatmapCount);
-    await page.mouse.move(c.x, c.y);
-    await page.mouse.down();
-    const t0 = Date.now();
-    let moves = 0;
-    while (Date.now() - t0 < DRAG_SECONDS * 1000) {
-      const a = ((Date.now() - t0) / 1000) * 2 * Math.PI * 0.5;
-      const p = await client(page, EL, ox + 0.5 * Math.sin(a), oy + 0.5 * (1 - Math.cos(a)));
-      await page.mouse.move(p.x, p.y);
-      moves += 1;
+    await page.locator('ik-demo input[name=heatmap]').uncheck();
+    const off = await timedDrag(page, EL, 'heat map off');
+    await page.locator('ik-demo input[name=heatmap]').check();
+    const on = await timedDrag(page, EL, 'heat map on');
+    for (const [what, r] of [['heat map off', off], ['heat map on', on]]) {
+      check(r.work.length > 50, `${what}: at least 50 frames drawn during the drag (${r.work.length})`);
+      check(quantile(r.work, 0.99) < P99_BOUND_MS, `${what}: p99 work per frame < ${P99_BOUND_MS} ms`);
+      check(quantile(r.intervals, 0.99) < 2 * P99_BOUND_MS, `${what}: p99 frame interval < ${2 * P99_BOUND_MS} ms`);
     }
-    await page.mouse.up();
-    const intervals = await page.evaluate(() => { window.__recording = false; return window.__intervals.slice(1); });
-    const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(before);
-    const grids = Number((await data(page, EL)).heatmapCount) - n0;
-    console.log(`frames: ${DRAG_SECONDS} s obstacle drag, ${moves} pointer moves, heat map on (${grids} grids recomputed meanwhile)`);
-    console.log(`frames: work per frame (solve + draw): ${stats(work)}`);
-    console.log(`frames: interval between animation frames: ${stats(intervals)}`);
-    console.log(`frames: ${work.filter((t) => t > 16).length} of ${work.length} frames took more than 16 ms of work`);
-    console.log(`frames: solve time readout ${(await data(page, EL)).solveUs} µs (mean of last 30)`);
-    check(work.length > 50, `at least 50 frames drawn during the drag (${work.length})`);
-    check(quantile(work, 0.99) < P99_BOUND_MS, `p99 work per frame < ${P99_BOUND_MS} ms`);
-    check(quantile(intervals, 0.99) < 2 * P99_BOUND_MS, `p99 frame interval < ${2 * P99_BOUND_MS} ms`);
+    check(on.grids > 5, `heat map recomputed while the obstacle moved (${on.grids} grids)`);
+  }
+
+  // 7b. Touch: a finger drags the target (pointer events from touch), on a phone-sized page.
+  {
+    const phone = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, hasTouch: true, isMobile: true });
+    const tp = await phone.newPage();
+    watch(tp, problems);
+    await tp.goto(`${url}index.html?task=p-jl`);
+    await waitReady(tp, EL, `${ORIGIN}/p-jl`);
+    await tp.locator('ik-demo canvas').scrollIntoViewIfNeeded();
+    const d = await data(tp, EL);
+    const a = await client(tp, EL, Number(d.goalX), Number(d.goalY));
+    const b = await client(tp, EL, -1.0, 1.2);
+    const cdp = await phone.newCDPSession(tp);
+    const touch = (type, p) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: p ? [{ x: p.x, y: p.y }] : [] });
+    await touch('touchStart', a);
+    for (let k = 1; k <= 12; k++) await touch('touchMove', { x: a.x + ((b.x - a.x) * k) / 12, y: a.y + ((b.y - a.y) * k) / 12 });
+    await touch('touchEnd');
+    await frames(tp);
+    const t = await data(tp, EL);
+    check(Math.hypot(Number(t.goalX) + 1.0, Number(t.goalY) - 1.2) < 0.03, `touch drag moves the target to (${t.goalX}, ${t.goalY})`);
+    await tp.screenshot({ path: path.join(OUT, 'phone.png') });
+    console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'phone.png'))}`);
+    await phone.close();
   }
 
   // 8. Embedding: the element twice on one page, and the iframe page.
@@ -317,6 +357,21 @@ async function run(browser, url) {
     await frames(embed, 4);
     await embed.screenshot({ path: path.join(OUT, 'embed-test.png'), fullPage: true });
     console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'embed-test.png'))}`);
+  }
+
+  // 9. The README's screenshot (docs/demo.png is a copy of this file).
+  {
+    const shot = await browser.newContext({ viewport: { width: 1240, height: 1000 }, deviceScaleFactor: 1 });
+    const sp = await shot.newPage();
+    watch(sp, problems);
+    await sp.goto(`${url}index.html?task=p-jl-4d&compare=${COMPARE}&heatmap=1&goal=0.45,2.1`);
+    await waitReady(sp, EL, `${ORIGIN}/p-jl-4d`);
+    await sp.waitForFunction(() => Number(document.querySelector('ik-demo').dataset.heatmapCount) >= 1, null, { timeout: 30000 });
+    await frames(sp, 4);
+    const box = await sp.locator('.card').first().boundingBox();
+    await sp.screenshot({ path: path.join(OUT, 'demo-card.png'), fullPage: true, clip: box });
+    console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'demo-card.png'))} (the README's docs/demo.png)`);
+    await shot.close();
   }
 
   check(problems.length === 0, `no console errors, page errors or failed requests${problems.length ? ':\n  ' + problems.join('\n  ') : ''}`);
