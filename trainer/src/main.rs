@@ -1,7 +1,10 @@
 //! `trainer`: generates data, trains with Lagrangian dual learning, evaluates and solves.
 
 mod eval;
+mod plot;
+mod report;
 mod solve;
+mod train;
 
 use std::path::PathBuf;
 
@@ -25,6 +28,10 @@ enum Command {
     Eval(eval::Args),
     /// Solves JSON-lines problems with a model.
     Solve(solve::Args),
+    /// Trains models with Lagrangian dual learning.
+    Train(train::Args),
+    /// Prints the README's results table (paper checkpoint, paper recipe, ours).
+    Report(report::Args),
 }
 
 /// Options every model-reading command shares.
@@ -57,5 +64,7 @@ fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Eval(args) => eval::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Train(args) => train::run(&args),
+        Command::Report(args) => report::run(&args),
     }
 }

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# A tiny training run end to end (seconds): train, checkpoint, resume, and check that the
+# resumed run gives exactly the weights of an uninterrupted one; then eval and report.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export RAYON_NUM_THREADS=1
+cargo build --release -p trainer --quiet
+bin=target/release/trainer
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+tiny=(--task p-jl-1s --depth 2 --width 16 --heads 2 --batch 32 --steps-per-iteration 20
+      --train-instances 640 --validation-instances 200 --eval-instances 300 --checkpoint-every 1 --quiet)
+
+# Uninterrupted: 6 iterations.
+$bin train "${tiny[@]}" --iterations 6 --out "$tmp/full" --checkpoint-dir "$tmp/full-ck"
+# Stopped after 3 of 6 iterations (as if killed right after a checkpoint), then resumed.
+$bin train "${tiny[@]}" --iterations 6 --stop-after 3 --out "$tmp/part" --checkpoint-dir "$tmp/part-ck"
+test ! -e "$tmp/part/p-jl-1s.safetensors"
+$bin train "${tiny[@]}" --iterations 6 --out "$tmp/part" --checkpoint-dir "$tmp/part-ck" --resume
+# A resume with other settings must be refused.
+if $bin train "${tiny[@]}" --iterations 6 --batch 16 --out "$tmp/bad" --checkpoint-dir "$tmp/part-ck" --resume 2>/dev/null; then
+  echo "resume with different settings was accepted" >&2; exit 1
+fi
+test "$(wc -l < "$tmp/part/p-jl-1s.metrics.jsonl")" -eq 6
+test -s "$tmp/full/p-jl-1s.training.svg"
+
+# Same seed, same machine: the resumed model scores exactly like the uninterrupted one.
+full=$($bin eval --model "$tmp/full/p-jl-1s.safetensors" --instances 500 --json)
+part=$($bin eval --model "$tmp/part/p-jl-1s.safetensors" --instances 500 --json)
+echo "uninterrupted: $full"
+echo "resumed:       $part"
+test "$full" = "$part"
+$bin report --task p-jl-1s --instances 200 --ours-dir "$tmp/full" --paper-recipe-dir "$tmp/part" >/dev/null
+echo "tiny train, resume and eval: ok"

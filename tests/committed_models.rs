@@ -1,0 +1,151 @@
+//! Guards the committed models (www/models/{ours,paper-recipe}): each one decodes into the
+//! current architecture, says what it is, fits the page's size budget, and still scores, on a
+//! small fresh sample, within the metrics recorded in it at the end of training.
+//!
+//! The files are embedded, so the same test runs natively and in wasm.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use ldl_ik::{Outcome, Problem, Solver, Split, Summary, TaskId};
+
+macro_rules! models {
+    ($dir:literal) => {
+        [
+            (
+                TaskId::P,
+                &include_bytes!(concat!("../www/models/", $dir, "/p.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl1s,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-1s.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl4s,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-4s.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl4d,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-4d.safetensors"))[..],
+            ),
+        ]
+    };
+}
+
+/// Instances in the fresh sample (the recorded metrics used 4,000 others).
+const SAMPLE: usize = 400;
+/// Seed of the fresh sample: a test stream no training run or recorded metric uses.
+const SAMPLE_SEED: u64 = 9_001;
+/// Allowed deviation in standard errors of the sample statistic.
+const Z: f64 = 4.0;
+
+/// `|sample − recorded|` allowed for a rate (%) with `n` draws: Z binomial standard errors
+/// plus two instances' worth for discreteness.
+fn rate_tolerance(recorded_pct: f64, n: usize) -> f64 {
+    let p = (recorded_pct / 100.0).clamp(0.0, 1.0);
+    100.0 * (Z * (p * (1.0 - p) / n as f64).sqrt() + 2.0 / n as f64)
+}
+
+fn check(dir: &str, task: TaskId, bytes: &[u8]) {
+    let name = format!("{dir}/{task}");
+    assert!(
+        bytes.len() <= 300_000,
+        "{name}: {} bytes > 300 KB",
+        bytes.len()
+    );
+    let solver = Solver::from_bytes(bytes, Some(task)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let meta = &solver.model().meta;
+    assert_eq!(meta.origin, dir, "{name}: origin");
+    assert_eq!(meta.task, task, "{name}: task");
+    assert!(
+        meta.architecture.parameters() <= 75_000,
+        "{name}: too many parameters"
+    );
+    assert_eq!(
+        meta.multipliers.len(),
+        task.task().constraint_count(),
+        "{name}: multipliers"
+    );
+    assert!(
+        meta.seed.is_some() && meta.training.is_object(),
+        "{name}: training metadata"
+    );
+    let recorded = meta
+        .metrics
+        .as_ref()
+        .unwrap_or_else(|| panic!("{name}: no recorded metrics"));
+    assert!(
+        recorded.instances >= 1000,
+        "{name}: recorded on too few instances"
+    );
+
+    let problems: Vec<Problem> = task
+        .task()
+        .sample_many(solver.arm(), SAMPLE, Split::Test.seed(SAMPLE_SEED))
+        .into_iter()
+        .map(|i| i.problem)
+        .collect();
+    let outcomes: Vec<Outcome> = solver
+        .solve_batch(&problems)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .iter()
+        .map(|s| s.outcome)
+        .collect();
+    let fresh = Summary::new(&task.task(), &outcomes);
+
+    // Mean error: Z standard errors of the sample mean (from the sample's own spread).
+    let errs: Vec<f64> = outcomes.iter().map(|o| o.error_m as f64 * 100.0).collect();
+    let var = errs
+        .iter()
+        .map(|e| (e - fresh.pos_err_cm_mean).powi(2))
+        .sum::<f64>()
+        / (SAMPLE - 1) as f64;
+    let tol = Z * (var / SAMPLE as f64).sqrt() + 0.01;
+    assert!(
+        (fresh.pos_err_cm_mean - recorded.pos_err_cm_mean).abs() <= tol,
+        "{name}: mean error {:.3} cm on a fresh sample, recorded {:.3} cm (± {tol:.3})",
+        fresh.pos_err_cm_mean,
+        recorded.pos_err_cm_mean
+    );
+    let rates = [
+        (
+            "joint-limit",
+            fresh.jl_violation_pct,
+            recorded.jl_violation_pct,
+        ),
+        ("collision", fresh.collision_pct, recorded.collision_pct),
+        (
+            "success@1cm",
+            Some(fresh.success_1cm_pct),
+            Some(recorded.success_1cm_pct),
+        ),
+    ];
+    for (what, f, r) in rates {
+        assert_eq!(f.is_some(), r.is_some(), "{name}: {what} rate presence");
+        if let (Some(f), Some(r)) = (f, r) {
+            let tol = rate_tolerance(r, SAMPLE);
+            assert!(
+                (f - r).abs() <= tol,
+                "{name}: {what} {f:.2} % on a fresh sample, recorded {r:.2} % (± {tol:.2})"
+            );
+        }
+    }
+}
+
+#[test]
+fn our_models_load_and_score_as_recorded() {
+    for (task, bytes) in models!("ours") {
+        check("ours", task, bytes);
+    }
+}
+
+#[test]
+fn paper_recipe_models_load_and_score_as_recorded() {
+    for (task, bytes) in models!("paper-recipe") {
+        check("paper-recipe", task, bytes);
+    }
+}
