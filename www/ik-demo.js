@@ -247,8 +247,10 @@ export class IkDemo extends HTMLElement {
 
   disconnectedCallback() {
     this.resizeObserver?.disconnect();
-    this.heat.worker?.terminate();
-    this.heat.worker = null;
+    const h = this.heat;
+    h.worker?.terminate();
+    clearTimeout(h.timer);
+    Object.assign(h, { worker: null, key: null, busy: false, pending: false, timer: 0 });
     cancelAnimationFrame(this.raf);
     this.raf = 0;
   }
