@@ -4,6 +4,7 @@ mod arm;
 mod checkpoint;
 mod encoding;
 mod error;
+mod kernel;
 mod metrics;
 mod model;
 mod obstacle;
@@ -20,6 +21,7 @@ pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
 pub use error::{Error, Result};
+pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};

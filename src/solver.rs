@@ -1,12 +1,12 @@
 //! From problems to joint angles: encode, run the network, pick the best hypothesis.
 
-use candle_core::{Device, Tensor};
 use glam::Vec2;
 
 use crate::arm::{Arm, DOF};
 use crate::checkpoint::Model;
 use crate::encoding::{decode, encode, INPUT_DIM};
 use crate::error::{Error, Result};
+use crate::kernel::Kernel;
 use crate::metrics::Outcome;
 use crate::penalty::{joint_limit_violation, obstacle_violation};
 use crate::task::{Problem, Task, TaskId};
@@ -29,13 +29,21 @@ pub struct Solution {
 pub struct Solver {
     model: Model,
     task: Task,
+    /// The network's weights packed for inference; `model.mlp` stays the reference.
+    kernel: Kernel,
 }
 
 impl Solver {
     /// Wraps a loaded model.
     pub fn new(model: Model) -> Self {
         let task = model.task();
-        Self { model, task }
+        let kernel = Kernel::from_mlp(&model.mlp)
+            .expect("invariant: an Mlp's layers chain from the input row to its outputs");
+        Self {
+            model,
+            task,
+            kernel,
+        }
     }
 
     /// Loads a model file (see [`Model::from_bytes`]).
@@ -60,9 +68,9 @@ impl Solver {
 
     /// The raw network on `rows` (`N × INPUT_DIM` values): `N × heads × DOF` angles.
     pub fn forward_raw(&self, rows: &[f32]) -> Result<Vec<f32>> {
-        let n = rows_in(rows)?;
-        let x = Tensor::from_slice(rows, (n, INPUT_DIM), &Device::Cpu)?;
-        Ok(self.model.mlp.forward(&x)?.flatten_all()?.to_vec1()?)
+        rows_in(rows)?;
+        // The packed kernel, held to candle's `Mlp::forward` within 1e-5 by its tests.
+        self.kernel.forward(rows)
     }
 
     /// The network on `rows`, one hypothesis chosen per row: `N × DOF` angles (radians).

@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# The speed benchmark, one command: the forward pass natively (criterion, candle reference and
+# the packed kernel) and in wasm (release, simd128) in Node and in headless Chromium, at batch
+# 1, 8, 64 and 512, printed as a markdown table beside the paper's Table 2 with the ratio and
+# the fraction of the machine's measured multiply-add peak.
+#
+#   scripts/bench.sh            # full run (~3 minutes after the builds)
+#   scripts/bench.sh --quick    # every path briefly; the numbers are not meant to be read
+#
+# One thread throughout (RAYON_NUM_THREADS=1). The machine may be shared: the table gives
+# medians with the 25th–75th percentile spread, and compares runs made in this one command.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export RAYON_NUM_THREADS=1
+
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+out=target/bench
+mkdir -p "$out"
+rm -rf target/criterion/forward target/criterion/peak
+
+need() { command -v "$1" >/dev/null || { echo "bench.sh: $1 not found ($2)" >&2; exit 1; }; }
+need node "Node.js runs the wasm bench and prints the table"
+need wasm-bindgen-test-runner "cargo install wasm-bindgen-cli --version 0.2.130 (scripts/setup.sh)"
+export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
+[ -x "$CHROMEDRIVER" ] || { echo "bench.sh: chromedriver not at $CHROMEDRIVER (apt-get install chromium-driver)" >&2; exit 1; }
+
+echo "== native (criterion)" >&2
+if [ $quick = 1 ]; then
+  crit=(--warm-up-time 0.05 --measurement-time 0.1 --sample-size 10)
+else
+  crit=()
+fi
+cargo bench --bench forward -- "${crit[@]}" 2>&1 | tee "$out/native.log" | grep -E "^(forward|peak)/|time:" >&2
+
+wasm() { # $1: label; the rest: environment for the runner
+  local label=$1; shift
+  local test=bench_forward_full
+  [ $quick = 1 ] && test=bench_forward_quick
+  echo "== wasm ($label)" >&2
+  env "$@" WASM_BINDGEN_TEST_TIMEOUT=600 \
+    cargo test --release --target wasm32-unknown-unknown --test wasm_bench \
+    -- --include-ignored --nocapture --exact "$test" >"$out/$label.log" 2>&1 || {
+    cat "$out/$label.log" >&2; echo "bench.sh: wasm bench in $label failed" >&2; exit 1; }
+  grep -E "^(SIMD|BENCH|PEAK)" "$out/$label.log" >&2 || true
+}
+wasm node
+# Headless Chromium through chromedriver; the runner adds --headless and --no-sandbox itself.
+wasm chromium WASM_BINDGEN_USE_BROWSER=1
+
+node - "$out" <<'EOF'
+// Reads criterion's samples and the wasm logs; prints the markdown table.
+const fs = require("fs"), path = require("path");
+const out = process.argv[2];
+const batches = [1, 8, 64, 512];
+// The paper's Table 2 (GTX 1050M GPU), ms per example -> µs per example.
+const paper = { 1: 329, 8: 38.7, 64: 4.78, 512: 0.595 };
+// Multiply-adds per example of the 8 × 100 network: 20·100 + 7·100·100 + 100·3.
+const MACS = 20 * 100 + 7 * 100 * 100 + 100 * 3;
+const targets = { native: { 1: 5, 512: 1.2 }, chromium: { 1: 12, 512: 4 } };
+
+const quantile = (xs, p) => xs[Math.round((xs.length - 1) * p)];
+function criterion(id) {
+  const file = path.join("target/criterion", id, "new/sample.json");
+  const s = JSON.parse(fs.readFileSync(file, "utf8"));
+  const t = s.times.map((ns, i) => ns / s.iters[i] / 1e3).sort((a, b) => a - b); // µs/iter
+  return { median: quantile(t, 0.5), lo: quantile(t, 0.25), hi: quantile(t, 0.75), n: t.length };
+}
+const results = {}; // env -> impl -> batch -> {median, lo, hi} (µs per call)
+const peaks = {}; // env -> {median, lo, hi} (G multiply-adds/s)
+const simd = {};
+results.native = { candle: {}, kernel: {} };
+for (const impl of ["candle", "kernel"])
+  for (const b of batches) results.native[impl][b] = criterion(`forward/${impl}/${b}`);
+{
+  const p = criterion("peak/multiply-add"); // 1000 rounds × 12 chains × lanes per iteration
+  const log = fs.readFileSync(path.join(out, "native.log"), "utf8");
+  const lanes = { avx512: 16, "avx2+fma": 8 }[(simd.native = (log.match(/kernel simd: (\S+)/) || [])[1])] || 4;
+  const macs = 1000 * 12 * lanes;
+  peaks.native = { median: macs / p.median / 1e3, lo: macs / p.hi / 1e3, hi: macs / p.lo / 1e3 };
+}
+for (const env of ["node", "chromium"]) {
+  results[env] = { candle: {}, kernel: {} };
+  for (const line of fs.readFileSync(path.join(out, `${env}.log`), "utf8").split("\n")) {
+    const f = line.trim().split(/\s+/);
+    if (f[0] === "BENCH") results[env][f[1]][+f[2]] = { median: +f[3], lo: +f[4], hi: +f[5] };
+    if (f[0] === "PEAK") peaks[env] = { median: +f[1], lo: +f[2], hi: +f[3] };
+    if (f[0] === "SIMD") simd[env] = f[1];
+  }
+}
+
+const fmt = (x) => (x >= 100 ? x.toFixed(0) : x >= 10 ? x.toFixed(1) : x >= 1 ? x.toFixed(2) : x.toFixed(3));
+const label = { native: "native", node: "wasm Node", chromium: "wasm Chromium" };
+const rows = [];
+rows.push("| batch | paper GPU µs/ex | where | forward | µs/call median (p25–p75) | µs/ex | paper ÷ ours | % of peak |");
+rows.push("|---:|---:|---|---|---:|---:|---:|---:|");
+for (const b of batches)
+  for (const env of ["native", "node", "chromium"])
+    for (const impl of ["candle", "kernel"]) {
+      const r = results[env][impl][b];
+      if (!r) throw new Error(`missing result: ${env} ${impl} batch ${b}`);
+      const perEx = r.median / b;
+      const gmacs = (MACS * b) / r.median / 1e3;
+      rows.push(`| ${b} | ${paper[b]} | ${label[env]} | ${impl} | ${fmt(r.median)} (${fmt(r.lo)}–${fmt(r.hi)}) | ` +
+        `${fmt(perEx)} | ${fmt(paper[b] / perEx)}× | ${(100 * gmacs / peaks[env].median).toFixed(1)}% |`);
+    }
+console.log(rows.join("\n"));
+console.log("\n| where | SIMD | measured peak, G multiply-adds/s median (p25–p75) |");
+console.log("|---|---|---:|");
+for (const env of ["native", "node", "chromium"])
+  console.log(`| ${label[env]} | ${simd[env]} | ${fmt(peaks[env].median)} (${fmt(peaks[env].lo)}–${fmt(peaks[env].hi)}) |`);
+console.log("\n| target (one thread, kernel) | measured | met |");
+console.log("|---|---:|---|");
+for (const env of ["native", "chromium"]) {
+  const k = results[env].kernel;
+  const b1 = k[1].median, b512 = k[512].median / 512;
+  console.log(`| ${label[env]} batch 1 ≤ ${targets[env][1]} µs/call | ${fmt(b1)} µs | ${b1 <= targets[env][1] ? "yes" : "no"} |`);
+  console.log(`| ${label[env]} batch 512 ≤ ${targets[env][512]} µs/ex | ${fmt(b512)} µs | ${b512 <= targets[env][512] ? "yes" : "no"} |`);
+}
+console.log(`\nMultiply-adds per example: ${MACS} (8 × 100 network, one head). % of peak = achieved ` +
+  "multiply-adds/s ÷ the measured single-thread peak of a tight loop of independent vector " +
+  "multiply-adds in the same SIMD (FMA natively; simd128 has no FMA, so a multiply plus an add).");
+EOF

@@ -1,0 +1,509 @@
+//! The network's forward pass specialised for inference: weights packed once, buffers reused.
+//!
+//! candle stays the reference and the training path ([`Mlp::forward`]); this kernel computes
+//! the same function without candle's per-op overhead, which dominates at small batches (a
+//! candle forward pass is ~18 tensor ops, each allocating). The parity tests below hold it to
+//! candle's outputs within 1e-5.
+//!
+//! Layout: every layer's weights are transposed into panels of one SIMD vector of outputs
+//! (`lanes` wide, zero-padded), each panel holding the `k` input rows of that vector. A tile of
+//! `MR` batch rows × `NP` panels keeps its `MR × NP` accumulators in registers, starts them at
+//! the bias and applies ReLU on the way out (fused bias + ReLU). SIMD comes from `pulp`, which
+//! picks AVX-512 / AVX2+FMA at run time natively and simd128 in wasm, with no `unsafe` here.
+
+use std::sync::Mutex;
+
+use candle_core::{DType, Device};
+use pulp::{Arch, Simd, WithSimd};
+
+use crate::encoding::INPUT_DIM;
+use crate::error::{Error, Result};
+use crate::model::Mlp;
+
+/// Batch rows pushed through all layers together; keeps both activation buffers in L2.
+const CHUNK: usize = 64;
+
+/// One dense layer, packed for [`tile`].
+#[derive(Clone, Debug)]
+struct Layer {
+    /// Inputs.
+    k: usize,
+    /// Real outputs.
+    n: usize,
+    /// Panels of `lanes` outputs (`n` rounded up).
+    panels: usize,
+    /// `panels × k × lanes` weights: panel `p`, input `i`, lane `l` is `W[p·lanes + l][i]`.
+    weights: Vec<f32>,
+    /// `panels × lanes` biases, zero-padded.
+    bias: Vec<f32>,
+    relu: bool,
+}
+
+/// Reusable activation buffers.
+#[derive(Debug, Default)]
+struct Scratch {
+    a: Vec<f32>,
+    b: Vec<f32>,
+}
+
+/// A loaded network's forward pass, built once from its [`Mlp`] (see the module docs).
+#[derive(Debug)]
+pub struct Kernel {
+    arch: Arch,
+    lanes: usize,
+    layers: Vec<Layer>,
+    /// Widest padded layer output, the activation buffers' row stride.
+    stride: usize,
+    scratch: Mutex<Scratch>,
+}
+
+impl Clone for Kernel {
+    fn clone(&self) -> Self {
+        Self {
+            arch: self.arch,
+            lanes: self.lanes,
+            layers: self.layers.clone(),
+            stride: self.stride,
+            scratch: Mutex::default(),
+        }
+    }
+}
+
+struct Lanes;
+
+impl WithSimd for Lanes {
+    type Output = usize;
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) -> usize {
+        S::F32_LANES
+    }
+}
+
+impl Kernel {
+    /// Packs `mlp`'s weights for the best SIMD this machine (or wasm build) has.
+    pub fn from_mlp(mlp: &Mlp) -> Result<Self> {
+        let arch = Arch::new();
+        let lanes = arch.dispatch(Lanes);
+        let count = mlp.layers().count();
+        let mut layers = Vec::with_capacity(count);
+        let mut inputs = INPUT_DIM;
+        for (i, linear) in mlp.layers().enumerate() {
+            let w = linear
+                .weight()
+                .to_device(&Device::Cpu)?
+                .to_dtype(DType::F32)?;
+            let (n, k) = w.dims2()?;
+            if k != inputs {
+                return Err(Error::ShapeMismatch {
+                    tensor: format!("layer {i} weight"),
+                    expected: vec![n, inputs],
+                    found: vec![n, k],
+                });
+            }
+            let w = w.flatten_all()?.to_vec1::<f32>()?;
+            let b = match linear.bias() {
+                Some(b) => b
+                    .to_device(&Device::Cpu)?
+                    .to_dtype(DType::F32)?
+                    .flatten_all()?
+                    .to_vec1::<f32>()?,
+                None => vec![0.0; n],
+            };
+            if b.len() != n {
+                return Err(Error::ShapeMismatch {
+                    tensor: format!("layer {i} bias"),
+                    expected: vec![n],
+                    found: vec![b.len()],
+                });
+            }
+            let panels = n.div_ceil(lanes);
+            let mut weights = vec![0.0; panels * k * lanes];
+            let mut bias = vec![0.0; panels * lanes];
+            for (o, (row, &bo)) in w.chunks_exact(k).zip(&b).enumerate() {
+                let (p, l) = (o / lanes, o % lanes);
+                for (input, &v) in row.iter().enumerate() {
+                    weights[(p * k + input) * lanes + l] = v;
+                }
+                bias[o] = bo;
+            }
+            layers.push(Layer {
+                k,
+                n,
+                panels,
+                weights,
+                bias,
+                relu: i + 1 < count,
+            });
+            inputs = n;
+        }
+        let stride = layers
+            .iter()
+            .map(|l| l.panels * lanes)
+            .max()
+            .expect("invariant: an Mlp has an output layer");
+        Ok(Self {
+            arch,
+            lanes,
+            layers,
+            stride,
+            scratch: Mutex::default(),
+        })
+    }
+
+    /// Outputs per row (`heads × DOF`).
+    pub fn outputs(&self) -> usize {
+        self.layers.last().map_or(0, |l| l.n)
+    }
+
+    /// The instruction set in use: `avx512`, `avx2+fma`, `simd128`, … or `scalar`.
+    pub fn simd(&self) -> &'static str {
+        match self.lanes {
+            16 => "avx512",
+            8 => "avx2+fma",
+            4 if cfg!(target_arch = "wasm32") => "simd128",
+            4 => "128-bit",
+            _ => "scalar",
+        }
+    }
+
+    /// `N × INPUT_DIM` rows to `N × outputs` values, like [`Mlp::forward`].
+    pub fn forward(&self, rows: &[f32]) -> Result<Vec<f32>> {
+        let mut out = vec![0.0; rows.len() / INPUT_DIM * self.outputs()];
+        self.forward_into(rows, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Kernel::forward`] into a caller's buffer of `N × outputs` values; allocates nothing
+    /// once warm.
+    pub fn forward_into(&self, rows: &[f32], out: &mut [f32]) -> Result<()> {
+        if !rows.len().is_multiple_of(INPUT_DIM) {
+            return Err(Error::BadLength {
+                what: "encoded rows",
+                expected: format!("a multiple of {INPUT_DIM}"),
+                found: rows.len(),
+            });
+        }
+        let n = rows.len() / INPUT_DIM;
+        if out.len() != n * self.outputs() {
+            return Err(Error::BadLength {
+                what: "forward output buffer",
+                expected: format!("{n} rows × {} outputs", self.outputs()),
+                found: out.len(),
+            });
+        }
+        // A second thread in here at once gets its own buffers rather than waiting.
+        let mut own = Scratch::default();
+        let mut guard = self.scratch.try_lock().ok();
+        let scratch = guard.as_deref_mut().unwrap_or(&mut own);
+        let need = CHUNK.min(n) * self.stride;
+        for buf in [&mut scratch.a, &mut scratch.b] {
+            if buf.len() < need {
+                buf.resize(need, 0.0);
+            }
+        }
+        self.arch.dispatch(Run {
+            kernel: self,
+            rows,
+            out,
+            scratch,
+        });
+        Ok(())
+    }
+}
+
+struct Run<'a> {
+    kernel: &'a Kernel,
+    rows: &'a [f32],
+    out: &'a mut [f32],
+    scratch: &'a mut Scratch,
+}
+
+impl WithSimd for Run<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Run {
+            kernel,
+            rows,
+            out,
+            scratch,
+        } = self;
+        assert_eq!(
+            S::F32_LANES,
+            kernel.lanes,
+            "invariant: packed for the dispatched arch"
+        );
+        let stride = kernel.stride;
+        let outputs = kernel.outputs();
+        let last = kernel.layers.len() - 1;
+        for (rows, out) in rows
+            .chunks(CHUNK * INPUT_DIM)
+            .zip(out.chunks_mut(CHUNK * outputs))
+        {
+            let m = rows.len() / INPUT_DIM;
+            let (mut src, mut dst) = (&mut scratch.a, &mut scratch.b);
+            for (i, layer) in kernel.layers.iter().enumerate() {
+                if i == 0 {
+                    layer_forward(simd, layer, rows, INPUT_DIM, m, dst, stride);
+                } else {
+                    layer_forward(simd, layer, src, stride, m, dst, stride);
+                }
+                if i == last {
+                    for (o, y) in out.chunks_exact_mut(outputs).zip(dst.chunks_exact(stride)) {
+                        o.copy_from_slice(&y[..outputs]);
+                    }
+                }
+                std::mem::swap(&mut src, &mut dst);
+            }
+        }
+    }
+}
+
+/// Panels per tile for one batch row: enough independent accumulators to hide FMA latency.
+const NP1: usize = 8;
+
+/// Panels per tile for four batch rows, within the register file (16 vector registers up to
+/// AVX2 and in V8's simd128, 32 with AVX-512).
+fn np4(lanes: usize) -> usize {
+    if lanes >= 16 {
+        4
+    } else {
+        2
+    }
+}
+
+/// `m` rows of `x` (stride `xs`) through `layer` into `y` (stride `ys`).
+#[inline(always)]
+fn layer_forward<S: Simd>(
+    simd: S,
+    layer: &Layer,
+    x: &[f32],
+    xs: usize,
+    m: usize,
+    y: &mut [f32],
+    ys: usize,
+) {
+    let (w, _) = S::as_simd_f32s(&layer.weights);
+    let (b, _) = S::as_simd_f32s(&layer.bias);
+    let k = layer.k;
+    // No closures in here: pulp's target features reach only code inlined into `with_simd`.
+    let mut r = 0;
+    while r < m {
+        let mr = if m - r >= 4 { 4 } else { 1 };
+        let max = if mr == 4 { np4(S::F32_LANES) } else { NP1 };
+        let (x, y) = (&x[r * xs..], &mut y[r * ys..]);
+        // As few groups of at most `max` panels as possible, sized evenly (13 → 7 + 6, not
+        // 8 + 4 + 1, so no group is left latency-bound).
+        let count = layer.panels.div_ceil(max);
+        let mut p0 = 0;
+        for g in 0..count {
+            let np = (layer.panels - p0).div_ceil(count - g);
+            macro_rules! go {
+                ($mr:literal: $($np:literal)*) => {
+                    match np {
+                        $($np => tile::<S, $mr, $np>(simd, x, xs, k, w, b, p0, layer.relu, y, ys),)*
+                        _ => unreachable!("invariant: np <= max"),
+                    }
+                };
+            }
+            if mr == 4 {
+                go!(4: 1 2 3 4)
+            } else {
+                go!(1: 1 2 3 4 5 6 7 8)
+            }
+            p0 += np;
+        }
+        r += mr;
+    }
+}
+
+/// `MR` rows × `NP` panels: `y = relu?(x · W + b)` with the accumulators in registers.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn tile<S: Simd, const MR: usize, const NP: usize>(
+    simd: S,
+    x: &[f32],
+    xs: usize,
+    k: usize,
+    w: &[S::f32s],
+    b: &[S::f32s],
+    p0: usize,
+    relu: bool,
+    y: &mut [f32],
+    ys: usize,
+) {
+    let xr: [&[f32]; MR] = std::array::from_fn(|r| &x[r * xs..][..k]);
+    let wp: [&[S::f32s]; NP] = std::array::from_fn(|j| &w[(p0 + j) * k..][..k]);
+    let bias: [S::f32s; NP] = std::array::from_fn(|j| b[p0 + j]);
+    let mut acc = [bias; MR];
+    for i in 0..k {
+        let wv: [S::f32s; NP] = std::array::from_fn(|j| wp[j][i]);
+        for r in 0..MR {
+            let xv = simd.splat_f32s(xr[r][i]);
+            for j in 0..NP {
+                acc[r][j] = simd.mul_add_e_f32s(xv, wv[j], acc[r][j]);
+            }
+        }
+    }
+    let zero = simd.splat_f32s(0.0);
+    for (r, acc) in acc.iter().enumerate() {
+        let (row, _) = S::as_mut_simd_f32s(&mut y[r * ys..][..ys]);
+        for (j, &a) in acc.iter().enumerate() {
+            row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use candle_core::{DType, Device, Tensor};
+    use candle_nn::{VarBuilder, VarMap};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::Kernel;
+    use crate::encoding::INPUT_DIM;
+    use crate::model::{Architecture, Mlp};
+
+    /// Agreement with candle required of every output (radians).
+    const TOLERANCE: f32 = 1e-5;
+
+    fn fresh(arch: Architecture, seed: u64) -> Mlp {
+        let map = VarMap::new();
+        let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
+        let mlp = Mlp::new(vb, arch).unwrap();
+        // Non-zero biases, so a bias dropped or misplaced shows.
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for var in map.all_vars() {
+            if var.dims().len() == 1 {
+                let v: Vec<f32> = (0..var.elem_count())
+                    .map(|_| rng.random_range(-0.5..0.5))
+                    .collect();
+                var.set(&Tensor::new(v, &Device::Cpu).unwrap()).unwrap();
+            }
+        }
+        mlp
+    }
+
+    fn random_rows(n: usize, seed: u64) -> Vec<f32> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n * INPUT_DIM)
+            .map(|_| rng.random_range(-1.5..1.5))
+            .collect()
+    }
+
+    /// Largest |kernel − candle| over `rows`.
+    fn max_gap(mlp: &Mlp, rows: &[f32]) -> f32 {
+        let n = rows.len() / INPUT_DIM;
+        let x = Tensor::from_slice(rows, (n, INPUT_DIM), &Device::Cpu).unwrap();
+        let want: Vec<f32> = mlp
+            .forward(&x)
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1()
+            .unwrap();
+        let got = Kernel::from_mlp(mlp).unwrap().forward(rows).unwrap();
+        assert_eq!(got.len(), want.len());
+        got.iter()
+            .zip(&want)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn matches_candle_on_the_paper_network_at_every_batch_size() {
+        let mlp = fresh(Architecture::PAPER, 1);
+        // Every remainder of the 4-row tiles and of the 64-row chunks.
+        for n in [1, 2, 3, 4, 5, 7, 8, 63, 64, 65, 130] {
+            let gap = max_gap(&mlp, &random_rows(n, n as u64));
+            assert!(gap <= TOLERANCE, "batch {n}: max gap {gap}");
+        }
+    }
+
+    #[test]
+    fn matches_candle_on_odd_shapes_and_several_heads() {
+        for (i, (depth, width, heads)) in [(1, 1, 1), (2, 37, 4), (3, 100, 2), (4, 129, 3)]
+            .into_iter()
+            .enumerate()
+        {
+            let arch = Architecture {
+                depth,
+                width,
+                heads,
+            };
+            let mlp = fresh(arch, 10 + i as u64);
+            let gap = max_gap(&mlp, &random_rows(9, 3));
+            assert!(gap <= TOLERANCE, "{arch:?}: max gap {gap}");
+        }
+    }
+
+    #[test]
+    fn reuses_its_buffers_across_batch_sizes() {
+        let mlp = fresh(Architecture::PAPER, 2);
+        let kernel = Kernel::from_mlp(&mlp).unwrap();
+        let big = random_rows(70, 5);
+        let small = &big[..INPUT_DIM];
+        let once = kernel.forward(small).unwrap();
+        kernel.forward(&big).unwrap();
+        assert_eq!(kernel.forward(small).unwrap(), once);
+        assert_eq!(&kernel.forward(&big).unwrap()[..once.len()], &once[..]);
+    }
+
+    #[test]
+    fn rejects_ragged_rows_and_wrong_output_buffers() {
+        let kernel = Kernel::from_mlp(&fresh(Architecture::PAPER, 3)).unwrap();
+        assert!(matches!(
+            kernel.forward(&[0.0; INPUT_DIM + 1]),
+            Err(crate::Error::BadLength { .. })
+        ));
+        let mut out = vec![0.0; 2];
+        assert!(matches!(
+            kernel.forward_into(&[0.0; INPUT_DIM], &mut out),
+            Err(crate::Error::BadLength { .. })
+        ));
+        assert!(kernel.forward(&[]).unwrap().is_empty());
+    }
+
+    /// The shipped models and, natively, the paper's checkpoints (skipped, saying so, if absent).
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn matches_candle_on_the_committed_models_and_paper_checkpoints() {
+        use crate::checkpoint::Model;
+        use crate::task::TaskId;
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut checked = 0;
+        for dir in ["www/models/ours", "www/models/paper-recipe"] {
+            let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+                eprintln!("note: {dir} absent, its models not checked");
+                continue;
+            };
+            for entry in entries {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "safetensors") {
+                    let model = Model::from_bytes(&std::fs::read(&path).unwrap(), None).unwrap();
+                    let gap = max_gap(&model.mlp, &random_rows(33, 7));
+                    assert!(gap <= TOLERANCE, "{}: max gap {gap}", path.display());
+                    checked += 1;
+                }
+            }
+        }
+        let paper = root.join("../shared/reference/paper-checkpoints");
+        for id in TaskId::ALL {
+            let path = paper.join(format!("{id}.safetensors"));
+            let Ok(bytes) = std::fs::read(&path) else {
+                eprintln!("note: {} absent, not checked", path.display());
+                continue;
+            };
+            let model = Model::from_bytes(&bytes, Some(id)).unwrap();
+            let gap = max_gap(&model.mlp, &random_rows(33, 8));
+            assert!(gap <= TOLERANCE, "{}: max gap {gap}", path.display());
+            checked += 1;
+        }
+        eprintln!("kernel parity checked on {checked} model files");
+    }
+}

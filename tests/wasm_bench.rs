@@ -1,0 +1,138 @@
+//! The forward pass in wasm (release, simd128), in Node or headless Chromium: candle against
+//! the packed kernel at batch 1, 8, 64 and 512, and the measured multiply-add peak.
+//!
+//! Benchmarks, not tests: both are `#[ignore]`d so `cargo test` skips them, and
+//! `scripts/bench.sh` runs them with `--include-ignored` (Chromium with
+//! `WASM_BINDGEN_USE_BROWSER=1`). Each result is one `BENCH …` / `PEAK …` line on stdout.
+#![cfg(target_arch = "wasm32")]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use ldl_ik::{Architecture, Kernel, Mlp, INPUT_DIM};
+use wasm_bindgen_test::{console_log, wasm_bindgen_test, Instant};
+
+#[path = "../benches/peak.rs"]
+mod peak;
+
+const BATCHES: [usize; 4] = [1, 8, 64, 512];
+
+/// How long to run: warm-up, then `samples` timed runs of about `sample` each.
+#[derive(Clone, Copy)]
+struct Plan {
+    warm_up: Duration,
+    sample: Duration,
+    samples: usize,
+}
+
+const FULL: Plan = Plan {
+    warm_up: Duration::from_millis(300),
+    sample: Duration::from_millis(10),
+    samples: 31,
+};
+
+/// CI's smoke run: every path once or a few times, numbers not meant to be read.
+const QUICK: Plan = Plan {
+    warm_up: Duration::from_millis(5),
+    sample: Duration::from_millis(1),
+    samples: 3,
+};
+
+/// Per-call seconds: median, 25th and 75th percentile over the samples.
+fn measure(plan: Plan, mut f: impl FnMut()) -> [f64; 3] {
+    let start = Instant::now();
+    let mut calls = 0u32;
+    while calls == 0 || start.elapsed() < plan.warm_up {
+        f();
+        calls += 1;
+    }
+    let per_call = start.elapsed().as_secs_f64() / f64::from(calls);
+    let iters = ((plan.sample.as_secs_f64() / per_call).ceil() as u32).max(1);
+    let mut times: Vec<f64> = (0..plan.samples)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..iters {
+                f();
+            }
+            t.elapsed().as_secs_f64() / f64::from(iters)
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
+    [q(0.5), q(0.25), q(0.75)]
+}
+
+fn rows(n: usize) -> Vec<f32> {
+    // The same deterministic rows as benches/forward.rs; timing does not depend on them.
+    (0..n * INPUT_DIM)
+        .map(|i| ((i * 7919 % 2001) as f32 / 1000.0) - 1.0)
+        .collect()
+}
+
+fn run(plan: Plan) {
+    let map = VarMap::new();
+    let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
+    let mlp = Mlp::new(vb, Architecture::PAPER).expect("paper network builds");
+    let kernel = Kernel::from_mlp(&mlp).expect("kernel packs");
+    console_log!("SIMD {}", kernel.simd());
+    let us = |s: f64| s * 1e6;
+    for batch in BATCHES {
+        let x = rows(batch);
+        let [m, lo, hi] = measure(plan, || {
+            let t = Tensor::from_slice(black_box(&x), (batch, INPUT_DIM), &Device::Cpu).unwrap();
+            let y: Vec<f32> = mlp
+                .forward(&t)
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1()
+                .unwrap();
+            black_box(y);
+        });
+        console_log!(
+            "BENCH candle {batch} {:.3} {:.3} {:.3} {}",
+            us(m),
+            us(lo),
+            us(hi),
+            plan.samples
+        );
+        let mut out = vec![0.0; batch * kernel.outputs()];
+        let [m, lo, hi] = measure(plan, || {
+            kernel.forward_into(black_box(&x), &mut out).unwrap()
+        });
+        console_log!(
+            "BENCH kernel {batch} {:.3} {:.3} {:.3} {}",
+            us(m),
+            us(lo),
+            us(hi),
+            plan.samples
+        );
+    }
+    let (_, macs) = peak::run(1000);
+    let [m, lo, hi] = measure(plan, || {
+        black_box(peak::run(black_box(1000)));
+    });
+    // Giga multiply-adds per second: median, and from the 75th / 25th percentile times.
+    let g = |s: f64| macs as f64 / s / 1e9;
+    console_log!(
+        "PEAK {:.3} {:.3} {:.3} {}",
+        g(m),
+        g(hi),
+        g(lo),
+        plan.samples
+    );
+}
+
+#[wasm_bindgen_test]
+#[ignore = "benchmark: scripts/bench.sh runs it"]
+fn bench_forward_full() {
+    run(FULL);
+}
+
+#[wasm_bindgen_test]
+#[ignore = "benchmark smoke run: scripts/check.d/40-bench-smoke.sh runs it"]
+fn bench_forward_quick() {
+    run(QUICK);
+}
