@@ -66,6 +66,34 @@ impl Arm {
         self.joint_positions(theta)[DOF - 1]
     }
 
+    /// The checked points of [`Arm::joint_positions`] and their Jacobians (metres per radian):
+    /// `jacobians[i][j] = ∂p_i/∂θ_j`, zero for `j > i`.
+    ///
+    /// Joint `j` rotates everything beyond it about its own position, so the column is the
+    /// perpendicular of `p_i − p_{j−1}` (with `p_{−1}` the base): no second forward kinematics.
+    ///
+    /// ```
+    /// let arm = ldl_ik::Arm::default();
+    /// let (points, jac) = arm.joint_jacobians(&[0.0, 0.0, 0.0]);
+    /// assert!((points[2] - glam::Vec2::new(3.0, 0.0)).length() < 1e-6);
+    /// assert!((jac[2][0] - glam::Vec2::new(0.0, 3.0)).length() < 1e-6);
+    /// assert_eq!(jac[0][1], glam::Vec2::ZERO);
+    /// ```
+    pub fn joint_jacobians(&self, theta: &[f32; DOF]) -> ([Vec2; DOF], [[Vec2; DOF]; DOF]) {
+        let points = self.joint_positions(theta);
+        let jacobians = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if j > i {
+                    Vec2::ZERO
+                } else {
+                    let pivot = if j == 0 { Vec2::ZERO } else { points[j - 1] };
+                    (points[i] - pivot).perp()
+                }
+            })
+        });
+        (points, jacobians)
+    }
+
     /// The same forward kinematics as [`Arm::joint_positions`], batched and differentiable.
     ///
     /// `theta` is `[N, DOF]`; returns `(x, y)`, each `[N, DOF]`, column `j` the point at the end of link `j`.

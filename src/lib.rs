@@ -9,6 +9,7 @@ mod metrics;
 mod model;
 mod obstacle;
 mod penalty;
+mod refine;
 mod solver;
 mod task;
 
@@ -29,5 +30,6 @@ pub use penalty::{
     constraint_values, constraint_values_tensor, joint_limit_violation, obstacle_violation,
     position_term, Slopes,
 };
+pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -1,7 +1,7 @@
 //! `trainer eval`: the metrics of Table 1 (true Euclidean error) on fresh instances.
 
 use anyhow::Result;
-use ldl_ik::{Instance, Outcome, Problem, Solver, Split, Summary};
+use ldl_ik::{Instance, Outcome, Problem, RefineOptions, Solver, Split, Summary};
 
 use crate::ModelArgs;
 
@@ -18,11 +18,18 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Refine the network's answers to exact feasibility (ldl_ik::RefineOptions::NETWORK).
+    #[arg(long)]
+    pub refine: bool,
 }
 
 pub fn run(args: &Args) -> Result<()> {
     let solver = args.model.load()?;
-    let summary = evaluate(&solver, args.instances, args.seed)?;
+    let summary = if args.refine {
+        evaluate_refined(&solver, args.instances, args.seed, &RefineOptions::NETWORK)?
+    } else {
+        evaluate(&solver, args.instances, args.seed)?
+    };
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -40,13 +47,42 @@ pub fn test_instances(solver: &Solver, n: usize, seed: u64) -> Vec<Instance> {
 
 /// Scores the network alone on `n` fresh instances.
 pub fn evaluate(solver: &Solver, n: usize, seed: u64) -> Result<Summary> {
+    summarize(solver, n, seed, |chunk| {
+        Ok(solver
+            .solve_batch(chunk)?
+            .iter()
+            .map(|s| s.outcome)
+            .collect())
+    })
+}
+
+/// Scores the network + refinement on the same `n` fresh instances as [`evaluate`].
+pub fn evaluate_refined(
+    solver: &Solver,
+    n: usize,
+    seed: u64,
+    options: &RefineOptions,
+) -> Result<Summary> {
+    summarize(solver, n, seed, |chunk| {
+        let refined = solver.solve_refined_batch(chunk, options)?;
+        Ok(refined.iter().map(|r| r.outcome).collect())
+    })
+}
+
+/// Summarises `solve` over `n` fresh instances, solved in batches of 1024.
+fn summarize(
+    solver: &Solver,
+    n: usize,
+    seed: u64,
+    solve: impl Fn(&[Problem]) -> Result<Vec<Outcome>>,
+) -> Result<Summary> {
     let problems: Vec<Problem> = test_instances(solver, n, seed)
         .into_iter()
         .map(|i| i.problem)
         .collect();
     let mut outcomes: Vec<Outcome> = Vec::with_capacity(n);
     for chunk in problems.chunks(1024) {
-        outcomes.extend(solver.solve_batch(chunk)?.iter().map(|s| s.outcome));
+        outcomes.extend(solve(chunk)?);
     }
     Ok(Summary::new(solver.task(), &outcomes))
 }

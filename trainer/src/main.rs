@@ -1,5 +1,6 @@
 //! `trainer`: generates data, trains with Lagrangian dual learning, evaluates and solves.
 
+mod compare;
 mod eval;
 mod plot;
 mod report;
@@ -28,6 +29,8 @@ enum Command {
     Eval(eval::Args),
     /// Solves JSON-lines problems with a model.
     Solve(solve::Args),
+    /// Network, network + refinement and numerical IK on the same instances (markdown).
+    Compare(compare::Args),
     /// Trains models with Lagrangian dual learning.
     Train(train::Args),
     /// Prints the README's results table (paper checkpoint, paper recipe, ours).
@@ -66,5 +69,6 @@ fn main() -> Result<()> {
         Command::Solve(args) => solve::run(&args),
         Command::Train(args) => train::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Compare(args) => compare::run(&args),
     }
 }

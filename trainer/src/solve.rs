@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use glam::Vec2;
-use ldl_ik::{Circle, Problem, Solver, Task};
+use ldl_ik::{Circle, Problem, RefineOptions, Solver, Task};
 use serde::{Deserialize, Serialize};
 
 use crate::ModelArgs;
@@ -20,6 +20,10 @@ pub struct Args {
     /// Where to write one `{"theta":[a,b,c]}` line per input line ("-" for stdout).
     #[arg(long)]
     pub output: PathBuf,
+    /// Refine the network's answers to exact feasibility; each line then also carries
+    /// `error_m` and `success` (error below 10 µm and no constraint violated).
+    #[arg(long)]
+    pub refine: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -33,6 +37,10 @@ struct Line {
 #[derive(Debug, Serialize)]
 struct Answer {
     theta: [f32; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_m: Option<f32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    success: Option<bool>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -60,10 +68,14 @@ pub fn run(args: &Args) -> Result<()> {
             errors.join("\n")
         );
     }
-    let solutions = solve_all(&solver, &problems)?;
+    let answers = if args.refine {
+        refine_all(&solver, &problems)?
+    } else {
+        solve_all(&solver, &problems)?
+    };
     let mut text = String::new();
-    for s in &solutions {
-        text.push_str(&serde_json::to_string(&Answer { theta: *s })?);
+    for a in &answers {
+        text.push_str(&serde_json::to_string(a)?);
         text.push('\n');
     }
     if args.output.as_os_str() == "-" {
@@ -75,10 +87,27 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn solve_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<[f32; 3]>> {
+fn solve_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<Answer>> {
     let mut out = Vec::with_capacity(problems.len());
     for chunk in problems.chunks(1024) {
-        out.extend(solver.solve_batch(chunk)?.iter().map(|s| s.theta));
+        out.extend(solver.solve_batch(chunk)?.iter().map(|s| Answer {
+            theta: s.theta,
+            error_m: None,
+            success: None,
+        }));
+    }
+    Ok(out)
+}
+
+fn refine_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<Answer>> {
+    let mut out = Vec::with_capacity(problems.len());
+    for chunk in problems.chunks(1024) {
+        let refined = solver.solve_refined_batch(chunk, &RefineOptions::NETWORK)?;
+        out.extend(refined.iter().map(|r| Answer {
+            theta: r.theta,
+            error_m: Some(r.outcome.error_m),
+            success: Some(r.success),
+        }));
     }
     Ok(out)
 }

@@ -1,0 +1,492 @@
+//! Refinement to exact feasibility, and the numerical IK baseline that is the same method.
+//!
+//! Projected Levenberg–Marquardt on the end-effector position. Joint limits are kept by
+//! projection: angles are clamped to the box, and a joint at its limit that the descent
+//! direction pushes outward is held there for the step so the others take up the motion.
+//! Obstacles enter as penalty residuals: a checked point closer than a small safety margin to
+//! a circle contributes `w · (margin − clearance)`, so a converged point lies strictly outside.
+//! Points, errors and clearances are f32 through the same forward kinematics and tests as
+//! [`Outcome`], so "converged" here means "succeeds" there; only the 3 × 3 solve is f64.
+
+use std::f32::consts::PI;
+
+use glam::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::arm::{Arm, DOF};
+use crate::encoding::{encode, INPUT_DIM};
+use crate::error::{finite, Error, Result};
+use crate::metrics::Outcome;
+use crate::obstacle::collides;
+use crate::solver::{selection_score, Solver};
+use crate::task::{Problem, Task};
+
+/// The fixed start of the numerical baseline (radians): bent, away from the straight-arm
+/// singularity, inside every task's limits.
+pub const HOME_POSE: [f32; DOF] = [0.0, 1.0, 1.0];
+
+/// Damping above which a start counts as stuck in a local minimum (no step lowers the cost).
+const STUCK_DAMPING: f64 = 1e8;
+/// Smallest damping, so the rank-2 normal equations stay solvable.
+const MIN_DAMPING: f64 = 1e-6;
+/// Draws per random restart while the drawn pose collides.
+const START_DRAWS: usize = 8;
+
+/// How hard to refine: iteration budget, restarts, tolerance and the penalty's settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RefineOptions {
+    /// Levenberg–Marquardt iterations (cost evaluations) per start at most.
+    pub iterations: usize,
+    /// Random starts, uniform over the joint range (redrawn while they collide), tried after
+    /// the given ones fail; seeded by `seed` and the problem.
+    pub restarts: usize,
+    /// Success: end-effector error below this (metres) and no constraint violated.
+    pub tolerance_m: f32,
+    /// Clearance (metres) the obstacle penalty aims for; a point counts as out at half of it.
+    pub margin_m: f32,
+    /// Weight of a metre of obstacle penetration against a metre of end-effector error.
+    pub obstacle_weight: f32,
+    /// Initial damping λ (m²).
+    pub damping: f32,
+    /// Seed of the random restarts (the same seed gives the same answer).
+    pub seed: u64,
+}
+
+impl RefineOptions {
+    /// Refining a network's hypotheses: 20 iterations per start, then up to 10 random restarts.
+    pub const NETWORK: Self = Self {
+        iterations: 20,
+        restarts: 10,
+        tolerance_m: 1e-5,
+        margin_m: 5e-6,
+        obstacle_weight: 10.0,
+        damping: 1e-3,
+        seed: 0,
+    };
+
+    /// The numerical baseline, as Jacobian IK libraries run it: 100 iterations per start and
+    /// up to 10 random restarts.
+    pub const NUMERICAL: Self = Self {
+        iterations: 100,
+        ..Self::NETWORK
+    };
+
+    /// The same options without random restarts.
+    pub fn without_restarts(self) -> Self {
+        Self {
+            restarts: 0,
+            ..self
+        }
+    }
+
+    fn check(&self) -> Result<()> {
+        let positive = |what, value: f32, max: f32| {
+            finite(what, value)?;
+            if value > 0.0 && value <= max {
+                Ok(())
+            } else {
+                Err(Error::OutOfRange {
+                    what,
+                    min: f32::MIN_POSITIVE,
+                    max,
+                    value,
+                })
+            }
+        };
+        positive("refine tolerance_m", self.tolerance_m, 1.0)?;
+        positive("refine margin_m", self.margin_m, 1.0)?;
+        positive("refine obstacle_weight", self.obstacle_weight, 1e6)?;
+        positive("refine damping", self.damping, 1e6)?;
+        Ok(())
+    }
+}
+
+impl Default for RefineOptions {
+    fn default() -> Self {
+        Self::NETWORK
+    }
+}
+
+/// A refined solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refined {
+    /// Relative joint angles (radians).
+    pub theta: [f32; DOF],
+    /// Error and violations, scored like any solution.
+    pub outcome: Outcome,
+    /// Whether every constraint holds: error below the tolerance and no violation.
+    pub success: bool,
+    /// Iterations used over all starts.
+    pub iterations: usize,
+    /// The start it came from: an index into the given starts, or beyond them the random
+    /// restarts. For [`Solver::solve_refined`], `h < heads` is head `h`, `heads + h` its
+    /// [`mirrored`] pose, `2·heads` and more the random restarts.
+    pub start: usize,
+}
+
+/// Refines `starts` in order (then random restarts) until one succeeds; otherwise returns
+/// the best by [`selection_score`].
+///
+/// ```
+/// use ldl_ik::{refine, Arm, RefineOptions, TaskId};
+/// let task = TaskId::PJl.task();
+/// let problem = task.problem(glam::Vec2::new(1.0, 1.5), &[]).unwrap();
+/// let r = refine(&task, &Arm::default(), &problem, &[[0.3, 0.5, 0.2]], &RefineOptions::NETWORK).unwrap();
+/// assert!(r.success && r.outcome.error_m < 1e-5);
+/// ```
+pub fn refine(
+    task: &Task,
+    arm: &Arm,
+    problem: &Problem,
+    starts: &[[f32; DOF]],
+    options: &RefineOptions,
+) -> Result<Refined> {
+    options.check()?;
+    if starts.is_empty() && options.restarts == 0 {
+        return Err(Error::BadLength {
+            what: "refinement starts",
+            expected: "at least one when there are no restarts".to_owned(),
+            found: 0,
+        });
+    }
+    for &v in starts.iter().flatten() {
+        finite("refinement start angle", v)?;
+    }
+    let lm = Lm {
+        task,
+        arm,
+        problem,
+        options,
+    };
+    let mut rng: Option<ChaCha8Rng> = None;
+    let mut used = 0;
+    let mut best: Option<(f32, [f32; DOF], usize)> = None;
+    for k in 0..starts.len() + options.restarts {
+        let start = match starts.get(k) {
+            Some(&s) => s,
+            None => {
+                let rng = rng.get_or_insert_with(|| {
+                    ChaCha8Rng::seed_from_u64(problem_seed(options.seed, problem))
+                });
+                lm.random_start(rng)
+            }
+        };
+        let (theta, iterations, converged) = lm.run(start);
+        used += iterations;
+        if converged {
+            return Ok(lm.result(theta, used, k));
+        }
+        let score = selection_score(task, arm, &theta, problem);
+        if best.is_none_or(|(s, _, _)| score < s) {
+            best = Some((score, theta, k));
+        }
+    }
+    let (_, theta, k) = best.expect("invariant: at least one start was refined");
+    Ok(lm.result(theta, used, k))
+}
+
+impl Solver {
+    /// Solves with the network, then refines its hypotheses best first (by
+    /// [`selection_score`]), then their [`mirrored`] poses and, if none succeeds, random restarts.
+    pub fn solve_refined_batch(
+        &self,
+        problems: &[Problem],
+        options: &RefineOptions,
+    ) -> Result<Vec<Refined>> {
+        if problems.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut rows = Vec::with_capacity(problems.len() * INPUT_DIM);
+        for p in problems {
+            rows.extend_from_slice(&encode(self.task(), p)?);
+        }
+        let raw = self.forward_raw(&rows)?;
+        let heads = self.model().meta.architecture.heads;
+        problems
+            .iter()
+            .zip(raw.chunks_exact(heads * DOF))
+            .map(|(problem, hyps)| {
+                let mut order: Vec<(usize, [f32; DOF])> = hyps
+                    .chunks_exact(DOF)
+                    .map(|h| [h[0], h[1], h[2]])
+                    .enumerate()
+                    .collect();
+                if heads > 1 {
+                    let score =
+                        |h: &[f32; DOF]| selection_score(self.task(), self.arm(), h, problem);
+                    order.sort_by(|a, b| score(&a.1).total_cmp(&score(&b.1)));
+                }
+                let mirrors: Vec<(usize, [f32; DOF])> = order
+                    .iter()
+                    .map(|&(head, h)| (heads + head, mirrored(&h, problem.goal)))
+                    .collect();
+                order.extend(mirrors);
+                let starts: Vec<[f32; DOF]> = order.iter().map(|&(_, h)| h).collect();
+                let mut r = refine(self.task(), self.arm(), problem, &starts, options)?;
+                if let Some(&(head, _)) = order.get(r.start) {
+                    r.start = head;
+                }
+                Ok(r)
+            })
+            .collect()
+    }
+
+    /// [`Solver::solve_refined_batch`] for one problem.
+    pub fn solve_refined(&self, problem: &Problem, options: &RefineOptions) -> Result<Refined> {
+        Ok(self.solve_refined_batch(std::slice::from_ref(problem), options)?[0])
+    }
+}
+
+/// The ways of solving that `trainer compare` sets side by side, in its table's order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// The network alone ([`Solver::solve`]).
+    Network,
+    /// The network, then refinement ([`Solver::solve_refined`], [`RefineOptions::NETWORK`]).
+    NetworkRefined,
+    /// The numerical method alone from [`HOME_POSE`], no restarts ([`RefineOptions::NUMERICAL`]).
+    FixedPose,
+    /// The numerical method from [`HOME_POSE`], then random restarts ([`RefineOptions::NUMERICAL`]).
+    Restarts,
+}
+
+impl Method {
+    /// All four, in table order.
+    pub const ALL: [Method; 4] = [
+        Method::Network,
+        Method::NetworkRefined,
+        Method::FixedPose,
+        Method::Restarts,
+    ];
+
+    /// A short stable name (`network+refine`), used as a key in timing files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Network => "network",
+            Method::NetworkRefined => "network+refine",
+            Method::FixedPose => "numerical-fixed",
+            Method::Restarts => "numerical-restarts",
+        }
+    }
+
+    /// Solves `problem` this way (the numerical ones use only the solver's task and arm).
+    pub fn solve(self, solver: &Solver, problem: &Problem) -> Result<Outcome> {
+        let (task, arm) = (solver.task(), solver.arm());
+        Ok(match self {
+            Method::Network => solver.solve(problem)?.outcome,
+            Method::NetworkRefined => {
+                solver
+                    .solve_refined(problem, &RefineOptions::NETWORK)?
+                    .outcome
+            }
+            Method::FixedPose => {
+                let options = RefineOptions::NUMERICAL.without_restarts();
+                refine(task, arm, problem, &[HOME_POSE], &options)?.outcome
+            }
+            Method::Restarts => {
+                refine(task, arm, problem, &[HOME_POSE], &RefineOptions::NUMERICAL)?.outcome
+            }
+        })
+    }
+}
+
+/// `theta` reflected across the line from the base through `goal`: the same end-effector
+/// position with the bends the other way (radians, base angle wrapped into `[-π, π]`).
+///
+/// A hypothesis that reaches round the wrong side of an obstacle or into a joint limit often
+/// has a feasible mirror image, which makes it a cheap second start.
+pub fn mirrored(theta: &[f32; DOF], goal: Vec2) -> [f32; DOF] {
+    let axis = goal.y.atan2(goal.x);
+    let base = 2.0 * axis - theta[0];
+    let base = (base + PI).rem_euclid(2.0 * PI) - PI;
+    std::array::from_fn(|j| if j == 0 { base } else { -theta[j] })
+}
+
+/// One problem's Levenberg–Marquardt.
+struct Lm<'a> {
+    task: &'a Task,
+    arm: &'a Arm,
+    problem: &'a Problem,
+    options: &'a RefineOptions,
+}
+
+/// The least-squares model at one θ: cost, normal matrix `JᵀJ`, gradient `Jᵀr`, and whether
+/// θ already succeeds (with the obstacle margin halved as slack).
+struct Linearized {
+    cost: f64,
+    normal: [[f64; DOF]; DOF],
+    gradient: [f64; DOF],
+    converged: bool,
+}
+
+impl Lm<'_> {
+    /// Refines one start: `(θ, iterations used, converged)`.
+    fn run(&self, start: [f32; DOF]) -> ([f32; DOF], usize, bool) {
+        let mut theta = self.project(start);
+        let mut here = self.linearize(&theta);
+        let mut lambda = f64::from(self.options.damping);
+        for it in 0..self.options.iterations {
+            if here.converged {
+                return (theta, it, true);
+            }
+            if lambda > STUCK_DAMPING {
+                return (theta, it, false);
+            }
+            let step = self.step(&theta, &here, lambda);
+            let candidate = self.project(std::array::from_fn(|j| theta[j] + step[j] as f32));
+            let there = self.linearize(&candidate);
+            if there.cost < here.cost {
+                theta = candidate;
+                here = there;
+                lambda = (lambda * 0.3).max(MIN_DAMPING);
+            } else {
+                lambda *= 10.0;
+            }
+        }
+        (theta, self.options.iterations, here.converged)
+    }
+
+    /// Scores the final angles.
+    fn result(&self, theta: [f32; DOF], iterations: usize, start: usize) -> Refined {
+        let outcome = Outcome::of(self.task, self.arm, &theta, self.problem);
+        Refined {
+            theta,
+            outcome,
+            success: outcome.success(self.options.tolerance_m),
+            iterations,
+            start,
+        }
+    }
+
+    /// A uniform pose in the joint range, redrawn a few times while a checked point collides.
+    fn random_start(&self, rng: &mut ChaCha8Rng) -> [f32; DOF] {
+        let range = self.task.joint_range;
+        let mut theta = [0.0; DOF];
+        for _ in 0..START_DRAWS {
+            theta = std::array::from_fn(|_| rng.random_range(-range..=range));
+            if !collides(&self.arm.joint_positions(&theta), &self.problem.obstacles) {
+                break;
+            }
+        }
+        theta
+    }
+
+    /// Clamps to the joint limits, if the task has them.
+    fn project(&self, theta: [f32; DOF]) -> [f32; DOF] {
+        match self.task.joint_limit() {
+            Some(max) => theta.map(|t| t.clamp(-max, max)),
+            None => theta,
+        }
+    }
+
+    fn linearize(&self, theta: &[f32; DOF]) -> Linearized {
+        let (points, jac) = self.arm.joint_jacobians(theta);
+        let mut normal = [[0f64; DOF]; DOF];
+        let mut gradient = [0f64; DOF];
+        let mut add_row = |row: [f64; DOF], residual: f64| {
+            for a in 0..DOF {
+                gradient[a] += row[a] * residual;
+                for b in 0..DOF {
+                    normal[a][b] += row[a] * row[b];
+                }
+            }
+        };
+        let delta = points[DOF - 1] - self.problem.goal;
+        let error = delta.length();
+        let ee = &jac[DOF - 1];
+        add_row(ee.map(|c| f64::from(c.x)), f64::from(delta.x));
+        add_row(ee.map(|c| f64::from(c.y)), f64::from(delta.y));
+        let mut cost = 0.5 * f64::from(delta.length_squared());
+        let margin = self.options.margin_m;
+        let w = f64::from(self.options.obstacle_weight);
+        let mut outside = true;
+        for o in &self.problem.obstacles {
+            for (p, jp) in points.iter().zip(&jac) {
+                let clearance = o.circle.clearance(*p);
+                outside &= clearance >= 0.5 * margin;
+                if clearance < margin {
+                    // Outward normal; a point on the centre is pushed away from the base.
+                    let away = (*p - o.circle.center)
+                        .try_normalize()
+                        .or_else(|| p.try_normalize())
+                        .unwrap_or(Vec2::X);
+                    let residual = w * f64::from(margin - clearance);
+                    cost += 0.5 * residual * residual;
+                    add_row(jp.map(|c| -w * f64::from(away.dot(c))), residual);
+                }
+            }
+        }
+        Linearized {
+            cost,
+            normal,
+            gradient,
+            converged: outside && error < self.options.tolerance_m,
+        }
+    }
+
+    /// The damped Gauss–Newton step, holding joints that sit at a limit the descent pushes past.
+    fn step(&self, theta: &[f32; DOF], here: &Linearized, lambda: f64) -> [f64; DOF] {
+        let held: [bool; DOF] = match self.task.joint_limit() {
+            Some(max) => std::array::from_fn(|j| {
+                let g = here.gradient[j];
+                (theta[j] >= max && g < 0.0) || (theta[j] <= -max && g > 0.0)
+            }),
+            None => [false; DOF],
+        };
+        let mut a = here.normal;
+        let mut b = here.gradient.map(|g| -g);
+        for j in 0..DOF {
+            a[j][j] += lambda;
+            if held[j] {
+                a[j] = [0.0; DOF];
+                for row in a.iter_mut() {
+                    row[j] = 0.0;
+                }
+                a[j][j] = 1.0;
+                b[j] = 0.0;
+            }
+        }
+        solve3(&a, &b)
+    }
+}
+
+/// The restart seed for one problem: `seed` mixed with the problem's bits (splitmix64), so
+/// that different problems get different restarts and the same problem the same ones.
+fn problem_seed(seed: u64, problem: &Problem) -> u64 {
+    let mix = |h: u64, v: f32| {
+        let mut z = (h ^ u64::from(v.to_bits())).wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    let mut h = mix(seed, problem.goal.x);
+    h = mix(h, problem.goal.y);
+    for o in &problem.obstacles {
+        h = mix(h, o.circle.center.x);
+        h = mix(h, o.circle.center.y);
+        h = mix(h, o.circle.radius);
+    }
+    h
+}
+
+/// Solves the symmetric positive definite 3 × 3 system `a x = b` (Cramer's rule).
+fn solve3(a: &[[f64; DOF]; DOF], b: &[f64; DOF]) -> [f64; DOF] {
+    let det = |m: &[[f64; DOF]; DOF]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    if d.abs() < f64::MIN_POSITIVE || !d.is_finite() {
+        return [0.0; DOF];
+    }
+    std::array::from_fn(|j| {
+        let mut m = *a;
+        for (row, &v) in m.iter_mut().zip(b) {
+            row[j] = v;
+        }
+        det(&m) / d
+    })
+}

@@ -1,0 +1,208 @@
+//! `trainer compare`: network alone, network + refinement and the numerical baseline on the
+//! same fresh instances, one markdown table per task.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use ldl_ik::{Method, Outcome, RefineOptions, Solver, TaskId};
+
+use crate::eval::test_instances;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Folder with one `<task>.safetensors` per task (ours, or the paper's checkpoints).
+    #[arg(long, default_value = "www/models/ours")]
+    pub models: PathBuf,
+    /// Tasks to compare (default: all five).
+    #[arg(long, value_delimiter = ',')]
+    pub tasks: Vec<TaskId>,
+    /// Fresh instances per task.
+    #[arg(long, default_value_t = 4000)]
+    pub instances: usize,
+    /// Seed of the test stream (the same instances as `eval --seed`).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Wasm timings to merge as a column: JSON lines `{"task":"p","network":µs,…}` as
+    /// tests/wasm_compare.rs prints them (scripts/compare.sh does both).
+    #[arg(long)]
+    pub wasm: Option<PathBuf>,
+}
+
+/// The table's label of a method, with its budget.
+fn label(method: Method) -> String {
+    let n = RefineOptions::NETWORK;
+    let m = RefineOptions::NUMERICAL;
+    match method {
+        Method::Network => "network alone".to_owned(),
+        Method::NetworkRefined => format!(
+            "network + refine ({} it/start, heads and mirrors, ≤{} restarts)",
+            n.iterations, n.restarts
+        ),
+        Method::FixedPose => format!("numerical, fixed pose ({} it)", m.iterations),
+        Method::Restarts => format!(
+            "numerical, fixed pose + ≤{} random restarts ({} it each)",
+            m.restarts, m.iterations
+        ),
+    }
+}
+
+/// One method's figures on one task.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub method: Method,
+    pub success_1mm_pct: f64,
+    pub error_mm_mean: f64,
+    pub time_us_median: f64,
+    pub time_us_mean: f64,
+}
+
+/// Median µs per method name, per task name.
+type WasmTimes = BTreeMap<String, BTreeMap<String, f64>>;
+
+/// Reads the wasm timings: one JSON object per line, a `task` name and µs per method name.
+fn wasm_times(path: &Path) -> Result<WasmTimes> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading wasm timings {}", path.display()))?;
+    let mut times = WasmTimes::new();
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
+        let context = || format!("wasm timings {} line {}", path.display(), i + 1);
+        let mut obj: BTreeMap<String, serde_json::Value> =
+            serde_json::from_str(line).with_context(context)?;
+        let task = match obj.remove("task") {
+            Some(serde_json::Value::String(t)) => t,
+            _ => bail!("{}: no \"task\" name", context()),
+        };
+        let methods = obj
+            .into_iter()
+            .map(|(k, v)| match v.as_f64() {
+                Some(us) => Ok((k, us)),
+                None => bail!("{}: {k} is not a number of µs", context()),
+            })
+            .collect::<Result<_>>()?;
+        times.insert(task, methods);
+    }
+    Ok(times)
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let tasks = if args.tasks.is_empty() {
+        TaskId::ALL.to_vec()
+    } else {
+        args.tasks.clone()
+    };
+    let wasm = args.wasm.as_deref().map(wasm_times).transpose()?;
+    println!(
+        "{} fresh instances per task (test seed {}), one solve at a time, one thread; \
+         success@1mm = error < 1 mm and no violation.\n",
+        args.instances, args.seed
+    );
+    for task in tasks {
+        let path = args.models.join(format!("{task}.safetensors"));
+        let bytes =
+            std::fs::read(&path).with_context(|| format!("reading model {}", path.display()))?;
+        let solver = Solver::from_bytes(&bytes, Some(task))
+            .with_context(|| format!("loading model {}", path.display()))?;
+        let rows = compare(&solver, args.instances, args.seed)?;
+        let arch = solver.model().meta.architecture;
+        println!(
+            "### {} — {} ({}, {}×{}, {} head{})\n",
+            task.label(),
+            path.display(),
+            solver.model().meta.origin,
+            arch.depth,
+            arch.width,
+            arch.heads,
+            if arch.heads == 1 { "" } else { "s" }
+        );
+        print!(
+            "{}",
+            table(&rows, wasm.as_ref().and_then(|w| w.get(task.name())))
+        );
+        println!();
+    }
+    Ok(())
+}
+
+/// Every method on the same `n` fresh instances of the solver's task, each solve timed alone.
+pub fn compare(solver: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
+    let instances = test_instances(solver, n, seed);
+    Method::ALL
+        .into_iter()
+        .map(|method| {
+            // Warm caches and the allocator before timing.
+            for i in instances.iter().take(50) {
+                method.solve(solver, &i.problem)?;
+            }
+            let mut times = Vec::with_capacity(n);
+            let mut outcomes = Vec::with_capacity(n);
+            for i in &instances {
+                let t = Instant::now();
+                let outcome = method.solve(solver, &i.problem)?;
+                times.push(t.elapsed().as_secs_f64() * 1e6);
+                outcomes.push(outcome);
+            }
+            Ok(row(method, &outcomes, &mut times))
+        })
+        .collect()
+}
+
+fn row(method: Method, outcomes: &[Outcome], times: &mut [f64]) -> Row {
+    let n = outcomes.len().max(1) as f64;
+    times.sort_by(f64::total_cmp);
+    Row {
+        method,
+        success_1mm_pct: 100.0 * outcomes.iter().filter(|o| o.success(0.001)).count() as f64 / n,
+        error_mm_mean: outcomes.iter().map(|o| o.error_m as f64 * 1e3).sum::<f64>() / n,
+        time_us_median: ldl_ik::quantile(times, 0.5),
+        time_us_mean: times.iter().sum::<f64>() / n,
+    }
+}
+
+/// A markdown table of one task's rows, with a wasm column if timings are given.
+pub fn table(rows: &[Row], wasm: Option<&BTreeMap<String, f64>>) -> String {
+    let mut s = String::from(
+        "| method | success@1mm | mean error | median time (native) | mean time (native) |",
+    );
+    if wasm.is_some() {
+        s.push_str(" median time (wasm) |");
+    }
+    s.push_str("\n|---|---:|---:|---:|---:|");
+    if wasm.is_some() {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {:.2} % | {} | {:.1} µs | {:.1} µs |",
+            label(r.method),
+            r.success_1mm_pct,
+            millimetres(r.error_mm_mean),
+            r.time_us_median,
+            r.time_us_mean
+        ));
+        if let Some(w) = wasm {
+            match w.get(r.method.name()) {
+                Some(t) => s.push_str(&format!(" {t:.1} µs |")),
+                None => s.push_str(" – |"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// A length in mm with three significant digits, without exponents down to 0.001 µm.
+fn millimetres(mm: f64) -> String {
+    let digits = if mm <= 0.0 {
+        0
+    } else {
+        (2 - mm.log10().floor() as i32).clamp(0, 6)
+    };
+    format!("{mm:.*} mm", digits as usize)
+}
