@@ -13,8 +13,9 @@ mod refine;
 mod solver;
 mod task;
 
+// Public so the wasm tests (tests/web_api.rs) call the JS-facing API directly.
 #[cfg(target_arch = "wasm32")]
-mod web;
+pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};

@@ -1,0 +1,265 @@
+//! The JS-facing API (`ldl_ik::web`), called directly in wasm: every kind of bad input is a
+//! `JsError` whose message names what was wrong, and good calls give the golden fixture's answers.
+#![cfg(target_arch = "wasm32")]
+
+#[macro_use]
+mod common;
+
+use std::fmt::Debug;
+
+use common::fixture::{committed, Case};
+use common::models::MODELS;
+use ldl_ik::web::{input_dim, Solver};
+use ldl_ik::{decode, Arm, TaskId, DOF, INPUT_DIM};
+use wasm_bindgen::{JsCast, JsError, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+/// The message of a `JsError` as JS sees it (`error.message`).
+fn message(e: JsError) -> String {
+    JsValue::from(e)
+        .unchecked_into::<js_sys::Error>()
+        .message()
+        .into()
+}
+
+/// The error's message; panics if the call succeeded.
+fn err<T: Debug>(what: &str, r: Result<T, JsError>) -> String {
+    match r {
+        Ok(v) => panic!("{what}: expected a JsError, got {v:?}"),
+        Err(e) => message(e),
+    }
+}
+
+/// Asserts the call failed with a message containing `needle`.
+fn fails_with<T: Debug>(what: &str, r: Result<T, JsError>, needle: &str) {
+    let m = err(what, r);
+    assert!(
+        m.contains(needle),
+        "{what}: message {m:?} does not mention {needle:?}"
+    );
+}
+
+fn case_of(task: TaskId) -> (&'static Case, &'static [u8]) {
+    let golden = committed();
+    let i = golden
+        .cases
+        .iter()
+        .position(|c| c.header.task == task)
+        .unwrap_or_else(|| panic!("no embedded model of task {task}"));
+    (&golden.cases[i], MODELS[i].bytes)
+}
+
+fn solver(task: TaskId) -> Solver {
+    Solver::from_bytes(case_of(task).1, None).unwrap()
+}
+
+#[test]
+fn malformed_model_bytes_are_js_errors() {
+    let good = MODELS[0].bytes;
+    fails_with("empty", Solver::from_bytes(&[], None), "safetensors");
+    fails_with(
+        "text",
+        Solver::from_bytes(b"not a model", None),
+        "safetensors",
+    );
+    fails_with(
+        "truncated",
+        Solver::from_bytes(&good[..good.len() / 2], None),
+        "safetensors",
+    );
+    let mut bad_header = good.to_vec();
+    bad_header[8] = b'X';
+    fails_with(
+        "corrupt header",
+        Solver::from_bytes(&bad_header, None),
+        "safetensors",
+    );
+    // A header length far beyond the file.
+    let mut huge = good.to_vec();
+    huge[..8].copy_from_slice(&u64::MAX.to_le_bytes());
+    err("huge header length", Solver::from_bytes(&huge, None));
+}
+
+#[test]
+fn unknown_or_contradicting_tasks_are_js_errors() {
+    let (case, bytes) = case_of(TaskId::PJl);
+    fails_with(
+        "unknown task",
+        Solver::from_bytes(bytes, Some("p-jl-9".into())),
+        "unknown task",
+    );
+    fails_with(
+        "empty task",
+        Solver::from_bytes(bytes, Some(String::new())),
+        "unknown task",
+    );
+    fails_with(
+        "other task",
+        Solver::from_bytes(bytes, Some("p-jl-4d".into())),
+        "trained for task",
+    );
+    // The right name is accepted.
+    let s = Solver::from_bytes(bytes, Some(case.header.task.name().into())).unwrap();
+    assert_eq!(s.task(), case.header.task.name());
+}
+
+#[test]
+fn bad_rows_are_js_errors() {
+    let s = solver(TaskId::PJl4d);
+    assert_eq!(input_dim(), INPUT_DIM);
+    let row = committed().cases[0].rows[..INPUT_DIM].to_vec();
+    fails_with("no rows", s.forward(&[]), "encoded rows");
+    fails_with(
+        "19 values",
+        s.forward(&row[..INPUT_DIM - 1]),
+        "encoded rows",
+    );
+    let mut longer = row.clone();
+    longer.push(0.0);
+    fails_with("21 values", s.forward(&longer), "encoded rows");
+    for v in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        let mut bad = row.repeat(2);
+        bad[INPUT_DIM + 5] = v;
+        fails_with(&format!("{v} in a row"), s.forward(&bad), "finite");
+    }
+}
+
+#[test]
+fn bad_goals_and_obstacles_are_js_errors() {
+    let dynamic = solver(TaskId::PJl4d);
+    let fixed = solver(TaskId::PJl);
+    let ok = [0.5f32, 0.5, 0.3];
+    for (what, x, y) in [
+        ("NaN goal x", f32::NAN, 1.0),
+        ("infinite goal y", 1.0, f32::INFINITY),
+        ("-inf goal x", f32::NEG_INFINITY, 1.0),
+    ] {
+        fails_with(what, dynamic.solve(x, y, &ok), "finite");
+    }
+    fails_with("far goal", dynamic.solve(11.0, 0.0, &ok), "must lie in");
+    fails_with(
+        "pair, not triple",
+        dynamic.solve(1.0, 1.0, &[0.5, 0.5]),
+        "multiple of 3",
+    );
+    fails_with(
+        "five obstacles",
+        dynamic.solve(1.0, 1.0, &ok.repeat(5)),
+        "at most 4",
+    );
+    fails_with(
+        "obstacle on a task without dynamic obstacles",
+        fixed.solve(1.0, 1.0, &ok),
+        "at most 0",
+    );
+    for (what, o) in [
+        ("zero radius", [0.5, 0.5, 0.0]),
+        ("negative radius", [0.5, 0.5, -0.1]),
+    ] {
+        fails_with(what, dynamic.solve(1.0, 1.0, &o), "radius");
+    }
+    for (what, o) in [
+        ("NaN radius", [0.5, 0.5, f32::NAN]),
+        ("infinite x", [f32::INFINITY, 0.5, 0.3]),
+        ("NaN y", [0.5, f32::NAN, 0.3]),
+    ] {
+        fails_with(what, dynamic.solve(1.0, 1.0, &o), "finite");
+    }
+    fails_with(
+        "far obstacle",
+        dynamic.solve(1.0, 1.0, &[20.0, 0.0, 0.3]),
+        "must lie in",
+    );
+    // The grid shares the checks and adds its own.
+    let grid =
+        |o: &[f32], b: [f32; 4], nx, ny| dynamic.solve_grid(o, b[0], b[1], b[2], b[3], nx, ny);
+    let unit = [-1.0, 1.0, -1.0, 1.0];
+    fails_with("grid nx 0", grid(&ok, unit, 0, 4), "nx");
+    fails_with("grid ny 513", grid(&ok, unit, 4, 513), "ny");
+    fails_with(
+        "grid empty x",
+        grid(&ok, [1.0, 1.0, -1.0, 1.0], 4, 4),
+        "xmin < xmax",
+    );
+    fails_with(
+        "grid NaN",
+        grid(&ok, [f32::NAN, 1.0, -1.0, 1.0], 4, 4),
+        "finite",
+    );
+    fails_with("grid radius", grid(&[0.5, 0.5, 0.0], unit, 4, 4), "radius");
+    fails_with(
+        "grid far",
+        grid(&ok, [-12.0, 1.0, -1.0, 1.0], 4, 4),
+        "must lie in",
+    );
+    fails_with(
+        "error grid five obstacles",
+        dynamic.error_grid(&ok.repeat(5), -1.0, 1.0, -1.0, 1.0, 4, 4),
+        "at most 4",
+    );
+    // And a good call still works after all that.
+    assert_eq!(dynamic.solve(1.0, 1.0, &ok).unwrap().theta().len(), DOF);
+}
+
+#[test]
+fn good_calls_match_the_fixture() {
+    let golden = committed();
+    let (mut forward_worst, mut solve_worst, mut points_worst) = (0f32, 0f32, 0f32);
+    for (case, file) in golden.cases.iter().zip(MODELS) {
+        let s = Solver::from_bytes(file.bytes, None).unwrap();
+        assert_eq!(s.task(), case.header.task.name(), "{}", file.path);
+        assert_eq!(s.heads(), case.header.heads, "{}", file.path);
+
+        let out = s.forward(&case.rows).unwrap();
+        assert_eq!(out.len(), case.out.selected.len(), "{}", file.path);
+        let d = max_diff(&out, &case.out.selected);
+        assert!(d <= 1e-5, "{}: forward differs by {d:e}", file.path);
+        forward_worst = forward_worst.max(d);
+
+        // One goal at a time, as the page asks: the random instances are valid problems.
+        let arm = Arm::new(s.link_lengths().try_into().unwrap());
+        let random = case.header.groups[0].1;
+        for r in (0..random).step_by(5) {
+            let row = &case.rows[r * INPUT_DIM..(r + 1) * INPUT_DIM];
+            let p = decode(row).unwrap();
+            let triples: Vec<f32> = p
+                .obstacles
+                .iter()
+                .filter(|o| o.dynamic)
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+                .collect();
+            let sol = s.solve(p.goal.x, p.goal.y, &triples).unwrap();
+            let want = &case.out.selected[r * DOF..(r + 1) * DOF];
+            let d = max_diff(&sol.theta(), want);
+            assert!(d <= 1e-5, "{} row {r}: solve differs by {d:e}", file.path);
+            solve_worst = solve_worst.max(d);
+            // The points are the forward kinematics of those angles (within what 1e-5 rad moves them).
+            let theta = [want[0], want[1], want[2]];
+            let native: Vec<f32> = arm
+                .joint_positions(&theta)
+                .iter()
+                .flat_map(|q| [q.x, q.y])
+                .collect();
+            let d = max_diff(&sol.points(), &native);
+            assert!(d <= 1e-4, "{} row {r}: points differ by {d:e}", file.path);
+            points_worst = points_worst.max(d);
+            let ee = glam::Vec2::new(sol.points()[4], sol.points()[5]);
+            assert!(((ee - p.goal).length() - sol.error()).abs() <= 1e-6);
+        }
+    }
+    report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5), solve theta {solve_worst:.3e} (bound 1e-5), solve points {points_worst:.3e} (bound 1e-4)");
+}
+
+fn max_diff(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            if x.is_nan() || y.is_nan() {
+                f32::INFINITY
+            } else {
+                (x - y).abs()
+            }
+        })
+        .fold(0.0, f32::max)
+}
