@@ -11,6 +11,7 @@ use crate::arm::DOF;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
+use crate::refine::RefineOptions;
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
@@ -55,6 +56,25 @@ impl Solver {
     pub fn solve(&self, goal_x: f32, goal_y: f32, obstacles: &[f32]) -> Result<Solution, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
         self.solve_problem(&problem)
+    }
+
+    /// [`Solver::solve`], then a few numerical refinement steps from the network's hypotheses
+    /// (`ldl_ik::refine` with its default budget): near-exact reach, limits and obstacles kept.
+    #[wasm_bindgen(js_name = solveRefined)]
+    pub fn solve_refined(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+    ) -> Result<Solution, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let r = self
+            .inner
+            .solve_refined(&problem, &RefineOptions::default())
+            .map_err(js)?;
+        Ok(Solution::from(
+            self.inner.solution(r.theta, &problem, r.start),
+        ))
     }
 
     /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
@@ -333,7 +353,8 @@ impl Solution {
         self.inner.outcome.violations.none()
     }
 
-    /// Which of the network's hypotheses was chosen.
+    /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
+    /// refinement succeeded from (the heads first, numbers past them are its further starts).
     #[wasm_bindgen(getter)]
     pub fn head(&self) -> usize {
         self.inner.head
