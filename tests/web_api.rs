@@ -135,6 +135,7 @@ fn bad_goals_and_obstacles_are_js_errors() {
         ("-inf goal x", f32::NEG_INFINITY, 1.0),
     ] {
         fails_with(what, dynamic.solve(x, y, &ok), "finite");
+        fails_with(what, dynamic.solve_refined(x, y, &ok), "finite");
     }
     fails_with("far goal", dynamic.solve(11.0, 0.0, &ok), "must lie in");
     fails_with(
@@ -148,6 +149,11 @@ fn bad_goals_and_obstacles_are_js_errors() {
         "at most 4",
     );
     fails_with(
+        "five obstacles, refined",
+        dynamic.solve_refined(1.0, 1.0, &ok.repeat(5)),
+        "at most 4",
+    );
+    fails_with(
         "obstacle on a task without dynamic obstacles",
         fixed.solve(1.0, 1.0, &ok),
         "at most 0",
@@ -157,6 +163,7 @@ fn bad_goals_and_obstacles_are_js_errors() {
         ("negative radius", [0.5, 0.5, -0.1]),
     ] {
         fails_with(what, dynamic.solve(1.0, 1.0, &o), "radius");
+        fails_with(what, dynamic.solve_refined(1.0, 1.0, &o), "radius");
     }
     for (what, o) in [
         ("NaN radius", [0.5, 0.5, f32::NAN]),
