@@ -17,6 +17,10 @@ pub enum Error {
         value: f32,
     },
 
+    /// A value that must be positive was zero or negative.
+    #[error("{what} must be positive, found {value}")]
+    NotPositive { what: &'static str, value: f32 },
+
     /// More obstacles than the 20-value encoding has slots for.
     #[error("at most {max} obstacles fit the encoding, found {found}")]
     TooManyObstacles { max: usize, found: usize },

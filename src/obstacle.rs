@@ -21,10 +21,8 @@ impl Circle {
         finite("obstacle y", center.y)?;
         finite("obstacle radius", radius)?;
         if radius <= 0.0 {
-            return Err(Error::OutOfRange {
+            return Err(Error::NotPositive {
                 what: "obstacle radius",
-                min: f32::MIN_POSITIVE,
-                max: f32::MAX,
                 value: radius,
             });
         }
