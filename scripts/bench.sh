@@ -15,9 +15,10 @@ export RAYON_NUM_THREADS=1
 
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
-out=target/bench
+target=${CARGO_TARGET_DIR:-target}
+out=$target/bench
 mkdir -p "$out"
-rm -rf target/criterion/forward target/criterion/peak
+rm -rf "$target/criterion/forward" "$target/criterion/peak"
 
 need() { command -v "$1" >/dev/null || { echo "bench.sh: $1 not found ($2)" >&2; exit 1; }; }
 need node "Node.js runs the wasm bench and prints the table"
@@ -48,10 +49,10 @@ wasm node
 # Headless Chromium through chromedriver; the runner adds --headless and --no-sandbox itself.
 wasm chromium WASM_BINDGEN_USE_BROWSER=1
 
-node - "$out" <<'EOF'
+node - "$out" "$target/criterion" <<'EOF'
 // Reads criterion's samples and the wasm logs; prints the markdown table.
 const fs = require("fs"), path = require("path");
-const out = process.argv[2];
+const [out, criterionDir] = process.argv.slice(2);
 const batches = [1, 8, 64, 512];
 // The paper's Table 2 (GTX 1050M GPU), ms per example -> µs per example.
 const paper = { 1: 329, 8: 38.7, 64: 4.78, 512: 0.595 };
@@ -61,7 +62,7 @@ const targets = { native: { 1: 5, 512: 1.2 }, chromium: { 1: 12, 512: 4 } };
 
 const quantile = (xs, p) => xs[Math.round((xs.length - 1) * p)];
 function criterion(id) {
-  const file = path.join("target/criterion", id, "new/sample.json");
+  const file = path.join(criterionDir, id, "new/sample.json");
   const s = JSON.parse(fs.readFileSync(file, "utf8"));
   const t = s.times.map((ns, i) => ns / s.iters[i] / 1e3).sort((a, b) => a - b); // µs/iter
   return { median: quantile(t, 0.5), lo: quantile(t, 0.25), hi: quantile(t, 0.75), n: t.length };

@@ -263,16 +263,6 @@ impl WithSimd for Run<'_> {
 /// Panels per tile for one batch row: enough independent accumulators to hide FMA latency.
 const NP1: usize = 8;
 
-/// Panels per tile for four batch rows, within the register file (16 vector registers up to
-/// AVX2 and in V8's simd128, 32 with AVX-512).
-fn np4(lanes: usize) -> usize {
-    if lanes >= 16 {
-        4
-    } else {
-        2
-    }
-}
-
 /// `m` rows of `x` (stride `xs`) through `layer` into `y` (stride `ys`).
 #[inline(always)]
 fn layer_forward<S: Simd>(
@@ -284,38 +274,89 @@ fn layer_forward<S: Simd>(
     y: &mut [f32],
     ys: usize,
 ) {
+    // Tiles sized to the register file: 32 vector registers with AVX-512 hold 8 rows × 3
+    // panels of accumulators; 16 (AVX2, and V8's simd128 on x86) hold 4 rows × 2 panels.
+    let full = if S::F32_LANES >= 16 {
+        blocks::<S, 8>(simd, layer, x, xs, m, y, ys, 3)
+    } else {
+        blocks::<S, 4>(simd, layer, x, xs, m, y, ys, 2)
+    };
+    // Leftover rows one at a time, with wide groups for enough independent accumulators.
+    for r in full..m {
+        for (p, np) in groups(layer.panels, NP1) {
+            go::<S, 1>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+        }
+    }
+}
+
+/// Whole blocks of `MR` rows, panel group by panel group (a group's weights stay in L1 while
+/// the chunk's rows stream past); returns the rows done.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn blocks<S: Simd, const MR: usize>(
+    simd: S,
+    layer: &Layer,
+    x: &[f32],
+    xs: usize,
+    m: usize,
+    y: &mut [f32],
+    ys: usize,
+    max: usize,
+) -> usize {
+    let full = m / MR * MR;
+    for (p, np) in groups(layer.panels, max) {
+        for r in (0..full).step_by(MR) {
+            go::<S, MR>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+        }
+    }
+    full
+}
+
+/// One `MR`-row tile over panels `p0..p0 + np`, `np` made a constant.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn go<S: Simd, const MR: usize>(
+    simd: S,
+    layer: &Layer,
+    x: &[f32],
+    xs: usize,
+    y: &mut [f32],
+    ys: usize,
+    p0: usize,
+    np: usize,
+) {
+    // No closures on this path: pulp's target features reach only code inlined into
+    // `with_simd`.
     let (w, _) = S::as_simd_f32s(&layer.weights);
     let (b, _) = S::as_simd_f32s(&layer.bias);
-    let k = layer.k;
-    // No closures in here: pulp's target features reach only code inlined into `with_simd`.
-    let mut r = 0;
-    while r < m {
-        let mr = if m - r >= 4 { 4 } else { 1 };
-        let max = if mr == 4 { np4(S::F32_LANES) } else { NP1 };
-        let (x, y) = (&x[r * xs..], &mut y[r * ys..]);
-        // As few groups of at most `max` panels as possible, sized evenly (13 → 7 + 6, not
-        // 8 + 4 + 1, so no group is left latency-bound).
-        let count = layer.panels.div_ceil(max);
-        let mut p0 = 0;
-        for g in 0..count {
-            let np = (layer.panels - p0).div_ceil(count - g);
-            macro_rules! go {
-                ($mr:literal: $($np:literal)*) => {
-                    match np {
-                        $($np => tile::<S, $mr, $np>(simd, x, xs, k, w, b, p0, layer.relu, y, ys),)*
-                        _ => unreachable!("invariant: np <= max"),
-                    }
-                };
+    let (k, relu) = (layer.k, layer.relu);
+    macro_rules! arms {
+        ($($n:literal)*) => {
+            match np {
+                $($n => tile::<S, MR, $n>(simd, x, xs, k, w, b, p0, relu, y, ys),)*
+                _ => unreachable!("invariant: groups fit the tiles instantiated here"),
             }
-            if mr == 4 {
-                go!(4: 1 2 3 4)
-            } else {
-                go!(1: 1 2 3 4 5 6 7 8)
-            }
-            p0 += np;
-        }
-        r += mr;
+        };
     }
+    // Multi-row tiles take at most 3 panels (see `layer_forward`); only those are compiled.
+    if MR == 1 {
+        arms!(1 2 3 4 5 6 7 8)
+    } else {
+        arms!(1 2 3)
+    }
+}
+
+/// `(first panel, panels)` of as few groups of at most `max` as possible, sized evenly
+/// (13 → 7 + 6, not 8 + 4 + 1, so no group is left latency-bound).
+#[inline(always)]
+fn groups(panels: usize, max: usize) -> impl Iterator<Item = (usize, usize)> {
+    let count = panels.div_ceil(max);
+    (0..count).scan(0, move |p0, g| {
+        let np = (panels - *p0).div_ceil(count - g);
+        let group = (*p0, np);
+        *p0 += np;
+        Some(group)
+    })
 }
 
 /// `MR` rows × `NP` panels: `y = relu?(x · W + b)` with the accumulators in registers.
