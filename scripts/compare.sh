@@ -9,7 +9,7 @@ export RAYON_NUM_THREADS=1
 mkdir -p target
 cargo build --release -p trainer --quiet
 wasm=target/compare-wasm.jsonl
-cargo test --release --quiet --target wasm32-unknown-unknown --test wasm_compare \
+cargo test --release --target wasm32-unknown-unknown --test wasm_compare \
   -- --include-ignored --nocapture compare_full 2>/dev/null \
   | sed -n 's/^COMPARE //p' > "$wasm"
 test -s "$wasm" || { echo "no wasm timings in $wasm" >&2; exit 1; }
