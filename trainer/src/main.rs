@@ -32,9 +32,11 @@ enum Command {
     /// Network, network + refinement and numerical IK on the same instances (markdown).
     Compare(compare::Args),
     /// Trains models with Lagrangian dual learning.
-    Train(train::Args),
+    Train(Box<train::Args>),
     /// Prints the README's results table (paper checkpoint, paper recipe, ours).
     Report(report::Args),
+    /// Redraws a training run's SVG plot from its metrics log.
+    Plot(plot::Args),
 }
 
 /// Options every model-reading command shares.
@@ -69,6 +71,7 @@ fn main() -> Result<()> {
         Command::Solve(args) => solve::run(&args),
         Command::Train(args) => train::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Plot(args) => plot::run(&args),
         Command::Compare(args) => compare::run(&args),
     }
 }

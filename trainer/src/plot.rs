@@ -48,16 +48,23 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
         let x_max = records.last().map_or(1, |r| r.iteration).max(1) as f64;
         let xs: Vec<f64> = records.iter().map(|r| r.iteration as f64).collect();
 
-        let loss: Vec<f64> = records.iter().map(|r| r.loss.abs().max(1e-12)).collect();
-        let err: Vec<f64> = records.iter().map(|r| r.err_cm_mean.max(1e-6)).collect();
-        panel_log(
+        // Loss and error span decades: plotted as log10.
+        let log10 = |v: f64| v.abs().max(1e-12).log10();
+        let curves: Vec<(String, Vec<f64>)> = vec![
+            (
+                "log10 |loss| (mean over the iteration)".to_owned(),
+                records.iter().map(|r| log10(r.loss)).collect(),
+            ),
+            (
+                "log10 validation mean error (cm)".to_owned(),
+                records.iter().map(|r| log10(r.err_cm_mean)).collect(),
+            ),
+        ];
+        panel(
             &panels[0],
-            &format!("{task}: training loss and validation mean error"),
+            &format!("{task}: training loss and validation mean error (log10)"),
             x_max,
-            &[
-                ("|loss| (mean over the iteration)", &loss),
-                ("validation error (cm)", &err),
-            ],
+            &curves,
             &xs,
         )?;
 
@@ -70,7 +77,7 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
                 )
             })
             .collect();
-        panel_linear(&panels[1], "multipliers", x_max, &lambdas, &xs)?;
+        panel(&panels[1], "multipliers", x_max, &lambdas, &xs)?;
 
         // The position "violation" (error > 1 cm) is the error panel's story; keep the rates readable.
         let rates: Vec<(String, Vec<f64>)> = (1..c)
@@ -81,7 +88,7 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
                 )
             })
             .collect();
-        panel_linear(
+        panel(
             &panels[2],
             "validation violation rate (%)",
             x_max,
@@ -95,73 +102,25 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
-fn panel_log(
-    area: &Area,
-    title: &str,
-    x_max: f64,
-    series: &[(&str, &Vec<f64>)],
-    xs: &[f64],
-) -> Result<()> {
-    let all = series.iter().flat_map(|(_, v)| v.iter().copied());
-    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    let (lo, hi) = if lo.is_finite() {
-        (lo * 0.8, hi * 1.25)
-    } else {
-        (1e-3, 1.0)
-    };
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0f64..x_max, (lo..hi).log_scale())
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
-    chart
-        .configure_mesh()
-        .x_desc("iteration")
-        .draw()
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
-    for (i, (name, v)) in series.iter().enumerate() {
-        let color = series_color(i);
-        chart
-            .draw_series(LineSeries::new(
-                xs.iter().copied().zip(v.iter().copied()),
-                color,
-            ))
-            .map_err(|e| anyhow::anyhow!("{e}"))?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| anyhow::anyhow!("{e}"))
-        .context("drawing the legend")
-}
-
-fn panel_linear(
+fn panel(
     area: &Area,
     title: &str,
     x_max: f64,
     series: &[(String, Vec<f64>)],
     xs: &[f64],
 ) -> Result<()> {
-    let hi = series
+    let (lo, hi) = series
         .iter()
         .flat_map(|(_, v)| v.iter().copied())
-        .fold(0f64, f64::max)
-        .max(1e-3)
-        * 1.1;
+        .fold((0f64, 1e-3f64), |(a, b), v| (a.min(v), b.max(v)));
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (if lo < 0.0 { lo - pad } else { 0.0 }, hi + pad);
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 18))
         .margin(10)
         .x_label_area_size(30)
         .y_label_area_size(60)
-        .build_cartesian_2d(0f64..x_max, 0f64..hi)
+        .build_cartesian_2d(0f64..x_max, lo..hi)
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     chart
         .configure_mesh()
@@ -187,4 +146,23 @@ fn panel_linear(
         .draw()
         .map_err(|e| anyhow::anyhow!("{e}"))
         .context("drawing the legend")
+}
+
+/// `trainer plot`: redraws a run's SVG from its metrics log.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The task the log is for.
+    #[arg(long)]
+    pub task: TaskId,
+    /// The metrics log (JSON lines) written by `trainer train`.
+    #[arg(long)]
+    pub log: std::path::PathBuf,
+    /// The SVG to write.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    training_plot(&args.log, &args.out, args.task)
+        .with_context(|| format!("plotting {}", args.log.display()))
 }

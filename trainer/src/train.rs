@@ -99,8 +99,6 @@ impl Paths {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let settings = args.overrides.apply(Settings::preset(args.preset));
-    settings.validate()?;
     let tasks: Vec<TaskId> = match args.task {
         Some(t) => vec![t],
         None => TaskId::ALL.to_vec(),
@@ -110,6 +108,8 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let mut failures = Vec::new();
     for task in tasks {
+        let settings = args.overrides.apply(Settings::preset(args.preset, task));
+        settings.validate()?;
         let pb = progress_bar(task.name(), settings.total_steps() as u64, args.quiet);
         match train_task(task, &settings, args, &Paths::new(args, task), &pb) {
             Ok(line) => {

@@ -1,7 +1,7 @@
 //! Every training setting, the two presets, and the command-line overrides.
 
 use clap::ValueEnum;
-use ldl_ik::Architecture;
+use ldl_ik::{Architecture, TaskId};
 use serde::{Deserialize, Serialize};
 
 /// A named set of defaults.
@@ -132,8 +132,8 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// The defaults of `preset`.
-    pub fn preset(preset: Preset) -> Self {
+    /// The defaults of `preset` for `task`.
+    pub fn preset(preset: Preset, task: TaskId) -> Self {
         match preset {
             Preset::Paper => Self {
                 preset,
@@ -163,16 +163,18 @@ impl Settings {
             },
             Preset::Ours => Self {
                 preset,
+                // Several heads (winner-takes-all) cut collisions 4x on p-jl-4d; on p, with no
+                // constraint to choose between branches, one head measured better (ablation).
                 architecture: Architecture {
                     depth: 8,
                     width: 100,
-                    heads: 4,
+                    heads: if task == TaskId::P { 1 } else { 4 },
                 },
                 batch: 256,
                 lr: 1e-3,
                 lr_final: 1e-5,
                 schedule: Schedule::Cosine,
-                iterations: 200,
+                iterations: 250,
                 steps_per_iteration: 200,
                 train_instances: 40_000,
                 validation_instances: 4_000,
