@@ -2,7 +2,7 @@
 # The README's refinement table: network alone, network + refine and numerical IK on the same
 # fresh instances (default 4000 per task, test seed 0), timed natively and in wasm (Node).
 # Usage: scripts/compare.sh [trainer compare options, e.g. --instances 1000 --models DIR]
-# (the wasm column always uses the committed models in www/models/ours, 4000 instances).
+# (the wasm column always uses the committed models in www/models/{ours,compact}, 4000 instances).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export RAYON_NUM_THREADS=1

@@ -262,6 +262,12 @@ impl WithSimd for Run<'_> {
 
 /// Panels per tile for one batch row: enough independent accumulators to hide FMA latency.
 const NP1: usize = 8;
+/// The same with 4-lane vectors (simd128), whose engines have 16 vector registers: 6
+/// accumulators, 6 weight vectors and a broadcast fit; 8 spilled (3 × 32 ran 1.5× slower).
+const NP1_4_LANES: usize = 6;
+
+/// Outputs up to which a layer counts as narrow (see `layer_forward`).
+const NARROW: usize = 48;
 
 /// `m` rows of `x` (stride `xs`) through `layer` into `y` (stride `ys`).
 #[inline(always)]
@@ -274,6 +280,20 @@ fn layer_forward<S: Simd>(
     y: &mut [f32],
     ys: usize,
 ) {
+    // With 8- or 16-lane vectors a narrow layer (a compact network's, or an output layer)
+    // has too few panels to fill the FMA pipeline from one row, so it goes row by row
+    // through `tile1`, whatever the batch: a row's outputs never depend on the batch it came
+    // in. (With 4 lanes the same layer has enough panels; `tile1` measured slower there.)
+    if S::F32_LANES >= 8 && layer.panels * S::F32_LANES <= NARROW {
+        let max = 3;
+        for r in 0..m {
+            let (x, y) = (&x[r * xs..], &mut y[r * ys..]);
+            for (p, np) in groups(layer.panels, max) {
+                go::<S, 1>(simd, layer, x, xs, y, ys, p, np);
+            }
+        }
+        return;
+    }
     // Tiles sized to the register file: 32 vector registers with AVX-512 hold 8 rows × 3
     // panels of accumulators; 16 (AVX2, and V8's simd128 on x86) hold 4 rows × 2 panels.
     let full = if S::F32_LANES >= 16 {
@@ -283,7 +303,10 @@ fn layer_forward<S: Simd>(
     };
     // Leftover rows one at a time, with wide groups for enough independent accumulators.
     for r in full..m {
-        for (p, np) in groups(layer.panels, NP1) {
+        for (p, np) in groups(
+            layer.panels,
+            if S::F32_LANES >= 8 { NP1 } else { NP1_4_LANES },
+        ) {
             go::<S, 1>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
         }
     }
@@ -339,7 +362,17 @@ fn go<S: Simd, const MR: usize>(
         };
     }
     // Multi-row tiles take at most 3 panels (see `layer_forward`); only those are compiled.
-    if MR == 1 {
+    // One row of a narrow layer has too few accumulators to hide the FMA latency, so it
+    // splits the inputs over several chains (`layer_forward` sends every row of a narrow
+    // layer here, and only those).
+    if MR == 1 && S::F32_LANES >= 8 {
+        match np {
+            1 => tile1::<S, 1, 4>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
+            2 => tile1::<S, 2, 4>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
+            3 => tile1::<S, 3, 2>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
+            _ => arms!(4 5 6 7 8),
+        }
+    } else if MR == 1 {
         arms!(1 2 3 4 5 6 7 8)
     } else {
         arms!(1 2 3)
@@ -393,6 +426,50 @@ fn tile<S: Simd, const MR: usize, const NP: usize>(
         for (j, &a) in acc.iter().enumerate() {
             row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
         }
+    }
+}
+
+/// One row × `NP` panels like [`tile`], the `k` inputs dealt round-robin to `CH` independent
+/// accumulator chains that are summed at the end (in a fixed order: deterministic).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn tile1<S: Simd, const NP: usize, const CH: usize>(
+    simd: S,
+    x: &[f32],
+    k: usize,
+    w: &[S::f32s],
+    b: &[S::f32s],
+    p0: usize,
+    relu: bool,
+    y: &mut [f32],
+) {
+    let x = &x[..k];
+    let wp: [&[S::f32s]; NP] = std::array::from_fn(|j| &w[(p0 + j) * k..][..k]);
+    let zero = simd.splat_f32s(0.0);
+    let mut acc = [[zero; NP]; CH];
+    acc[0] = std::array::from_fn(|j| b[p0 + j]);
+    let whole = k / CH * CH;
+    for i in (0..whole).step_by(CH) {
+        for c in 0..CH {
+            let xv = simd.splat_f32s(x[i + c]);
+            for j in 0..NP {
+                acc[c][j] = simd.mul_add_e_f32s(xv, wp[j][i + c], acc[c][j]);
+            }
+        }
+    }
+    for i in whole..k {
+        let xv = simd.splat_f32s(x[i]);
+        for j in 0..NP {
+            acc[0][j] = simd.mul_add_e_f32s(xv, wp[j][i], acc[0][j]);
+        }
+    }
+    let (row, _) = S::as_mut_simd_f32s(y);
+    for j in 0..NP {
+        let mut a = acc[0][j];
+        for chain in &acc[1..] {
+            a = simd.add_f32s(a, chain[j]);
+        }
+        row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
     }
 }
 
@@ -468,9 +545,16 @@ mod tests {
 
     #[test]
     fn matches_candle_on_odd_shapes_and_several_heads() {
-        for (i, (depth, width, heads)) in [(1, 1, 1), (2, 37, 4), (3, 100, 2), (4, 129, 3)]
-            .into_iter()
-            .enumerate()
+        for (i, (depth, width, heads)) in [
+            (1, 1, 1),
+            (2, 37, 4),
+            (3, 32, 4),
+            (2, 48, 1),
+            (3, 100, 2),
+            (4, 129, 3),
+        ]
+        .into_iter()
+        .enumerate()
         {
             let arch = Architecture {
                 depth,
@@ -485,14 +569,25 @@ mod tests {
 
     #[test]
     fn reuses_its_buffers_across_batch_sizes() {
-        let mlp = fresh(Architecture::PAPER, 2);
-        let kernel = Kernel::from_mlp(&mlp).unwrap();
-        let big = random_rows(70, 5);
-        let small = &big[..INPUT_DIM];
-        let once = kernel.forward(small).unwrap();
-        kernel.forward(&big).unwrap();
-        assert_eq!(kernel.forward(small).unwrap(), once);
-        assert_eq!(&kernel.forward(&big).unwrap()[..once.len()], &once[..]);
+        // The paper's shape (wide hidden layers, narrow output) and the compact one (narrow
+        // throughout): a row's outputs are bit-identical alone and inside a batch.
+        for arch in [Architecture::PAPER, Architecture::COMPACT] {
+            let mlp = fresh(arch, 2);
+            let kernel = Kernel::from_mlp(&mlp).unwrap();
+            let big = random_rows(70, 5);
+            let small = &big[..INPUT_DIM];
+            let once = kernel.forward(small).unwrap();
+            kernel.forward(&big).unwrap();
+            assert_eq!(kernel.forward(small).unwrap(), once, "{arch:?}");
+            let batched = kernel.forward(&big).unwrap();
+            assert_eq!(&batched[..once.len()], &once[..], "{arch:?}");
+            let last = &big[69 * INPUT_DIM..];
+            assert_eq!(
+                kernel.forward(last).unwrap(),
+                &batched[69 * once.len()..],
+                "{arch:?}"
+            );
+        }
     }
 
     #[test]

@@ -27,6 +27,14 @@ impl Architecture {
         heads: 1,
     };
 
+    /// The compact network that starts refinement (`www/models/compact`): 3 × 16, one head
+    /// (931 parameters); the trainer's `compact` preset gives `p-jl-4s` two.
+    pub const COMPACT: Architecture = Architecture {
+        depth: 3,
+        width: 16,
+        heads: 1,
+    };
+
     /// Outputs per row: `heads × DOF`.
     pub fn outputs(&self) -> usize {
         self.heads * DOF

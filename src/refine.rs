@@ -37,8 +37,10 @@ const START_DRAWS: usize = 8;
 /// How hard to refine: iteration budget, restarts, tolerance and the penalty's settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RefineOptions {
-    /// Levenberg–Marquardt iterations (cost evaluations) per start at most.
+    /// Levenberg–Marquardt iterations (cost evaluations) per given start at most.
     pub iterations: usize,
+    /// Iterations per random restart at most.
+    pub restart_iterations: usize,
     /// Random starts, uniform over the joint range (redrawn while they collide), tried after
     /// the given ones fail; seeded by `seed` and the problem.
     pub restarts: usize,
@@ -55,9 +57,12 @@ pub struct RefineOptions {
 }
 
 impl RefineOptions {
-    /// Refining a network's hypotheses: 20 iterations per start, then up to 10 random restarts.
+    /// Refining a network's hypotheses: 20 iterations per start; if none succeeds, the
+    /// numerical baseline's random restarts (the same ones, 100 iterations each), so the
+    /// network path gives up only where the baseline's restarts would too.
     pub const NETWORK: Self = Self {
         iterations: 20,
+        restart_iterations: 100,
         restarts: 10,
         tolerance_m: 1e-5,
         margin_m: 5e-6,
@@ -70,6 +75,7 @@ impl RefineOptions {
     /// up to 10 random restarts.
     pub const NUMERICAL: Self = Self {
         iterations: 100,
+        restart_iterations: 100,
         ..Self::NETWORK
     };
 
@@ -143,16 +149,29 @@ pub fn refine(
     starts: &[[f32; DOF]],
     options: &RefineOptions,
 ) -> Result<Refined> {
+    for &v in starts.iter().flatten() {
+        finite("refinement start angle", v)?;
+    }
+    refine_starts(task, arm, problem, starts.len(), |k| starts[k], options)
+}
+
+/// [`refine`] over `count` starts made on demand by `start(k)` (finite, checked by the
+/// caller), so that starts never needed are never made.
+fn refine_starts(
+    task: &Task,
+    arm: &Arm,
+    problem: &Problem,
+    count: usize,
+    start: impl Fn(usize) -> [f32; DOF],
+    options: &RefineOptions,
+) -> Result<Refined> {
     options.check()?;
-    if starts.is_empty() && options.restarts == 0 {
+    if count == 0 && options.restarts == 0 {
         return Err(Error::BadLength {
             what: "refinement starts",
             expected: "at least one when there are no restarts".to_owned(),
             found: 0,
         });
-    }
-    for &v in starts.iter().flatten() {
-        finite("refinement start angle", v)?;
     }
     let lm = Lm {
         task,
@@ -163,17 +182,21 @@ pub fn refine(
     let mut rng: Option<ChaCha8Rng> = None;
     let mut used = 0;
     let mut best: Option<(f32, [f32; DOF], usize)> = None;
-    for k in 0..starts.len() + options.restarts {
-        let start = match starts.get(k) {
-            Some(&s) => s,
-            None => {
-                let rng = rng.get_or_insert_with(|| {
-                    ChaCha8Rng::seed_from_u64(problem_seed(options.seed, problem))
-                });
-                lm.random_start(rng)
-            }
+    for k in 0..count + options.restarts {
+        let theta = if k < count {
+            start(k)
+        } else {
+            let rng = rng.get_or_insert_with(|| {
+                ChaCha8Rng::seed_from_u64(problem_seed(options.seed, problem))
+            });
+            lm.random_start(rng)
         };
-        let (theta, iterations, converged) = lm.run(start);
+        let budget = if k < count {
+            options.iterations
+        } else {
+            options.restart_iterations
+        };
+        let (theta, iterations, converged) = lm.run(theta, budget);
         used += iterations;
         if converged {
             return Ok(lm.result(theta, used, k));
@@ -186,6 +209,10 @@ pub fn refine(
     let (_, theta, k) = best.expect("invariant: at least one start was refined");
     Ok(lm.result(theta, used, k))
 }
+
+/// Output values of one problem that [`Solver::solve_refined`] keeps on the stack (eight
+/// heads); a model with more heads uses the heap.
+const STACK_OUTPUTS: usize = 8 * DOF;
 
 impl Solver {
     /// Solves with the network, then refines its hypotheses best first (by
@@ -203,39 +230,67 @@ impl Solver {
             rows.extend_from_slice(&encode(self.task(), p)?);
         }
         let raw = self.forward_raw(&rows)?;
-        let heads = self.model().meta.architecture.heads;
+        let outputs = raw.len() / problems.len();
         problems
             .iter()
-            .zip(raw.chunks_exact(heads * DOF))
-            .map(|(problem, hyps)| {
-                let mut order: Vec<(usize, [f32; DOF])> = hyps
-                    .chunks_exact(DOF)
-                    .map(|h| [h[0], h[1], h[2]])
-                    .enumerate()
-                    .collect();
-                if heads > 1 {
-                    let score =
-                        |h: &[f32; DOF]| selection_score(self.task(), self.arm(), h, problem);
-                    order.sort_by(|a, b| score(&a.1).total_cmp(&score(&b.1)));
-                }
-                let mirrors: Vec<(usize, [f32; DOF])> = order
-                    .iter()
-                    .map(|&(head, h)| (heads + head, mirrored(&h, problem.goal)))
-                    .collect();
-                order.extend(mirrors);
-                let starts: Vec<[f32; DOF]> = order.iter().map(|&(_, h)| h).collect();
-                let mut r = refine(self.task(), self.arm(), problem, &starts, options)?;
-                if let Some(&(head, _)) = order.get(r.start) {
-                    r.start = head;
-                }
-                Ok(r)
-            })
+            .zip(raw.chunks_exact(outputs))
+            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options))
             .collect()
     }
 
-    /// [`Solver::solve_refined_batch`] for one problem.
+    /// [`Solver::solve_refined_batch`] for one problem, without allocating for models of up
+    /// to eight heads (the path a live page or a control loop takes).
     pub fn solve_refined(&self, problem: &Problem, options: &RefineOptions) -> Result<Refined> {
-        Ok(self.solve_refined_batch(std::slice::from_ref(problem), options)?[0])
+        let row = encode(self.task(), problem)?;
+        let outputs = self.model().meta.architecture.heads * DOF;
+        let mut stack = [0f32; STACK_OUTPUTS];
+        let mut heap = Vec::new();
+        let hyps = if outputs <= STACK_OUTPUTS {
+            &mut stack[..outputs]
+        } else {
+            heap.resize(outputs, 0.0);
+            &mut heap[..]
+        };
+        self.forward_raw_into(&row, hyps)?;
+        self.refine_hypotheses(problem, hyps, options)
+    }
+
+    /// Refines one problem's raw network outputs (`heads × DOF` angles).
+    fn refine_hypotheses(
+        &self,
+        problem: &Problem,
+        hyps: &[f32],
+        options: &RefineOptions,
+    ) -> Result<Refined> {
+        for &v in hyps {
+            finite("network output angle", v)?;
+        }
+        let heads = hyps.len() / DOF;
+        let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
+        // Heads best first, each scored once.
+        let mut order: Vec<(f32, usize)> = Vec::new();
+        if heads > 1 {
+            order.extend((0..heads).map(|h| {
+                let score = selection_score(self.task(), self.arm(), &head(h), problem);
+                (score, h)
+            }));
+            order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let ranked = |k: usize| order.get(k).map_or(k, |&(_, h)| h);
+        let start = |k: usize| {
+            if k < heads {
+                head(ranked(k))
+            } else {
+                mirrored(&head(ranked(k - heads)), problem.goal)
+            }
+        };
+        let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
+        if r.start < heads {
+            r.start = ranked(r.start);
+        } else if r.start < 2 * heads {
+            r.start = heads + ranked(r.start - heads);
+        }
+        Ok(r)
     }
 }
 
@@ -246,6 +301,8 @@ pub enum Method {
     Network,
     /// The network, then refinement ([`Solver::solve_refined`], [`RefineOptions::NETWORK`]).
     NetworkRefined,
+    /// A compact network (`www/models/compact`), then the same refinement: the fast path.
+    CompactRefined,
     /// The numerical method alone from [`HOME_POSE`], no restarts ([`RefineOptions::NUMERICAL`]).
     FixedPose,
     /// The numerical method from [`HOME_POSE`], then random restarts ([`RefineOptions::NUMERICAL`]).
@@ -253,10 +310,11 @@ pub enum Method {
 }
 
 impl Method {
-    /// All four, in table order.
-    pub const ALL: [Method; 4] = [
+    /// All five, in table order.
+    pub const ALL: [Method; 5] = [
         Method::Network,
         Method::NetworkRefined,
+        Method::CompactRefined,
         Method::FixedPose,
         Method::Restarts,
     ];
@@ -266,17 +324,24 @@ impl Method {
         match self {
             Method::Network => "network",
             Method::NetworkRefined => "network+refine",
+            Method::CompactRefined => "compact+refine",
             Method::FixedPose => "numerical-fixed",
             Method::Restarts => "numerical-restarts",
         }
     }
 
-    /// Solves `problem` this way (the numerical ones use only the solver's task and arm).
+    /// Whether [`Method::solve`] should be given the compact model rather than the main one.
+    pub fn uses_compact_model(self) -> bool {
+        self == Method::CompactRefined
+    }
+
+    /// Solves `problem` this way with `solver`: the main model, or the compact one if
+    /// [`Method::uses_compact_model`] (the numerical ones use only its task and arm).
     pub fn solve(self, solver: &Solver, problem: &Problem) -> Result<Outcome> {
         let (task, arm) = (solver.task(), solver.arm());
         Ok(match self {
             Method::Network => solver.solve(problem)?.outcome,
-            Method::NetworkRefined => {
+            Method::NetworkRefined | Method::CompactRefined => {
                 solver
                     .solve_refined(problem, &RefineOptions::NETWORK)?
                     .outcome
@@ -323,11 +388,11 @@ struct Linearized {
 
 impl Lm<'_> {
     /// Refines one start: `(θ, iterations used, converged)`.
-    fn run(&self, start: [f32; DOF]) -> ([f32; DOF], usize, bool) {
+    fn run(&self, start: [f32; DOF], budget: usize) -> ([f32; DOF], usize, bool) {
         let mut theta = self.project(start);
         let mut here = self.linearize(&theta);
         let mut lambda = f64::from(self.options.damping);
-        for it in 0..self.options.iterations {
+        for it in 0..budget {
             if here.converged {
                 return (theta, it, true);
             }
@@ -345,7 +410,7 @@ impl Lm<'_> {
                 lambda *= 10.0;
             }
         }
-        (theta, self.options.iterations, here.converged)
+        (theta, budget, here.converged)
     }
 
     /// Scores the final angles.

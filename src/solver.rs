@@ -73,6 +73,12 @@ impl Solver {
         self.kernel.forward(rows)
     }
 
+    /// [`Solver::forward_raw`] into a caller's buffer of `N × heads × DOF` values.
+    pub fn forward_raw_into(&self, rows: &[f32], out: &mut [f32]) -> Result<()> {
+        rows_in(rows)?;
+        self.kernel.forward_into(rows, out)
+    }
+
     /// The network on `rows`, one hypothesis chosen per row: `N × DOF` angles (radians).
     pub fn forward(&self, rows: &[f32]) -> Result<Vec<f32>> {
         let raw = self.forward_raw(rows)?;

@@ -1,4 +1,4 @@
-//! Guards the committed models (www/models/{ours,paper-recipe}): each one decodes into the
+//! Guards the committed models (www/models/{ours,compact,paper-recipe}): each one decodes into the
 //! current architecture, says what it is, fits the page's size budget, and still scores, on a
 //! small fresh sample, within the metrics recorded in it at the end of training.
 //!
@@ -140,6 +140,13 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
 fn our_models_load_and_score_as_recorded() {
     for (task, bytes) in models!("ours") {
         check("ours", task, bytes);
+    }
+}
+
+#[test]
+fn compact_models_load_and_score_as_recorded() {
+    for (task, bytes) in models!("compact") {
+        check("compact", task, bytes);
     }
 }
 

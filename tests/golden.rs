@@ -244,7 +244,8 @@ fn perturbed_kinematics_penalties_and_inputs_are_reported() {
             _ => &mut case.out.selected,
         };
         let i = values.len() / 2;
-        values[i] += 2.0 * quantity.tolerance().max(values[i].abs() * f32::EPSILON);
+        // Twice the bound, relative for large values where the bound is relative.
+        values[i] += 2.0 * quantity.tolerance() * values[i].abs().max(1.0);
         let c = compare(golden, &other);
         let failures = c.failures();
         assert_eq!(failures.len(), 1, "{section}: {failures:#?}");

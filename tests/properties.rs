@@ -169,4 +169,5 @@ fn encoding_round_trips_and_marks_static_and_dynamic() {
 #[test]
 fn paper_arch_has_the_papers_parameter_count() {
     assert_eq!(ldl_ik::Architecture::PAPER.parameters(), 73_103);
+    assert_eq!(ldl_ik::Architecture::COMPACT.parameters(), 931);
 }

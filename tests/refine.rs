@@ -232,12 +232,13 @@ fn the_iteration_budget_is_kept() {
     let arm = Arm::default();
     let options = RefineOptions {
         iterations: 3,
+        restart_iterations: 5,
         restarts: 2,
         ..RefineOptions::NETWORK
     };
     for i in instances(&task, 100) {
         let r = refine(&task, &arm, &i.problem, &[HOME_POSE], &options).unwrap();
-        assert!(r.iterations <= 3 * options.iterations, "{r:?}");
+        assert!(r.iterations <= 3 + 2 * 5, "{r:?}");
         assert!(r.start < 3);
     }
 }
@@ -285,12 +286,16 @@ fn method_names_are_distinct() {
     assert_eq!(names.len(), Method::ALL.len());
 }
 
-/// The committed models, refined: at least 99.5 % success@1mm on fresh instances of each task.
+/// The committed models, main and compact, refined: at least 99.5 % success@1mm on fresh
+/// instances of each task, nearly all from the network's hypotheses.
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn the_committed_models_refine_to_the_target() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("www/models/ours");
-    for id in TaskId::ALL {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (dir, id) in ["www/models/ours", "www/models/compact"]
+        .into_iter()
+        .flat_map(|d| TaskId::ALL.map(|id| (root.join(d), id)))
+    {
         let path = dir.join(format!("{id}.safetensors"));
         let bytes = std::fs::read(&path)
             .unwrap_or_else(|e| panic!("committed model {} is missing: {e}", path.display()));
@@ -306,12 +311,20 @@ fn the_committed_models_refine_to_the_target() {
             .unwrap();
         let ok = refined.iter().filter(|r| r.outcome.success(0.001)).count();
         let pct = 100.0 * ok as f64 / problems.len() as f64;
-        assert!(pct >= 99.5, "{id}: network + refine success@1mm {pct:.2} %");
+        assert!(
+            pct >= 99.5,
+            "{path:?}: network + refine success@1mm {pct:.2} %"
+        );
+        // The one-problem path (no allocation) gives exactly the batch path's answers.
+        for (p, r) in problems.iter().zip(&refined).take(200) {
+            let one = solver.solve_refined(p, &RefineOptions::NETWORK).unwrap();
+            assert_eq!(one, *r, "{path:?}: {p:?}");
+        }
         let heads = solver.model().meta.architecture.heads;
         let from_network = refined.iter().filter(|r| r.start < 2 * heads).count();
         assert!(
             from_network * 100 >= 95 * problems.len(),
-            "{id}: only {from_network} of {} came from the network's hypotheses",
+            "{path:?}: only {from_network} of {} came from the network's hypotheses",
             problems.len()
         );
     }

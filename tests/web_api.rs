@@ -7,7 +7,7 @@ mod common;
 
 use std::fmt::Debug;
 
-use common::fixture::{committed, Case};
+use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use ldl_ik::web::{input_dim, Solver};
 use ldl_ik::{decode, Arm, TaskId, DOF, INPUT_DIM};
@@ -219,7 +219,7 @@ fn good_calls_match_the_fixture() {
 
         let out = s.forward(&case.rows).unwrap();
         assert_eq!(out.len(), case.out.selected.len(), "{}", file.path);
-        let d = max_diff(&out, &case.out.selected);
+        let d = max_diff(&out, &case.out.selected, Quantity::Network);
         assert!(d <= 1e-5, "{}: forward differs by {d:e}", file.path);
         forward_worst = forward_worst.max(d);
 
@@ -237,7 +237,7 @@ fn good_calls_match_the_fixture() {
                 .collect();
             let sol = s.solve(p.goal.x, p.goal.y, &triples).unwrap();
             let want = &case.out.selected[r * DOF..(r + 1) * DOF];
-            let d = max_diff(&sol.theta(), want);
+            let d = max_diff(&sol.theta(), want, Quantity::Network);
             assert!(d <= 1e-5, "{} row {r}: solve differs by {d:e}", file.path);
             solve_worst = solve_worst.max(d);
             // The points are the forward kinematics of those angles (within what 1e-5 rad moves them).
@@ -247,17 +247,18 @@ fn good_calls_match_the_fixture() {
                 .iter()
                 .flat_map(|q| [q.x, q.y])
                 .collect();
-            let d = max_diff(&sol.points(), &native);
+            let d = max_diff(&sol.points(), &native, Quantity::Kinematics);
             assert!(d <= 1e-4, "{} row {r}: points differ by {d:e}", file.path);
             points_worst = points_worst.max(d);
             let ee = glam::Vec2::new(sol.points()[4], sol.points()[5]);
             assert!(((ee - p.goal).length() - sol.error()).abs() <= 1e-6);
         }
     }
-    report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5), solve theta {solve_worst:.3e} (bound 1e-5), solve points {points_worst:.3e} (bound 1e-4)");
+    report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5, relative above 1), solve theta {solve_worst:.3e} (bound 1e-5, relative above 1), solve points {points_worst:.3e} (bound 1e-4)");
 }
 
-fn max_diff(a: &[f32], b: &[f32]) -> f32 {
+/// The largest difference of `a` from the expected `b`, as `q` measures it.
+fn max_diff(a: &[f32], b: &[f32], q: Quantity) -> f32 {
     assert_eq!(a.len(), b.len());
     a.iter()
         .zip(b)
@@ -265,7 +266,7 @@ fn max_diff(a: &[f32], b: &[f32]) -> f32 {
             if x.is_nan() || y.is_nan() {
                 f32::INFINITY
             } else {
-                (x - y).abs()
+                q.measure(*y, (x - y).abs())
             }
         })
         .fold(0.0, f32::max)

@@ -3,7 +3,7 @@
 //   <script type="module" src="ik-demo.js"></script>
 //   <ik-demo task="p-jl-4d"></ik-demo>
 //
-// Attributes: task (p, p-jl, p-jl-1s, p-jl-4s, p-jl-4d), model (ours | paper-recipe |
+// Attributes: task (p, p-jl, p-jl-1s, p-jl-4s, p-jl-4d), model (ours | compact | paper-recipe |
 // paper-checkpoints), compare (a second model drawn as a ghost arm, or none), heatmap (present =
 // on), refine (present = network + numerical refinement, with the network-only arm drawn too,
 // when the wasm build has solveRefined), controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
@@ -25,6 +25,7 @@ export const TASKS = [
 
 export const ORIGINS = [
   { id: 'ours', label: 'ours' },
+  { id: 'compact', label: 'ours, compact (3×16: a fast start for refinement)' },
   { id: 'paper-recipe', label: "paper's recipe" },
   { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
 ];
@@ -291,7 +292,7 @@ export class IkDemo extends HTMLElement {
     return c && c !== 'none' && c !== this.origin ? c : null;
   }
   get origins() {
-    const list = (this.getAttribute('origins') || 'ours paper-recipe').split(/\s+/);
+    const list = (this.getAttribute('origins') || 'ours compact paper-recipe').split(/\s+/);
     return ORIGINS.filter((o) => list.includes(o.id));
   }
   modelUrl(origin) {
@@ -1025,5 +1026,5 @@ export function applyUrlParams(el, search = location.search) {
   if (q.has('heatmap')) el.toggleAttribute('heatmap', !['0', 'false', 'off'].includes(q.get('heatmap')));
   // The paper's own checkpoints are offered when the server provides them (scripts/serve.py does,
   // from ../shared/reference/paper-checkpoints; they are never committed).
-  if (q.has('checkpoints') && !q.has('origins')) el.setAttribute('origins', 'ours paper-recipe paper-checkpoints');
+  if (q.has('checkpoints') && !q.has('origins')) el.setAttribute('origins', 'ours compact paper-recipe paper-checkpoints');
 }

@@ -8,7 +8,7 @@ export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
 
 bash scripts/build-wasm.sh
 for task in p p-jl p-jl-1s p-jl-4s p-jl-4d; do
-  for origin in ours paper-recipe; do
+  for origin in ours compact paper-recipe; do
     f=www/models/$origin/$task.safetensors
     [ -f "$f" ] || { echo "browser test: $f is missing (the trainer commits it)" >&2; exit 1; }
   done

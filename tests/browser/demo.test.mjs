@@ -245,6 +245,14 @@ async function run(browser, url) {
     const r = await data(page, EL);
     check(r.networkEeX !== undefined, `refine on: network-only arm drawn too (hand at ${r.networkEeX}, ${r.networkEeY})`);
     check(Number(r.error) <= Number(r.networkError) + 1e-6, `refined error ${(r.error * 1000).toFixed(3)} mm ≤ network alone ${(r.networkError * 1000).toFixed(3)} mm`);
+    // The compact model (the fast refinement start): a cruder network answer, refined the same way.
+    await select(page, 'model', 'compact');
+    await waitReady(page, EL, 'compact/p-jl-4d');
+    await frames(page);
+    const c = await data(page, EL);
+    check(c.networkEeX !== undefined && Number(c.error) <= Number(c.networkError) + 1e-6, `compact model + refine: ${(c.error * 1000).toFixed(3)} mm, its network alone ${(c.networkError * 1000).toFixed(1)} mm`);
+    await select(page, 'model', ORIGIN);
+    await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
     await page.locator('ik-demo input[name=refine]').uncheck();
     await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refined === 'false');
   } else {

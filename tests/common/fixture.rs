@@ -645,7 +645,17 @@ impl Quantity {
         Quantity::Penalties,
     ];
 
-    /// The largest absolute difference allowed.
+    /// A difference as the bound sees it: absolute, except that network outputs beyond 1
+    /// rad are compared relatively (a 24-rad angle for a goal 10 m away has ulps of 2e-6,
+    /// so a few ulps of summation order would otherwise pass for an error).
+    pub fn measure(self, expected: f32, diff: f32) -> f32 {
+        match self {
+            Quantity::Network | Quantity::Selected => diff / expected.abs().max(1.0),
+            _ => diff,
+        }
+    }
+
+    /// The largest difference allowed, as [`Quantity::measure`] counts it.
     pub fn tolerance(self) -> f32 {
         match self {
             Quantity::Network | Quantity::Selected => 1e-5,
@@ -736,10 +746,15 @@ impl Comparison {
                     "(every value identical)".to_owned()
                 };
                 format!(
-                    "{label}: max |diff| {:<18} {:.3e} (bound {:.0e}) {at}",
+                    "{label}: max |diff| {:<18} {:.3e} (bound {:.0e}{}) {at}",
                     q.name(),
                     w.diff,
                     q.tolerance(),
+                    if matches!(q, Quantity::Network | Quantity::Selected) {
+                        ", relative above 1"
+                    } else {
+                        ""
+                    },
                 )
             })
             .chain((self.ties > 0).then(|| {
@@ -803,7 +818,7 @@ impl Comparison {
                     f32::INFINITY
                 }
             } else {
-                (e - a).abs()
+                q.measure(*e, (e - a).abs())
             };
             if d > worst {
                 (worst, at) = (d, i);
@@ -900,7 +915,11 @@ fn settle_ties(expected: &Case, actual: &[f32], ties: &mut usize) -> Vec<f32> {
             &actual[r * DOF..(r + 1) * DOF],
             &expected.out.selected[r * DOF..(r + 1) * DOF],
         );
-        let close = |x: &[f32], y: &[f32]| x.iter().zip(y).all(|(p, q)| (p - q).abs() <= tol);
+        let close = |x: &[f32], y: &[f32]| {
+            x.iter()
+                .zip(y)
+                .all(|(p, q)| Quantity::Network.measure(*q, (p - q).abs()) <= tol)
+        };
         if *margin >= TIE_MARGIN || close(a, e) {
             continue;
         }

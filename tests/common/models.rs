@@ -31,7 +31,11 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 /// Directories (from the repository root) whose `*.safetensors` files must all be listed here.
-pub const MODEL_DIRS: [&str; 2] = ["www/models/ours", "www/models/paper-recipe"];
+pub const MODEL_DIRS: [&str; 3] = [
+    "www/models/ours",
+    "www/models/compact",
+    "www/models/paper-recipe",
+];
 
 macro_rules! embed {
     ($root:literal; $($set:literal / $task:literal),* $(,)?) => {
@@ -52,6 +56,11 @@ pub const MODELS: &[ModelFile<'static>] = embed![
     "ours" / "p-jl-1s",
     "ours" / "p-jl-4s",
     "ours" / "p-jl-4d",
+    "compact" / "p",
+    "compact" / "p-jl",
+    "compact" / "p-jl-1s",
+    "compact" / "p-jl-4s",
+    "compact" / "p-jl-4d",
     "paper-recipe" / "p",
     "paper-recipe" / "p-jl",
     "paper-recipe" / "p-jl-1s",

@@ -15,6 +15,9 @@ pub struct Args {
     /// Folder with one `<task>.safetensors` per task (ours, or the paper's checkpoints).
     #[arg(long, default_value = "www/models/ours")]
     pub models: PathBuf,
+    /// Folder with the compact models (one `<task>.safetensors` per task) for the fast path.
+    #[arg(long, default_value = "www/models/compact")]
+    pub compact: PathBuf,
     /// Tasks to compare (default: all five).
     #[arg(long, value_delimiter = ',')]
     pub tasks: Vec<TaskId>,
@@ -30,16 +33,26 @@ pub struct Args {
     pub wasm: Option<PathBuf>,
 }
 
-/// The table's label of a method, with its budget.
-fn label(method: Method) -> String {
+/// The table's label of a method, with its budget (and the model's shape, for the networks).
+fn label(method: Method, solver: &Solver) -> String {
     let n = RefineOptions::NETWORK;
     let m = RefineOptions::NUMERICAL;
+    let a = solver.model().meta.architecture;
+    let shape = format!(
+        "{}×{}, {} head{}",
+        a.depth,
+        a.width,
+        a.heads,
+        if a.heads == 1 { "" } else { "s" }
+    );
+    let refine = format!(
+        "refine ({} it/start, heads and mirrors, then ≤{} restarts of {} it)",
+        n.iterations, n.restarts, n.restart_iterations
+    );
     match method {
-        Method::Network => "network alone".to_owned(),
-        Method::NetworkRefined => format!(
-            "network + refine ({} it/start, heads and mirrors, ≤{} restarts)",
-            n.iterations, n.restarts
-        ),
+        Method::Network => format!("network alone ({shape})"),
+        Method::NetworkRefined => format!("network ({shape}) + {refine}"),
+        Method::CompactRefined => format!("compact network ({shape}) + {refine}"),
         Method::FixedPose => format!("numerical, fixed pose ({} it)", m.iterations),
         Method::Restarts => format!(
             "numerical, fixed pose + ≤{} random restarts ({} it each)",
@@ -52,6 +65,7 @@ fn label(method: Method) -> String {
 #[derive(Clone, Debug)]
 pub struct Row {
     pub method: Method,
+    pub label: String,
     pub success_1mm_pct: f64,
     pub error_mm_mean: f64,
     pub time_us_median: f64,
@@ -103,22 +117,22 @@ pub fn run(args: &Args) -> Result<()> {
         args.instances, args.seed
     );
     for task in tasks {
-        let path = args.models.join(format!("{task}.safetensors"));
-        let bytes =
-            std::fs::read(&path).with_context(|| format!("reading model {}", path.display()))?;
-        let solver = Solver::from_bytes(&bytes, Some(task))
-            .with_context(|| format!("loading model {}", path.display()))?;
-        let rows = compare(&solver, args.instances, args.seed)?;
-        let arch = solver.model().meta.architecture;
+        let load = |dir: &Path| -> Result<Solver> {
+            let path = dir.join(format!("{task}.safetensors"));
+            let bytes = std::fs::read(&path)
+                .with_context(|| format!("reading model {}", path.display()))?;
+            Solver::from_bytes(&bytes, Some(task))
+                .with_context(|| format!("loading model {}", path.display()))
+        };
+        let (main, compact) = (load(&args.models)?, load(&args.compact)?);
+        let rows = compare(&main, &compact, args.instances, args.seed)?;
         println!(
-            "### {} — {} ({}, {}×{}, {} head{})\n",
+            "### {} — {} ({}) and {} ({})\n",
             task.label(),
-            path.display(),
-            solver.model().meta.origin,
-            arch.depth,
-            arch.width,
-            arch.heads,
-            if arch.heads == 1 { "" } else { "s" }
+            args.models.join(format!("{task}.safetensors")).display(),
+            main.model().meta.origin,
+            args.compact.join(format!("{task}.safetensors")).display(),
+            compact.model().meta.origin,
         );
         print!(
             "{}",
@@ -129,12 +143,18 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// Every method on the same `n` fresh instances of the solver's task, each solve timed alone.
-pub fn compare(solver: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
-    let instances = test_instances(solver, n, seed);
+/// Every method on the same `n` fresh instances of the task, each solve timed alone: the
+/// compact model for [`Method::CompactRefined`], the main one for the others.
+pub fn compare(main: &Solver, compact: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
+    let instances = test_instances(main, n, seed);
     Method::ALL
         .into_iter()
         .map(|method| {
+            let solver = if method.uses_compact_model() {
+                compact
+            } else {
+                main
+            };
             // Warm caches and the allocator before timing.
             for i in instances.iter().take(50) {
                 method.solve(solver, &i.problem)?;
@@ -147,16 +167,17 @@ pub fn compare(solver: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
                 times.push(t.elapsed().as_secs_f64() * 1e6);
                 outcomes.push(outcome);
             }
-            Ok(row(method, &outcomes, &mut times))
+            Ok(row(method, label(method, solver), &outcomes, &mut times))
         })
         .collect()
 }
 
-fn row(method: Method, outcomes: &[Outcome], times: &mut [f64]) -> Row {
+fn row(method: Method, label: String, outcomes: &[Outcome], times: &mut [f64]) -> Row {
     let n = outcomes.len().max(1) as f64;
     times.sort_by(f64::total_cmp);
     Row {
         method,
+        label,
         success_1mm_pct: 100.0 * outcomes.iter().filter(|o| o.success(0.001)).count() as f64 / n,
         error_mm_mean: outcomes.iter().map(|o| o.error_m as f64 * 1e3).sum::<f64>() / n,
         time_us_median: ldl_ik::quantile(times, 0.5),
@@ -179,16 +200,16 @@ pub fn table(rows: &[Row], wasm: Option<&BTreeMap<String, f64>>) -> String {
     s.push('\n');
     for r in rows {
         s.push_str(&format!(
-            "| {} | {:.2} % | {} | {:.1} µs | {:.1} µs |",
-            label(r.method),
+            "| {} | {:.2} % | {} | {} | {} |",
+            r.label,
             r.success_1mm_pct,
             millimetres(r.error_mm_mean),
-            r.time_us_median,
-            r.time_us_mean
+            micros(r.time_us_median),
+            micros(r.time_us_mean)
         ));
         if let Some(w) = wasm {
             match w.get(r.method.name()) {
-                Some(t) => s.push_str(&format!(" {t:.1} µs |")),
+                Some(&t) => s.push_str(&format!(" {} |", micros(t))),
                 None => s.push_str(" – |"),
             }
         }
@@ -205,4 +226,13 @@ fn millimetres(mm: f64) -> String {
         (2 - mm.log10().floor() as i32).clamp(0, 6)
     };
     format!("{mm:.*} mm", digits as usize)
+}
+
+/// A time in µs: two decimals below 10 µs (the sub-microsecond solves differ in the second).
+fn micros(us: f64) -> String {
+    if us < 10.0 {
+        format!("{us:.2} µs")
+    } else {
+        format!("{us:.1} µs")
+    }
 }

@@ -18,6 +18,9 @@ pub struct Args {
     /// Folder of our recipe's models.
     #[arg(long, default_value = "www/models/ours")]
     pub ours_dir: PathBuf,
+    /// Folder of our recipe's compact models (the refinement's fast start).
+    #[arg(long, default_value = "www/models/compact")]
+    pub compact_dir: PathBuf,
     /// Fresh test instances per task.
     #[arg(long, default_value_t = 4000)]
     pub instances: usize,
@@ -69,13 +72,14 @@ pub fn run(args: &Args) -> Result<()> {
     println!("| task | model | mean error (cm) | p95 (cm) | joint-limit viol. | collision | success@1cm | training wall time |");
     println!("|---|---|---|---|---|---|---|---|");
     let sources = [
-        ("paper's checkpoint", &args.paper_dir),
-        ("paper's recipe (our run)", &args.paper_recipe_dir),
-        ("ours", &args.ours_dir),
+        ("paper's checkpoint", &args.paper_dir, false),
+        ("paper's recipe (our run)", &args.paper_recipe_dir, false),
+        ("ours", &args.ours_dir, false),
+        ("ours, compact", &args.compact_dir, true),
     ];
     let mut absent = Vec::new();
     for &task in &tasks {
-        for (label, dir) in sources {
+        for (label, dir, shape) in sources {
             let path = dir.join(format!("{task}.safetensors"));
             match load(&path, task)? {
                 Some(solver) => {
@@ -86,7 +90,13 @@ pub fn run(args: &Args) -> Result<()> {
                         .training
                         .get("wall_time_s")
                         .and_then(|v| v.as_f64());
-                    println!("{}", row(task, label, &s, wall));
+                    let a = solver.model().meta.architecture;
+                    let label = if shape {
+                        format!("{label} ({}×{})", a.depth, a.width)
+                    } else {
+                        label.to_owned()
+                    };
+                    println!("{}", row(task, &label, &s, wall));
                 }
                 None => {
                     println!("| `{task}` | {label} | absent | | | | | |");

@@ -12,6 +12,9 @@ pub enum Preset {
     Paper,
     /// Our recipe, chosen by the ablation in the README.
     Ours,
+    /// Our recipe on a compact network (3 × 16; one head, two on `p-jl-4s`): a cheap start
+    /// for refinement.
+    Compact,
 }
 
 impl Preset {
@@ -20,6 +23,7 @@ impl Preset {
         match self {
             Preset::Paper => "paper-recipe",
             Preset::Ours => "ours",
+            Preset::Compact => "compact",
         }
     }
 }
@@ -192,6 +196,18 @@ impl Settings {
                 reduce: Reduce::Mean,
                 seed: 0,
                 checkpoint_every: 10,
+            },
+            // A forward pass of ~0.1 µs instead of ~4 µs (native; ~0.12 µs instead of ~5 µs in
+            // wasm), answers within a few cm that two refinement iterations finish. One head:
+            // ranking heads costs more than the iterations it saves, except among four fixed
+            // obstacles, where a second head lifted refined success 99.5 → 99.8 % (docs/training).
+            Preset::Compact => Self {
+                preset,
+                architecture: Architecture {
+                    heads: if task == TaskId::PJl4s { 2 } else { 1 },
+                    ..Architecture::COMPACT
+                },
+                ..Self::preset(Preset::Ours, task)
             },
         }
     }
