@@ -52,6 +52,16 @@ fn forward(c: &mut Criterion) {
             b.iter(|| kernel.forward_into(black_box(x), &mut out).unwrap())
         });
     }
+    // The compact network that starts refinement (www/models/compact), at batch 1.
+    let map = VarMap::new();
+    let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
+    let compact = Mlp::new(vb, Architecture::COMPACT).expect("compact network builds");
+    let compact = Kernel::from_mlp(&compact).expect("kernel packs");
+    let (x, mut out) = (rows(1), vec![0.0; compact.outputs()]);
+    group.throughput(Throughput::Elements(1));
+    group.bench_with_input(BenchmarkId::new("compact", 1), &x, |b, x| {
+        b.iter(|| compact.forward_into(black_box(x), &mut out).unwrap())
+    });
     group.finish();
 
     let mut group = c.benchmark_group("peak");

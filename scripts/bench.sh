@@ -70,9 +70,10 @@ function criterion(id) {
 const results = {}; // env -> impl -> batch -> {median, lo, hi} (µs per call)
 const peaks = {}; // env -> {median, lo, hi} (G multiply-adds/s)
 const simd = {};
-results.native = { candle: {}, kernel: {} };
+results.native = { candle: {}, kernel: {}, compact: {} };
 for (const impl of ["candle", "kernel"])
   for (const b of batches) results.native[impl][b] = criterion(`forward/${impl}/${b}`);
+results.native.compact[1] = criterion("forward/compact/1");
 {
   const p = criterion("peak/multiply-add"); // 1000 rounds × 12 chains × lanes per iteration
   const log = fs.readFileSync(path.join(out, "native.log"), "utf8");
@@ -81,7 +82,7 @@ for (const impl of ["candle", "kernel"])
   peaks.native = { median: macs / p.median / 1e3, lo: macs / p.hi / 1e3, hi: macs / p.lo / 1e3 };
 }
 for (const env of ["node", "chromium"]) {
-  results[env] = { candle: {}, kernel: {} };
+  results[env] = { candle: {}, kernel: {}, compact: {} };
   for (const line of fs.readFileSync(path.join(out, `${env}.log`), "utf8").split("\n")) {
     const f = line.trim().split(/\s+/);
     if (f[0] === "BENCH") results[env][f[1]][+f[2]] = { median: +f[3], lo: +f[4], hi: +f[5] };
@@ -110,6 +111,16 @@ console.log("\n| where | SIMD | measured peak, G multiply-adds/s median (p25–p
 console.log("|---|---|---:|");
 for (const env of ["native", "node", "chromium"])
   console.log(`| ${label[env]} | ${simd[env]} | ${fmt(peaks[env].median)} (${fmt(peaks[env].lo)}–${fmt(peaks[env].hi)}) |`);
+// The compact network (3 × 16, one head) that starts refinement: 20·16 + 2·16·16 + 16·3.
+const COMPACT_MACS = 20 * 16 + 2 * 16 * 16 + 16 * 3;
+console.log("\n| compact network (3 × 16), batch 1, kernel | µs/call median (p25–p75) | % of peak |");
+console.log("|---|---:|---:|");
+for (const env of ["native", "node", "chromium"]) {
+  const r = results[env].compact[1];
+  if (!r) throw new Error(`missing result: ${env} compact batch 1`);
+  console.log(`| ${label[env]} | ${fmt(r.median)} (${fmt(r.lo)}–${fmt(r.hi)}) | ` +
+    `${(100 * COMPACT_MACS / r.median / 1e3 / peaks[env].median).toFixed(1)}% |`);
+}
 console.log("\n| target (one thread, kernel) | measured | met |");
 console.log("|---|---:|---|");
 for (const env of ["native", "chromium"]) {

@@ -281,15 +281,19 @@ fn layer_forward<S: Simd>(
     ys: usize,
 ) {
     // With 8- or 16-lane vectors a narrow layer (a compact network's, or an output layer)
-    // has too few panels to fill the FMA pipeline from one row, so it goes row by row
-    // through `tile1`, whatever the batch: a row's outputs never depend on the batch it came
-    // in. (With 4 lanes the same layer has enough panels; `tile1` measured slower there.)
+    // has too few panels to fill the FMA pipeline, so `chained` splits each row's inputs over
+    // several accumulator chains, in the same order whatever the batch: a row's outputs never
+    // depend on the batch it came in. (With 4 lanes the same layer has enough panels, and
+    // chains measured slower there.) Pairs of rows with 32 vector registers, single rows
+    // with 16.
     if S::F32_LANES >= 8 && layer.panels * S::F32_LANES <= NARROW {
-        let max = 3;
-        for r in 0..m {
-            let (x, y) = (&x[r * xs..], &mut y[r * ys..]);
-            for (p, np) in groups(layer.panels, max) {
-                go::<S, 1>(simd, layer, x, xs, y, ys, p, np);
+        let full = if S::F32_LANES >= 16 { m / 2 * 2 } else { 0 };
+        for (p, np) in groups(layer.panels, 3) {
+            for r in (0..full).step_by(2) {
+                narrow::<S, 2>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+            }
+            for r in full..m {
+                narrow::<S, 1>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
             }
         }
         return;
@@ -362,17 +366,7 @@ fn go<S: Simd, const MR: usize>(
         };
     }
     // Multi-row tiles take at most 3 panels (see `layer_forward`); only those are compiled.
-    // One row of a narrow layer has too few accumulators to hide the FMA latency, so it
-    // splits the inputs over several chains (`layer_forward` sends every row of a narrow
-    // layer here, and only those).
-    if MR == 1 && S::F32_LANES >= 8 {
-        match np {
-            1 => tile1::<S, 1, 4>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
-            2 => tile1::<S, 2, 4>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
-            3 => tile1::<S, 3, 2>(simd, x, k, w, b, p0, relu, &mut y[..ys]),
-            _ => arms!(4 5 6 7 8),
-        }
-    } else if MR == 1 {
+    if MR == 1 {
         arms!(1 2 3 4 5 6 7 8)
     } else {
         arms!(1 2 3)
@@ -429,47 +423,85 @@ fn tile<S: Simd, const MR: usize, const NP: usize>(
     }
 }
 
-/// One row × `NP` panels like [`tile`], the `k` inputs dealt round-robin to `CH` independent
-/// accumulator chains that are summed at the end (in a fixed order: deterministic).
+/// `MR` rows of a narrow layer over panels `p0..p0 + np` (at most 3) through [`chained`],
+/// the chains per panel fixed by `np` alone (so by the layer, never by the batch).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn tile1<S: Simd, const NP: usize, const CH: usize>(
+fn narrow<S: Simd, const MR: usize>(
+    simd: S,
+    layer: &Layer,
+    x: &[f32],
+    xs: usize,
+    y: &mut [f32],
+    ys: usize,
+    p0: usize,
+    np: usize,
+) {
+    let (w, _) = S::as_simd_f32s(&layer.weights);
+    let (b, _) = S::as_simd_f32s(&layer.bias);
+    let (k, relu) = (layer.k, layer.relu);
+    match np {
+        1 => chained::<S, MR, 1, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
+        2 => chained::<S, MR, 2, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
+        3 => chained::<S, MR, 3, 2>(simd, x, xs, k, w, b, p0, relu, y, ys),
+        _ => unreachable!("invariant: narrow groups have at most 3 panels"),
+    }
+}
+
+/// `MR` rows × `NP` panels like [`tile`], each row's `k` inputs dealt round-robin to `CH`
+/// independent accumulator chains that are summed at the end in a fixed order.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn chained<S: Simd, const MR: usize, const NP: usize, const CH: usize>(
     simd: S,
     x: &[f32],
+    xs: usize,
     k: usize,
     w: &[S::f32s],
     b: &[S::f32s],
     p0: usize,
     relu: bool,
     y: &mut [f32],
+    ys: usize,
 ) {
-    let x = &x[..k];
+    let xr: [&[f32]; MR] = std::array::from_fn(|r| &x[r * xs..][..k]);
     let wp: [&[S::f32s]; NP] = std::array::from_fn(|j| &w[(p0 + j) * k..][..k]);
     let zero = simd.splat_f32s(0.0);
-    let mut acc = [[zero; NP]; CH];
-    acc[0] = std::array::from_fn(|j| b[p0 + j]);
+    let bias: [S::f32s; NP] = std::array::from_fn(|j| b[p0 + j]);
+    let mut acc = [[[zero; NP]; CH]; MR];
+    for row in acc.iter_mut() {
+        row[0] = bias;
+    }
     let whole = k / CH * CH;
     for i in (0..whole).step_by(CH) {
         for c in 0..CH {
-            let xv = simd.splat_f32s(x[i + c]);
-            for j in 0..NP {
-                acc[c][j] = simd.mul_add_e_f32s(xv, wp[j][i + c], acc[c][j]);
+            let wv: [S::f32s; NP] = std::array::from_fn(|j| wp[j][i + c]);
+            for r in 0..MR {
+                let xv = simd.splat_f32s(xr[r][i + c]);
+                for j in 0..NP {
+                    acc[r][c][j] = simd.mul_add_e_f32s(xv, wv[j], acc[r][c][j]);
+                }
             }
         }
     }
     for i in whole..k {
-        let xv = simd.splat_f32s(x[i]);
-        for j in 0..NP {
-            acc[0][j] = simd.mul_add_e_f32s(xv, wp[j][i], acc[0][j]);
+        let wv: [S::f32s; NP] = std::array::from_fn(|j| wp[j][i]);
+        for r in 0..MR {
+            let xv = simd.splat_f32s(xr[r][i]);
+            for j in 0..NP {
+                acc[r][0][j] = simd.mul_add_e_f32s(xv, wv[j], acc[r][0][j]);
+            }
         }
     }
-    let (row, _) = S::as_mut_simd_f32s(y);
-    for j in 0..NP {
-        let mut a = acc[0][j];
-        for chain in &acc[1..] {
-            a = simd.add_f32s(a, chain[j]);
+    for (r, chains) in acc.iter().enumerate() {
+        let (row, _) = S::as_mut_simd_f32s(&mut y[r * ys..][..ys]);
+        for j in 0..NP {
+            let mut a = chains[0][j];
+            for chain in &chains[1..] {
+                a = simd.add_f32s(a, chain[j]);
+            }
+            row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
         }
-        row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
     }
 }
 

@@ -110,6 +110,24 @@ fn run(plan: Plan) {
             plan.samples
         );
     }
+    // The compact network that starts refinement (www/models/compact), at batch 1.
+    let compact = {
+        let map = VarMap::new();
+        let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
+        let mlp = Mlp::new(vb, Architecture::COMPACT).expect("compact network builds");
+        Kernel::from_mlp(&mlp).expect("kernel packs")
+    };
+    let (x, mut out) = (rows(1), vec![0.0; compact.outputs()]);
+    let [m, lo, hi] = measure(plan, || {
+        compact.forward_into(black_box(&x), &mut out).unwrap()
+    });
+    console_log!(
+        "BENCH compact 1 {:.3} {:.3} {:.3} {}",
+        us(m),
+        us(lo),
+        us(hi),
+        plan.samples
+    );
     let (_, macs) = peak::run(1000);
     let [m, lo, hi] = measure(plan, || {
         black_box(peak::run(black_box(1000)));

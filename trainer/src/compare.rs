@@ -61,11 +61,27 @@ fn label(method: Method, solver: &Solver) -> String {
     }
 }
 
+/// The summary table's short label of a method (and the model's shape, for the networks).
+fn short_label(method: Method, solver: &Solver) -> String {
+    let a = solver.model().meta.architecture;
+    match method {
+        Method::Network => format!("network alone ({}×{})", a.depth, a.width),
+        Method::NetworkRefined => format!("network ({}×{}) + refine", a.depth, a.width),
+        Method::CompactRefined => format!("**compact ({}×{}) + refine**", a.depth, a.width),
+        Method::FixedPose => "numerical, fixed pose".to_owned(),
+        Method::Restarts => format!(
+            "numerical + ≤{} restarts",
+            RefineOptions::NUMERICAL.restarts
+        ),
+    }
+}
+
 /// One method's figures on one task.
 #[derive(Clone, Debug)]
 pub struct Row {
     pub method: Method,
     pub label: String,
+    pub short: String,
     pub success_1mm_pct: f64,
     pub error_mm_mean: f64,
     pub time_us_median: f64,
@@ -112,10 +128,12 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let wasm = args.wasm.as_deref().map(wasm_times).transpose()?;
     println!(
-        "{} fresh instances per task (test seed {}), one solve at a time, one thread; \
+        "{} fresh instances per task (test seed {}), one solve at a time, one thread, methods \
+         taking turns of {TURN} instances, median of {ROUNDS} passes' medians; \
          success@1mm = error < 1 mm and no violation.\n",
         args.instances, args.seed
     );
+    let mut all = Vec::new();
     for task in tasks {
         let load = |dir: &Path| -> Result<Solver> {
             let path = dir.join(format!("{task}.safetensors"));
@@ -139,49 +157,126 @@ pub fn run(args: &Args) -> Result<()> {
             table(&rows, wasm.as_ref().and_then(|w| w.get(task.name())))
         );
         println!();
+        all.push((task, rows));
     }
+    println!("### All tasks (the README's table)\n");
+    print!("{}", summary(&all, wasm.as_ref()));
     Ok(())
 }
 
-/// Every method on the same `n` fresh instances of the task, each solve timed alone: the
-/// compact model for [`Method::CompactRefined`], the main one for the others.
-pub fn compare(main: &Solver, compact: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
-    let instances = test_instances(main, n, seed);
-    Method::ALL
-        .into_iter()
-        .map(|method| {
-            let solver = if method.uses_compact_model() {
-                compact
-            } else {
-                main
-            };
-            // Warm caches and the allocator before timing.
-            for i in instances.iter().take(50) {
-                method.solve(solver, &i.problem)?;
-            }
-            let mut times = Vec::with_capacity(n);
-            let mut outcomes = Vec::with_capacity(n);
-            for i in &instances {
-                let t = Instant::now();
-                let outcome = method.solve(solver, &i.problem)?;
-                times.push(t.elapsed().as_secs_f64() * 1e6);
-                outcomes.push(outcome);
-            }
-            Ok(row(method, label(method, solver), &outcomes, &mut times))
-        })
-        .collect()
+/// Every task's rows in one table with short labels, and each method's median time beside
+/// numerical IK with restarts' (how many times faster, natively and in wasm).
+pub fn summary(all: &[(TaskId, Vec<Row>)], wasm: Option<&WasmTimes>) -> String {
+    let mut s = String::from(
+        "| task | method | success@1mm | mean error | median native | vs restarts | median wasm | vs restarts |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    let speedup = |base: Option<f64>, t: Option<f64>| match (base, t) {
+        (Some(b), Some(t)) if t > 0.0 => format!("{:.2}×", b / t),
+        _ => "–".to_owned(),
+    };
+    for (task, rows) in all {
+        let w = wasm.and_then(|w| w.get(task.name()));
+        let wasm_of = |m: Method| w.and_then(|w| w.get(m.name()).copied());
+        let base = rows.iter().find(|r| r.method == Method::Restarts);
+        for r in rows {
+            s.push_str(&format!(
+                "| {} | {} | {:.2} % | {} | {} | {} | {} | {} |\n",
+                task.label().replace(' ', ""),
+                r.short,
+                r.success_1mm_pct,
+                millimetres(r.error_mm_mean),
+                micros(r.time_us_median),
+                speedup(base.map(|b| b.time_us_median), Some(r.time_us_median)),
+                wasm_of(r.method).map_or_else(|| "–".to_owned(), micros),
+                speedup(wasm_of(Method::Restarts), wasm_of(r.method)),
+            ));
+        }
+    }
+    s
 }
 
-fn row(method: Method, label: String, outcomes: &[Outcome], times: &mut [f64]) -> Row {
+/// Instances a method solves in a row before the next method's turn (see [`compare`]).
+pub const TURN: usize = 50;
+/// Timed passes over the instances; a method's median time is the median of its passes'
+/// medians, so a burst of load during one pass does not decide the table.
+pub const ROUNDS: usize = 3;
+
+/// Every method on the same `n` fresh instances of the task, each solve timed alone: the
+/// compact model for [`Method::CompactRefined`], the main one for the others. The methods take
+/// turns of [`TURN`] instances: short enough that a burst of load on a shared machine hits
+/// them alike, long enough that each runs with its own code and weights in cache, as it would
+/// alone (one solve at a time from each would time the large network's evictions instead).
+pub fn compare(main: &Solver, compact: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
+    let instances = test_instances(main, n, seed);
+    let solver = |method: Method| {
+        if method.uses_compact_model() {
+            compact
+        } else {
+            main
+        }
+    };
+    // Warm caches and the allocator before timing.
+    for i in instances.iter().take(50) {
+        for method in Method::ALL {
+            method.solve(solver(method), &i.problem)?;
+        }
+    }
+    let mut rounds = Vec::with_capacity(ROUNDS);
+    let mut outcomes = vec![Vec::with_capacity(n); Method::ALL.len()];
+    for round in 0..ROUNDS {
+        let mut times = vec![Vec::with_capacity(n); Method::ALL.len()];
+        for block in instances.chunks(TURN) {
+            for (k, method) in Method::ALL.into_iter().enumerate() {
+                for i in block {
+                    let t = Instant::now();
+                    let outcome = method.solve(solver(method), &i.problem)?;
+                    times[k].push(t.elapsed().as_secs_f64() * 1e6);
+                    if round == 0 {
+                        outcomes[k].push(outcome);
+                    }
+                }
+            }
+        }
+        rounds.push(times);
+    }
+    Ok(Method::ALL
+        .into_iter()
+        .enumerate()
+        .map(|(k, method)| {
+            let mut per_round: Vec<Vec<f64>> = rounds.iter().map(|r| r[k].clone()).collect();
+            let long = label(method, solver(method));
+            let short = short_label(method, solver(method));
+            row(method, long, short, &outcomes[k], &mut per_round)
+        })
+        .collect())
+}
+
+fn row(
+    method: Method,
+    label: String,
+    short: String,
+    outcomes: &[Outcome],
+    rounds: &mut [Vec<f64>],
+) -> Row {
     let n = outcomes.len().max(1) as f64;
-    times.sort_by(f64::total_cmp);
+    let mut medians: Vec<f64> = rounds
+        .iter_mut()
+        .map(|times| {
+            times.sort_by(f64::total_cmp);
+            ldl_ik::quantile(times, 0.5)
+        })
+        .collect();
+    medians.sort_by(f64::total_cmp);
+    let all: Vec<f64> = rounds.iter().flatten().copied().collect();
     Row {
         method,
         label,
+        short,
         success_1mm_pct: 100.0 * outcomes.iter().filter(|o| o.success(0.001)).count() as f64 / n,
         error_mm_mean: outcomes.iter().map(|o| o.error_m as f64 * 1e3).sum::<f64>() / n,
-        time_us_median: ldl_ik::quantile(times, 0.5),
-        time_us_mean: times.iter().sum::<f64>() / n,
+        time_us_median: ldl_ik::quantile(&medians, 0.5),
+        time_us_mean: all.iter().sum::<f64>() / all.len().max(1) as f64,
     }
 }
 
