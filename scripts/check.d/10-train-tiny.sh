@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A tiny training run end to end (seconds): train, checkpoint, resume, and check that the
-# resumed run gives exactly the weights of an uninterrupted one; then eval and report.
+# resumed run gives exactly the weights of an uninterrupted one, after a clean stop and after
+# a real SIGKILL; then eval and report.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export RAYON_NUM_THREADS=1
@@ -31,4 +32,24 @@ echo "uninterrupted: $full"
 echo "resumed:       $part"
 test "$full" = "$part"
 $bin report --task p-jl-1s --instances 200 --ours-dir "$tmp/full" --paper-recipe-dir "$tmp/part" >/dev/null
-echo "tiny train, resume and eval: ok"
+
+# A real kill: SIGKILL a 1000-iteration run (~6 s) once 50 iterations are logged, wherever it
+# is (mid-step, mid-checkpoint write), then resume; nothing may be lost or differ.
+long=("${tiny[@]}" --iterations 1000)
+$bin train "${long[@]}" --out "$tmp/full1k" --checkpoint-dir "$tmp/full1k-ck"
+$bin train "${long[@]}" --out "$tmp/kill" --checkpoint-dir "$tmp/kill-ck" &
+pid=$!
+logged() { if [ -f "$tmp/kill/p-jl-1s.metrics.jsonl" ]; then wc -l < "$tmp/kill/p-jl-1s.metrics.jsonl"; else echo 0; fi; }
+for _ in $(seq 1 1200); do [ "$(logged)" -ge 50 ] && break; sleep 0.01; done
+kill -KILL "$pid"
+wait "$pid" 2>/dev/null && { echo "the run finished before it was killed" >&2; exit 1; }
+echo "killed (SIGKILL) after $(logged) logged iterations"
+test ! -e "$tmp/kill/p-jl-1s.safetensors"
+$bin train "${long[@]}" --out "$tmp/kill" --checkpoint-dir "$tmp/kill-ck" --resume
+test "$(logged)" -eq 1000
+full=$($bin eval --model "$tmp/full1k/p-jl-1s.safetensors" --instances 500 --json)
+killed=$($bin eval --model "$tmp/kill/p-jl-1s.safetensors" --instances 500 --json)
+echo "uninterrupted: $full"
+echo "killed, resumed: $killed"
+test "$full" = "$killed"
+echo "tiny train, stop/kill, resume and eval: ok"
