@@ -91,9 +91,8 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Vec<f32>, JsError> {
-        Ok(self
-            .solve_grid(obstacles, xmin, xmax, ymin, ymax, nx, ny)?
-            .errors)
+        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        Ok(solutions.iter().map(|s| s.outcome.error_m).collect())
     }
 
     /// [`Solver::error_grid`] plus, per cell, whether the solution violates a constraint.

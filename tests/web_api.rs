@@ -204,8 +204,13 @@ fn bad_goals_and_obstacles_are_js_errors() {
         dynamic.error_grid(&ok.repeat(5), -1.0, 1.0, -1.0, 1.0, 4, 4),
         "at most 4",
     );
-    // And a good call still works after all that.
+    // And good calls still work after all that: the error grid is the solved grid's errors.
     assert_eq!(dynamic.solve(1.0, 1.0, &ok).unwrap().theta().len(), DOF);
+    let grid = dynamic.solve_grid(&ok, -1.0, 1.0, -2.0, 2.0, 4, 3).unwrap();
+    let errors = dynamic.error_grid(&ok, -1.0, 1.0, -2.0, 2.0, 4, 3).unwrap();
+    assert_eq!(errors.len(), 12);
+    assert_eq!(grid.violated().len(), 12);
+    assert_eq!(errors, grid.errors());
 }
 
 #[test]
