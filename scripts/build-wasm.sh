@@ -36,4 +36,18 @@ for f in www/models/*/*.safetensors; do
   fi
 done
 [ "$found" = 1 ] || echo "size: no model files under www/models/ yet (the trainer commits them)"
+# Baseline simd128 only: the module must load in engines without relaxed SIMD (Safari).
+if command -v node >/dev/null; then
+  flag=()
+  node --v8-options | grep -q -- '--experimental-wasm-relaxed-simd' &&
+    flag=(--no-experimental-wasm-relaxed-simd)
+  if node "${flag[@]}" -e \
+    'process.exit(WebAssembly.validate(require("fs").readFileSync(process.argv[1])) ? 0 : 1)' \
+    www/pkg/ldl_ik_bg.wasm; then
+    echo "wasm: validates with baseline simd128 only (no relaxed SIMD needed)"
+  else
+    echo "wasm: FAIL the module needs relaxed SIMD (it would not load in Safari)" >&2
+    status=1
+  fi
+fi
 exit "$status"

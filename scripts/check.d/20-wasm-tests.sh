@@ -11,10 +11,6 @@ tests=(--test golden --test web_api)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# candle's gemm (via pulp) compiles relaxed-SIMD kernels into the module, used only when enabled
-# at run time; Node 20 validates such a module only with this flag (Chromium has it on).
-export NODE_ARGS=--experimental-wasm-relaxed-simd
-
 echo "-- build: cargo test --release --target $target ${tests[*]} --no-run"
 cargo test --release --target "$target" "${tests[@]}" --no-run
 
