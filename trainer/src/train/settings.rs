@@ -200,7 +200,7 @@ impl Settings {
             // A forward pass of ~0.1 µs instead of ~4 µs (native; ~0.12 µs instead of ~5 µs in
             // wasm), answers within a few cm that two refinement iterations finish. One head:
             // ranking heads costs more than the iterations it saves, except among four fixed
-            // obstacles, where a second head lifted refined success 99.5 → 99.8 % (docs/training).
+            // obstacles, where a second head lifted refined success 99.3 → 99.8 % (docs/training).
             Preset::Compact => Self {
                 preset,
                 architecture: Architecture {
