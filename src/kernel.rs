@@ -281,7 +281,7 @@ fn layer_forward<S: Simd>(
     ys: usize,
 ) {
     // With 8- or 16-lane vectors a narrow layer (a compact network's, or an output layer)
-    // has too few panels to fill the FMA pipeline, so `chained` splits each row's inputs over
+    // has too few panels to fill the FMA pipeline, so its tiles split each row's inputs over
     // several accumulator chains, in the same order whatever the batch: a row's outputs never
     // depend on the batch it came in. (With 4 lanes the same layer has enough panels, and
     // chains measured slower there.) Pairs of rows with 32 vector registers, single rows
@@ -290,10 +290,10 @@ fn layer_forward<S: Simd>(
         let full = if S::F32_LANES >= 16 { m / 2 * 2 } else { 0 };
         for (p, np) in groups(layer.panels, 3) {
             for r in (0..full).step_by(2) {
-                narrow::<S, 2>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+                go::<S, 2, true>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
             }
             for r in full..m {
-                narrow::<S, 1>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+                go::<S, 1, true>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
             }
         }
         return;
@@ -311,7 +311,7 @@ fn layer_forward<S: Simd>(
             layer.panels,
             if S::F32_LANES >= 8 { NP1 } else { NP1_4_LANES },
         ) {
-            go::<S, 1>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+            go::<S, 1, false>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
         }
     }
 }
@@ -333,16 +333,18 @@ fn blocks<S: Simd, const MR: usize>(
     let full = m / MR * MR;
     for (p, np) in groups(layer.panels, max) {
         for r in (0..full).step_by(MR) {
-            go::<S, MR>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
+            go::<S, MR, false>(simd, layer, &x[r * xs..], xs, &mut y[r * ys..], ys, p, np);
         }
     }
     full
 }
 
-/// One `MR`-row tile over panels `p0..p0 + np`, `np` made a constant.
+/// One `MR`-row tile over panels `p0..p0 + np`, `np` made a constant; `CHAINED` for a
+/// narrow layer (see `layer_forward`), whose chains per panel are fixed by `np` alone, so by
+/// the layer and never by the batch.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn go<S: Simd, const MR: usize>(
+fn go<S: Simd, const MR: usize, const CHAINED: bool>(
     simd: S,
     layer: &Layer,
     x: &[f32],
@@ -360,15 +362,22 @@ fn go<S: Simd, const MR: usize>(
     macro_rules! arms {
         ($($n:literal)*) => {
             match np {
-                $($n => tile::<S, MR, $n>(simd, x, xs, k, w, b, p0, relu, y, ys),)*
+                $($n => tile::<S, MR, $n, 1>(simd, x, xs, k, w, b, p0, relu, y, ys),)*
                 _ => unreachable!("invariant: groups fit the tiles instantiated here"),
             }
         };
     }
-    // Multi-row tiles take at most 3 panels (see `layer_forward`); only those are compiled.
-    if MR == 1 {
+    if CHAINED {
+        match np {
+            1 => tile::<S, MR, 1, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
+            2 => tile::<S, MR, 2, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
+            3 => tile::<S, MR, 3, 2>(simd, x, xs, k, w, b, p0, relu, y, ys),
+            _ => unreachable!("invariant: narrow groups have at most 3 panels"),
+        }
+    } else if MR == 1 {
         arms!(1 2 3 4 5 6 7 8)
     } else {
+        // Multi-row tiles take at most 3 panels (see `layer_forward`); only those are compiled.
         arms!(1 2 3)
     }
 }
@@ -386,73 +395,12 @@ fn groups(panels: usize, max: usize) -> impl Iterator<Item = (usize, usize)> {
     })
 }
 
-/// `MR` rows × `NP` panels: `y = relu?(x · W + b)` with the accumulators in registers.
+/// `MR` rows × `NP` panels: `y = relu?(x · W + b)` with the accumulators in registers. Each
+/// row's `k` inputs are dealt round-robin to `CH` independent accumulator chains (1: one
+/// sequential sum from the bias), summed at the end in a fixed order.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn tile<S: Simd, const MR: usize, const NP: usize>(
-    simd: S,
-    x: &[f32],
-    xs: usize,
-    k: usize,
-    w: &[S::f32s],
-    b: &[S::f32s],
-    p0: usize,
-    relu: bool,
-    y: &mut [f32],
-    ys: usize,
-) {
-    let xr: [&[f32]; MR] = std::array::from_fn(|r| &x[r * xs..][..k]);
-    let wp: [&[S::f32s]; NP] = std::array::from_fn(|j| &w[(p0 + j) * k..][..k]);
-    let bias: [S::f32s; NP] = std::array::from_fn(|j| b[p0 + j]);
-    let mut acc = [bias; MR];
-    for i in 0..k {
-        let wv: [S::f32s; NP] = std::array::from_fn(|j| wp[j][i]);
-        for r in 0..MR {
-            let xv = simd.splat_f32s(xr[r][i]);
-            for j in 0..NP {
-                acc[r][j] = simd.mul_add_e_f32s(xv, wv[j], acc[r][j]);
-            }
-        }
-    }
-    let zero = simd.splat_f32s(0.0);
-    for (r, acc) in acc.iter().enumerate() {
-        let (row, _) = S::as_mut_simd_f32s(&mut y[r * ys..][..ys]);
-        for (j, &a) in acc.iter().enumerate() {
-            row[p0 + j] = if relu { simd.max_f32s(a, zero) } else { a };
-        }
-    }
-}
-
-/// `MR` rows of a narrow layer over panels `p0..p0 + np` (at most 3) through [`chained`],
-/// the chains per panel fixed by `np` alone (so by the layer, never by the batch).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn narrow<S: Simd, const MR: usize>(
-    simd: S,
-    layer: &Layer,
-    x: &[f32],
-    xs: usize,
-    y: &mut [f32],
-    ys: usize,
-    p0: usize,
-    np: usize,
-) {
-    let (w, _) = S::as_simd_f32s(&layer.weights);
-    let (b, _) = S::as_simd_f32s(&layer.bias);
-    let (k, relu) = (layer.k, layer.relu);
-    match np {
-        1 => chained::<S, MR, 1, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
-        2 => chained::<S, MR, 2, 4>(simd, x, xs, k, w, b, p0, relu, y, ys),
-        3 => chained::<S, MR, 3, 2>(simd, x, xs, k, w, b, p0, relu, y, ys),
-        _ => unreachable!("invariant: narrow groups have at most 3 panels"),
-    }
-}
-
-/// `MR` rows × `NP` panels like [`tile`], each row's `k` inputs dealt round-robin to `CH`
-/// independent accumulator chains that are summed at the end in a fixed order.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn chained<S: Simd, const MR: usize, const NP: usize, const CH: usize>(
+fn tile<S: Simd, const MR: usize, const NP: usize, const CH: usize>(
     simd: S,
     x: &[f32],
     xs: usize,
@@ -472,6 +420,8 @@ fn chained<S: Simd, const MR: usize, const NP: usize, const CH: usize>(
     for row in acc.iter_mut() {
         row[0] = bias;
     }
+    // Input `i` goes to chain `i % CH` (the chain index a constant of the unrolled inner
+    // loop, so the accumulators stay in registers), the last `k % CH` inputs to chain 0.
     let whole = k / CH * CH;
     for i in (0..whole).step_by(CH) {
         for c in 0..CH {
