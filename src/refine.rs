@@ -183,18 +183,13 @@ fn refine_starts(
     let mut used = 0;
     let mut best: Option<(f32, [f32; DOF], usize)> = None;
     for k in 0..count + options.restarts {
-        let theta = if k < count {
-            start(k)
+        let (theta, budget) = if k < count {
+            (start(k), options.iterations)
         } else {
             let rng = rng.get_or_insert_with(|| {
                 ChaCha8Rng::seed_from_u64(problem_seed(options.seed, problem))
             });
-            lm.random_start(rng)
-        };
-        let budget = if k < count {
-            options.iterations
-        } else {
-            options.restart_iterations
+            (lm.random_start(rng), options.restart_iterations)
         };
         let (theta, iterations, converged) = lm.run(theta, budget);
         used += iterations;
