@@ -263,7 +263,7 @@ impl WithSimd for Run<'_> {
 /// Panels per tile for one batch row: enough independent accumulators to hide FMA latency.
 const NP1: usize = 8;
 /// The same with 4-lane vectors (simd128), whose engines have 16 vector registers: 6
-/// accumulators, 6 weight vectors and a broadcast fit; 8 spilled (3 × 32 ran 1.5× slower).
+/// accumulators, 6 weight vectors and a broadcast fit; 8 spilled (see docs/training).
 const NP1_4_LANES: usize = 6;
 
 /// Outputs up to which a layer counts as narrow (see `layer_forward`).
