@@ -7,7 +7,13 @@ resolution for the solve-time readout). For local development it also serves the
 checkpoints, read in place from ../shared/reference/paper-checkpoints/ if that folder exists,
 under /models/paper-checkpoints/ (they are never copied into the repository).
 
-Usage: python3 scripts/serve.py [--port 8000] [--models DIR]
+Hardened for a shared machine: a malformed path (a NUL byte, not absolute) is answered 400;
+nothing outside www/ (or the --models folder, or the checkpoints) is served, symlinks that
+lead out included; directories are never listed (404 unless they hold an index.html); a
+request head is at most 16 KiB (431), its line at most 4 KiB (414), any body is refused (413);
+a connection idle for 10 s is closed.
+
+Usage: python3 scripts/serve.py [--port 8000] [--models DIR] [--idle-timeout S] [--www DIR]
   --port 0 picks a free port; --models serves /models/ from DIR instead of www/models/
   (e.g. a training run's output folder with ours/ and paper-recipe/ inside).
 Prints "serving http://127.0.0.1:PORT/" once it accepts connections.
@@ -18,15 +24,46 @@ import functools
 import http.server
 import os
 import sys
+import urllib.parse
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WWW = os.path.join(ROOT, "www")
 CHECKPOINTS = os.path.normpath(os.path.join(ROOT, "..", "shared", "reference", "paper-checkpoints"))
 CHECKPOINT_PREFIX = "/models/paper-checkpoints/"
+MAX_REQUEST_LINE = 4096
+MAX_REQUEST_HEAD = 16384
+IDLE_TIMEOUT_S = 10
+
+
+class HeadTooLarge(Exception):
+    """The request line and headers together passed MAX_REQUEST_HEAD bytes."""
+
+
+class LimitedReader:
+    """The connection's reader, allowing at most `remaining` bytes per request head."""
+
+    def __init__(self, raw):
+        self.raw = raw
+        self.remaining = MAX_REQUEST_HEAD
+
+    def readline(self, size=-1):
+        if self.remaining <= 0:
+            raise HeadTooLarge()
+        limit = self.remaining + 1 if size is None or size < 0 else min(size, self.remaining + 1)
+        line = self.raw.readline(limit)
+        self.remaining -= len(line)
+        if self.remaining < 0:
+            raise HeadTooLarge()
+        return line
+
+    def __getattr__(self, name):
+        return getattr(self.raw, name)
 
 
 class Handler(http.server.SimpleHTTPRequestHandler):
     models_dir = None
+    timeout = IDLE_TIMEOUT_S  # socket timeout: an idle (or trickling) connection is closed
+    www = WWW
 
     extensions_map = {
         **http.server.SimpleHTTPRequestHandler.extensions_map,
@@ -37,6 +74,57 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         ".json": "application/json",
         ".svg": "image/svg+xml",
     }
+
+    def setup(self):
+        super().setup()
+        self.rfile = LimitedReader(self.rfile)
+
+    def handle_one_request(self):
+        self.rfile.remaining = MAX_REQUEST_HEAD
+        try:
+            super().handle_one_request()
+        except HeadTooLarge:
+            self.requestline, self.request_version, self.command = "", "HTTP/1.0", ""
+            self.send_error(431, "Request header fields too large")
+            self.close_connection = True
+        except TimeoutError:
+            self.close_connection = True
+
+    def parse_request(self):
+        if len(self.raw_requestline) > MAX_REQUEST_LINE:
+            self.requestline, self.request_version, self.command = "", "HTTP/1.0", ""
+            self.send_error(414, "Request-URI too long")
+            return False
+        if not super().parse_request():
+            return False
+        path = urllib.parse.unquote(self.path.split("?", 1)[0].split("#", 1)[0])
+        if not self.path.startswith("/") or "\x00" in path or "\\" in path:
+            self.send_error(400, "Malformed path")
+            return False
+        length = self.headers.get("Content-Length", "0").strip() or "0"
+        if length != "0" or "Transfer-Encoding" in self.headers:
+            self.send_error(413, "This server takes no request bodies")
+            return False
+        return True
+
+    def send_head(self):
+        path = self.translate_path(self.path)
+        if not self.allowed(path):
+            self.send_error(404, "File not found")
+            return None
+        return super().send_head()
+
+    def list_directory(self, path):
+        self.send_error(404, "File not found")
+        return None
+
+    def allowed(self, path):
+        """Whether `path`, with every symlink resolved, lies inside a folder this server serves."""
+        real = os.path.realpath(path)
+        roots = [os.path.realpath(self.www), os.path.realpath(CHECKPOINTS)]
+        if self.models_dir:
+            roots.append(os.path.realpath(self.models_dir))
+        return any(real == r or real.startswith(r + os.sep) for r in roots)
 
     def translate_path(self, path):
         clean = path.split("?", 1)[0].split("#", 1)[0]
@@ -64,10 +152,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--port", type=int, default=8000)
     parser.add_argument("--models", help="serve /models/ from this folder instead of www/models/")
+    parser.add_argument("--www", default=WWW, help="serve this folder instead of www/ (tests)")
+    parser.add_argument("--idle-timeout", type=float, default=IDLE_TIMEOUT_S,
+                        help="close a connection idle for this many seconds")
     args = parser.parse_args()
+    Handler.timeout = args.idle_timeout
+    Handler.www = os.path.abspath(args.www)
     if args.models:
         Handler.models_dir = os.path.abspath(args.models)
-    handler = functools.partial(Handler, directory=WWW)
+    handler = functools.partial(Handler, directory=Handler.www)
     server = http.server.ThreadingHTTPServer(("127.0.0.1", args.port), handler)
     port = server.server_address[1]
     print(f"serving http://127.0.0.1:{port}/", flush=True)
