@@ -6,6 +6,7 @@ use candle_core::{DType, Device, Tensor};
 use candle_nn::VarBuilder;
 use safetensors::tensor::{Dtype, SafeTensors, View};
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 use crate::arm::Arm;
 use crate::encoding::INPUT_DIM;
@@ -17,8 +18,23 @@ use crate::task::{Task, TaskId};
 
 /// Metadata key under which our files keep their [`ModelMeta`] as JSON.
 pub const META_KEY: &str = "ldl_ik";
-/// Format tag of the current metadata.
-pub const FORMAT: &str = "ldl-ik/1";
+/// Format tag of the current metadata: `ldl-ik/2` files carry a checksum under
+/// [`CHECKSUM_KEY`] and fail to load without a matching one.
+pub const FORMAT: &str = "ldl-ik/2";
+/// The format before checksums: still loads, as [`Integrity::Unchecked`].
+pub const LEGACY_FORMAT: &str = "ldl-ik/1";
+/// Metadata key of the SHA-256 (hex) over our metadata and every tensor (name, dtype, shape,
+/// bytes); see [`Integrity`].
+pub const CHECKSUM_KEY: &str = "ldl_ik_sha256";
+/// Largest model file accepted (bytes), checked before anything is parsed: 16 MiB, 55× the
+/// 8 × 100 network.
+pub const MAX_FILE_BYTES: usize = 16 << 20;
+/// Largest safetensors header accepted (bytes), checked before it is parsed: 64 KiB (ours
+/// are under 4 KiB).
+pub const MAX_HEADER_BYTES: usize = 64 << 10;
+/// Most tensors a model file may hold: weights and biases of up to 31 layers plus the
+/// multipliers.
+pub const MAX_TENSORS: usize = 64;
 /// Name of the final-multipliers tensor.
 pub const MULTIPLIERS: &str = "multipliers";
 /// Name of the encoding every model reads.
@@ -77,8 +93,11 @@ impl ModelMeta {
 
     fn check(&self, task: &Task) -> Result<()> {
         let bad = |reason: String| Err(Error::BadMetadata { reason });
-        if self.format != FORMAT {
-            return bad(format!("format {:?}, expected {FORMAT:?}", self.format));
+        if self.format != FORMAT && self.format != LEGACY_FORMAT {
+            return bad(format!(
+                "format {:?}, expected {FORMAT:?} (or {LEGACY_FORMAT:?})",
+                self.format
+            ));
         }
         if self.encoding != ENCODING {
             return bad(format!(
@@ -108,11 +127,50 @@ impl ModelMeta {
             .any(|l| !(l.is_finite() && *l > 0.0))
         {
             return bad(format!(
-                "arm lengths {:?} must be positive",
+                "arm lengths {:?} must be finite and positive",
                 self.arm.lengths
             ));
         }
+        // Every task is posed for the same arm; a model trained on another would be scored
+        // (and drawn) with the wrong kinematics.
+        let task_arm = Arm::default();
+        if self.arm != task_arm {
+            return bad(format!(
+                "arm lengths {:?} differ from task {}'s {:?}",
+                self.arm.lengths, task.id, task_arm.lengths
+            ));
+        }
+        if let Some((i, m)) = self
+            .multipliers
+            .iter()
+            .enumerate()
+            .find(|(_, m)| !(m.is_finite() && **m >= 0.0))
+        {
+            return bad(format!(
+                "multiplier {i} is {m}; multipliers must be finite and non-negative"
+            ));
+        }
         Ok(())
+    }
+}
+
+/// Whether a loaded file's content was checked against a recorded checksum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Integrity {
+    /// The file records a SHA-256 under [`CHECKSUM_KEY`] and its content matches it.
+    Verified,
+    /// The file records none (the paper's checkpoints, `ldl-ik/1` files): its structure and
+    /// values were checked, but a changed weight would go unnoticed.
+    Unchecked,
+}
+
+impl Integrity {
+    /// `verified` or `unchecked`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrity::Verified => "verified",
+            Integrity::Unchecked => "unchecked",
+        }
     }
 }
 
@@ -123,27 +181,61 @@ pub struct Model {
     pub meta: ModelMeta,
     /// The network.
     pub mlp: Mlp,
+    integrity: Integrity,
 }
 
 impl Model {
     /// Loads and validates a model file. `task` is required for files without our metadata
     /// (the paper's checkpoints) and must agree with the metadata where both are given.
+    ///
+    /// Checked, in this order and before any large allocation: the caps [`MAX_FILE_BYTES`],
+    /// [`MAX_HEADER_BYTES`] and [`MAX_TENSORS`]; the checksum, if the file records one (and an
+    /// `ldl-ik/2` file must); the metadata; the exact set of tensor names (`fc1…fcN`, `out`,
+    /// optional `multipliers`), their dtypes and shapes; every value finite.
     pub fn from_bytes(bytes: &[u8], task: Option<TaskId>) -> Result<Self> {
         let malformed = |e: safetensors::SafeTensorError| Error::MalformedFile {
             reason: e.to_string(),
         };
-        let (_, header) = SafeTensors::read_metadata(bytes).map_err(malformed)?;
+        check_caps(bytes)?;
         let st = SafeTensors::deserialize(bytes).map_err(malformed)?;
-        let ours = header
-            .metadata()
-            .as_ref()
-            .and_then(|m| m.get(META_KEY))
+        if st.len() > MAX_TENSORS {
+            return Err(Error::TooLarge {
+                what: "tensors in a model file",
+                limit: MAX_TENSORS,
+                found: st.len(),
+            });
+        }
+        let (_, header) = SafeTensors::read_metadata(bytes).map_err(malformed)?;
+        let info = header.metadata().as_ref();
+        let raw_meta = info.and_then(|m| m.get(META_KEY)).map(String::as_str);
+        let integrity = match info.and_then(|m| m.get(CHECKSUM_KEY)) {
+            Some(expected) => {
+                let views = st.tensors();
+                let found = content_digest(raw_meta, digest_entries(&views));
+                if *expected != found {
+                    return Err(Error::ChecksumMismatch {
+                        expected: expected.clone(),
+                        found,
+                    });
+                }
+                Integrity::Verified
+            }
+            None => Integrity::Unchecked,
+        };
+        let ours = raw_meta
             .map(|json| {
                 serde_json::from_str::<ModelMeta>(json).map_err(|e| Error::BadMetadata {
                     reason: format!("{META_KEY}: {e}"),
                 })
             })
             .transpose()?;
+        if let Some(m) = &ours {
+            if m.format == FORMAT && integrity == Integrity::Unchecked {
+                return Err(Error::BadMetadata {
+                    reason: format!("format {FORMAT} records a checksum under {CHECKSUM_KEY:?}; this file has none"),
+                });
+            }
+        }
         let task_id = match (&ours, task) {
             (Some(m), Some(t)) if m.task != t => {
                 return Err(Error::BadMetadata {
@@ -179,6 +271,22 @@ impl Model {
         }
 
         let architecture = infer_architecture(&tensors)?;
+        if ours.is_none() {
+            check_foreign_metadata(info, &architecture, task_id)?;
+        }
+        let expected_names: Vec<String> = architecture
+            .layer_shapes()
+            .into_iter()
+            .flat_map(|(name, _)| [format!("{name}.weight"), format!("{name}.bias")])
+            .chain(std::iter::once(MULTIPLIERS.to_owned()))
+            .collect();
+        let mut names: Vec<&String> = tensors.keys().collect();
+        names.sort();
+        if let Some(extra) = names.into_iter().find(|n| !expected_names.contains(n)) {
+            return Err(Error::UnexpectedTensor {
+                tensor: extra.clone(),
+            });
+        }
         let shape_of = |name: &str| {
             tensors
                 .get(name)
@@ -202,6 +310,13 @@ impl Model {
         let multipliers = match tensors.get(MULTIPLIERS) {
             Some((shape, values)) => {
                 expect_shape(MULTIPLIERS, shape.clone(), &[task_def.constraint_count()])?;
+                if let Some((i, m)) = values.iter().enumerate().find(|(_, m)| **m < 0.0) {
+                    return Err(Error::BadMetadata {
+                        reason: format!(
+                            "multiplier {i} is {m}; multipliers must be finite and non-negative"
+                        ),
+                    });
+                }
                 values.clone()
             }
             None => Vec::new(),
@@ -233,10 +348,20 @@ impl Model {
             .collect::<Result<HashMap<_, _>>>()?;
         let vb = VarBuilder::from_tensors(map, DType::F32, &device);
         let mlp = Mlp::new(vb, architecture)?;
-        Ok(Self { meta, mlp })
+        Ok(Self {
+            meta,
+            mlp,
+            integrity,
+        })
     }
 
-    /// Serialises named f32 tensors and `meta` into a model file.
+    /// Whether the file's content matched a recorded checksum ([`Integrity::Verified`]) or
+    /// recorded none ([`Integrity::Unchecked`]: the paper's checkpoints, `ldl-ik/1` files).
+    pub fn integrity(&self) -> Integrity {
+        self.integrity
+    }
+
+    /// Serialises named f32 tensors and `meta` into a model file, with its checksum.
     pub fn to_bytes(meta: &ModelMeta, tensors: &[(String, Tensor)]) -> Result<Vec<u8>> {
         let views = tensors
             .iter()
@@ -249,16 +374,174 @@ impl Model {
         let json = serde_json::to_string(meta).map_err(|e| Error::BadMetadata {
             reason: e.to_string(),
         })?;
-        let info = HashMap::from([(META_KEY.to_owned(), json)]);
+        let digest = content_digest(
+            Some(&json),
+            views
+                .iter()
+                .map(|(n, v)| (n.as_str(), Dtype::F32, v.shape(), v.bytes.as_slice()))
+                .collect(),
+        );
+        let info = HashMap::from([
+            (META_KEY.to_owned(), json),
+            (CHECKSUM_KEY.to_owned(), digest),
+        ]);
         safetensors::serialize(views, Some(info)).map_err(|e| Error::MalformedFile {
             reason: e.to_string(),
         })
+    }
+
+    /// An `ldl-ik/1` file of ours re-written as `ldl-ik/2` with its checksum (an `ldl-ik/2`
+    /// file gets its checksum recomputed): the metadata text changes only in its format tag,
+    /// every tensor's bytes stay as they are. Nothing else is validated: load the result
+    /// with [`Model::from_bytes`] to check it (`trainer seal` does).
+    pub fn sealed(bytes: &[u8]) -> Result<Vec<u8>> {
+        let malformed = |e: safetensors::SafeTensorError| Error::MalformedFile {
+            reason: e.to_string(),
+        };
+        check_caps(bytes)?;
+        let st = SafeTensors::deserialize(bytes).map_err(malformed)?;
+        let (_, header) = SafeTensors::read_metadata(bytes).map_err(malformed)?;
+        let raw = header
+            .metadata()
+            .as_ref()
+            .and_then(|m| m.get(META_KEY))
+            .ok_or_else(|| Error::BadMetadata {
+                reason: format!(
+                    "no {META_KEY} metadata to seal (a paper checkpoint stays as it is)"
+                ),
+            })?;
+        let tag = |f: &str| format!("\"format\":\"{f}\"");
+        let json = match raw.matches(&tag(LEGACY_FORMAT)).count() {
+            1 => raw.replacen(&tag(LEGACY_FORMAT), &tag(FORMAT), 1),
+            _ if raw.contains(&tag(FORMAT)) => raw.clone(),
+            _ => {
+                return Err(Error::BadMetadata {
+                    reason: format!("no single {LEGACY_FORMAT:?} format tag to re-write"),
+                })
+            }
+        };
+        let views = st.tensors();
+        let digest = content_digest(Some(&json), digest_entries(&views));
+        let info = HashMap::from([
+            (META_KEY.to_owned(), json),
+            (CHECKSUM_KEY.to_owned(), digest),
+        ]);
+        safetensors::serialize(views, Some(info)).map_err(malformed)
     }
 
     /// The task definition this model solves.
     pub fn task(&self) -> Task {
         self.meta.task.task()
     }
+}
+
+/// The caps that hold before any parsing: file size and the header length its first 8 bytes give.
+fn check_caps(bytes: &[u8]) -> Result<()> {
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(Error::TooLarge {
+            what: "model file bytes",
+            limit: MAX_FILE_BYTES,
+            found: bytes.len(),
+        });
+    }
+    if let Some(n) = bytes.get(..8) {
+        let n = u64::from_le_bytes(n.try_into().expect("invariant: 8 bytes"));
+        if n > MAX_HEADER_BYTES as u64 {
+            return Err(Error::TooLarge {
+                what: "model file header bytes",
+                limit: MAX_HEADER_BYTES,
+                found: usize::try_from(n).unwrap_or(usize::MAX),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A file without our metadata (a paper checkpoint) may still describe itself: its `layers`
+/// (`fc1..fcN …`), `task` and `input` entries must agree with the tensors and the task.
+fn check_foreign_metadata(
+    info: Option<&HashMap<String, String>>,
+    architecture: &Architecture,
+    task: TaskId,
+) -> Result<()> {
+    let Some(info) = info else { return Ok(()) };
+    let bad = |reason: String| Err(Error::BadMetadata { reason });
+    if let Some(layers) = info.get("layers") {
+        let depth = layers
+            .strip_prefix("fc1..fc")
+            .map(|r| {
+                r.chars()
+                    .take_while(char::is_ascii_digit)
+                    .collect::<String>()
+            })
+            .and_then(|d| d.parse::<usize>().ok());
+        match depth {
+            Some(d) if d == architecture.depth => {}
+            Some(d) => {
+                return bad(format!(
+                    "metadata layers {layers:?} say {d} hidden layers, the tensors have {}",
+                    architecture.depth
+                ))
+            }
+            None => return bad(format!("metadata layers {layers:?} are not fc1..fcN")),
+        }
+    }
+    if let Some(named) = info.get("task") {
+        if named != task.name() {
+            return bad(format!(
+                "metadata says task {named:?}, loading it as {task}"
+            ));
+        }
+    }
+    if let Some(input) = info.get("input") {
+        if !ENCODING.ends_with(input.as_str()) || input.is_empty() {
+            return bad(format!(
+                "metadata input {input:?} is not encoding {ENCODING:?}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn digest_entries<'a>(
+    views: &'a [(String, safetensors::tensor::TensorView<'a>)],
+) -> Vec<(&'a str, Dtype, &'a [usize], &'a [u8])> {
+    views
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.dtype(), v.shape(), v.data()))
+        .collect()
+}
+
+/// The checksum of a model file: [`field_digest`] over our metadata text and every tensor in
+/// name order (name, dtype, dimensions, bytes).
+fn content_digest(meta: Option<&str>, mut tensors: Vec<(&str, Dtype, &[usize], &[u8])>) -> String {
+    tensors.sort_by(|a, b| a.0.cmp(b.0));
+    let dtypes: Vec<String> = tensors.iter().map(|t| format!("{:?}", t.1)).collect();
+    let dims: Vec<Vec<u8>> = tensors.iter().map(|t| dims_bytes(t.2)).collect();
+    let mut fields: Vec<&[u8]> = vec![b"ldl-ik content v1", meta.unwrap_or("").as_bytes()];
+    for (k, (name, _, _, data)) in tensors.iter().enumerate() {
+        fields.extend([name.as_bytes(), dtypes[k].as_bytes(), &dims[k], data]);
+    }
+    field_digest(&fields)
+}
+
+/// A shape as the bytes a digest covers: each dimension as a little-endian u64.
+pub fn dims_bytes(shape: &[usize]) -> Vec<u8> {
+    shape
+        .iter()
+        .flat_map(|&d| (d as u64).to_le_bytes())
+        .collect()
+}
+
+/// SHA-256 (lower-case hex) over `fields`, each prefixed by its length, so no two field lists
+/// share a digest by concatenation. Model files and the trainer's checkpoints use it.
+pub fn field_digest(fields: &[&[u8]]) -> String {
+    let mut h = Sha256::new();
+    for f in fields {
+        h.update((f.len() as u64).to_le_bytes());
+        h.update(f);
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
 fn expect_shape(tensor: &str, found: Vec<usize>, expected: &[usize]) -> Result<()> {

@@ -67,6 +67,31 @@ pub enum Error {
     #[error("tensor {tensor:?} holds a non-finite value at index {index}")]
     NonFiniteWeight { tensor: String, index: usize },
 
+    /// A tensor that no layer of the architecture names (a renamed or extra tensor).
+    #[error(
+        "model file has unexpected tensor {tensor:?} (expected fc1..fcN, out and multipliers only)"
+    )]
+    UnexpectedTensor { tensor: String },
+
+    /// An input beyond a documented cap, refused before it is read or allocated.
+    #[error("{what}: at most {limit} allowed, found {found}")]
+    TooLarge {
+        what: &'static str,
+        limit: usize,
+        found: usize,
+    },
+
+    /// A model file whose content does not hash to the checksum its metadata records.
+    #[error(
+        "model file checksum mismatch: its metadata records sha256 {expected}, its content hashes \
+         to {found} (the file is corrupted or was edited)"
+    )]
+    ChecksumMismatch { expected: String, found: String },
+
+    /// A network output (an angle) that is NaN or infinite: never returned as an answer.
+    #[error("the model produced a non-finite angle ({value}) at output {index}")]
+    NonFiniteOutput { index: usize, value: f32 },
+
     /// Metadata that does not parse or contradicts the tensors.
     #[error("bad model metadata: {reason}")]
     BadMetadata { reason: String },

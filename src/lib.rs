@@ -18,7 +18,10 @@ mod task;
 pub mod web;
 
 pub use arm::{Arm, DOF};
-pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
+pub use checkpoint::{
+    dims_bytes, field_digest, Integrity, Model, ModelMeta, CHECKSUM_KEY, ENCODING, FORMAT,
+    LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -32,5 +35,5 @@ pub use penalty::{
     position_term, Slopes,
 };
 pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
-pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
+pub use solver::{selection_score, Solution, Solver, MAX_OUTPUT_ANGLE, VIOLATION_WEIGHT};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -70,13 +70,16 @@ impl Solver {
     pub fn forward_raw(&self, rows: &[f32]) -> Result<Vec<f32>> {
         rows_in(rows)?;
         // The packed kernel, held to candle's `Mlp::forward` within 1e-5 by its tests.
-        self.kernel.forward(rows)
+        let out = self.kernel.forward(rows)?;
+        finite_outputs(&out)?;
+        Ok(out)
     }
 
     /// [`Solver::forward_raw`] into a caller's buffer of `N × heads × DOF` values.
     pub fn forward_raw_into(&self, rows: &[f32], out: &mut [f32]) -> Result<()> {
         rows_in(rows)?;
-        self.kernel.forward_into(rows, out)
+        self.kernel.forward_into(rows, out)?;
+        finite_outputs(out)
     }
 
     /// The network on `rows`, one hypothesis chosen per row: `N × DOF` angles (radians).
@@ -169,6 +172,31 @@ pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Pro
             .sum::<f32>();
     }
     (points[DOF - 1] - problem.goal).length() + VIOLATION_WEIGHT * violation
+}
+
+/// Largest |angle| (radians) accepted from the network: far beyond any trained model's
+/// outputs, and small enough that sums of angles and their sines stay finite.
+pub const MAX_OUTPUT_ANGLE: f32 = 1e3;
+
+/// Finite weights can still overflow to ∞ (or ∞ − ∞ = NaN) on a large input, or give angles
+/// so large that forward kinematics overflows: such an output is an error, never an answer.
+fn finite_outputs(out: &[f32]) -> Result<()> {
+    match out
+        .iter()
+        .position(|v| !v.is_finite() || v.abs() > MAX_OUTPUT_ANGLE)
+    {
+        Some(index) if !out[index].is_finite() => Err(Error::NonFiniteOutput {
+            index,
+            value: out[index],
+        }),
+        Some(index) => Err(Error::OutOfRange {
+            what: "network output angle (radians)",
+            min: -MAX_OUTPUT_ANGLE,
+            max: MAX_OUTPUT_ANGLE,
+            value: out[index],
+        }),
+        None => Ok(()),
+    }
 }
 
 fn rows_in(rows: &[f32]) -> Result<usize> {

@@ -154,7 +154,8 @@ fn every_committed_model_is_embedded() {
 
 // ---- Each check can fail. ----
 
-/// `bytes` with `f` applied to value `index` of the f32 tensor `tensor`.
+/// `bytes` with `f` applied to value `index` of the f32 tensor `tensor`, and the file's
+/// checksum recomputed (otherwise the loader refuses it before any comparison).
 fn with_weight(bytes: &[u8], tensor: &str, index: usize, f: impl Fn(f32) -> f32) -> Vec<u8> {
     let (header_len, meta) = safetensors::SafeTensors::read_metadata(bytes).unwrap();
     let info = meta.info(tensor).unwrap();
@@ -162,7 +163,7 @@ fn with_weight(bytes: &[u8], tensor: &str, index: usize, f: impl Fn(f32) -> f32)
     let mut out = bytes.to_vec();
     let v = f32::from_le_bytes(out[at..at + 4].try_into().unwrap());
     out[at..at + 4].copy_from_slice(&f(v).to_le_bytes());
-    out
+    ldl_ik::Model::sealed(&out).unwrap()
 }
 
 /// The fixture's first case re-evaluated with `bytes` in place of the first model.

@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
-use ldl_ik::{Architecture, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
+use ldl_ik::{
+    Architecture, Error, Integrity, Mlp, Model, ModelMeta, Solver, TaskId, CHECKSUM_KEY,
+    LEGACY_FORMAT, MULTIPLIERS,
+};
 
 type Named = Vec<(String, Tensor)>;
 
@@ -162,11 +165,23 @@ fn bad_metadata_is_named() {
     assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
 }
 
-/// Rewrites the `ldl_ik` metadata string of a safetensors file.
+/// Rewrites the `ldl_ik` metadata string of a safetensors file (dropping its checksum, which
+/// would no longer match).
 fn with_meta_json(bytes: &[u8], json: &str) -> Vec<u8> {
+    edit_header(bytes, |header| {
+        header["__metadata__"]["ldl_ik"] = serde_json::Value::String(json.into());
+        header["__metadata__"]
+            .as_object_mut()
+            .unwrap()
+            .remove(CHECKSUM_KEY);
+    })
+}
+
+/// Rewrites the JSON header of a safetensors file, keeping its data bytes.
+fn edit_header(bytes: &[u8], edit: impl FnOnce(&mut serde_json::Value)) -> Vec<u8> {
     let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
     let mut header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + n]).unwrap();
-    header["__metadata__"]["ldl_ik"] = serde_json::Value::String(json.into());
+    edit(&mut header);
     let mut text = serde_json::to_string(&header).unwrap();
     while !text.len().is_multiple_of(8) {
         text.push(' ');
@@ -212,4 +227,298 @@ fn the_papers_checkpoints_load_into_the_paper_architecture() {
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);
         assert_eq!(m.meta.multipliers.len(), id.task().constraint_count());
     }
+}
+
+#[test]
+fn our_files_carry_a_checksum_that_catches_any_changed_byte() {
+    let (meta, tensors) = fresh(TaskId::PJl1s);
+    let b = bytes_of(&meta, &tensors);
+    let m = Model::from_bytes(&b, None).unwrap();
+    assert_eq!(m.integrity(), Integrity::Verified);
+    let n = u64::from_le_bytes(b[..8].try_into().unwrap()) as usize;
+    // One flipped mantissa bit in the last weight: still a finite, plausible value.
+    let mut flipped = b.clone();
+    *flipped.last_mut().unwrap() ^= 0x01;
+    let err = Model::from_bytes(&flipped, None).unwrap_err();
+    assert!(matches!(err, Error::ChecksumMismatch { .. }), "{err}");
+    // A changed digit inside the metadata text (same length, still valid JSON).
+    let header = std::str::from_utf8(&b[8..8 + n]).unwrap();
+    let at = header.find("lengths\\\":[1.0").unwrap() + "lengths\\\":[".len();
+    let mut edited = b.clone();
+    edited[8 + at] = b'2';
+    let err = Model::from_bytes(&edited, None).unwrap_err();
+    assert!(matches!(err, Error::ChecksumMismatch { .. }), "{err}");
+}
+
+#[test]
+fn files_without_a_checksum_load_unchecked_unless_their_format_promises_one() {
+    let (meta, tensors) = fresh(TaskId::P);
+    // A foreign file (like the paper's checkpoints).
+    let map: std::collections::HashMap<String, Tensor> = tensors.iter().cloned().collect();
+    let path = std::env::temp_dir().join(format!(
+        "ldl-ik-unchecked-{}.safetensors",
+        std::process::id()
+    ));
+    candle_core::safetensors::save(&map, &path).unwrap();
+    let foreign = std::fs::read(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    let m = Model::from_bytes(&foreign, Some(TaskId::P)).unwrap();
+    assert_eq!(m.integrity(), Integrity::Unchecked);
+    // One of ours from before checksums.
+    let mut legacy = meta.clone();
+    legacy.format = LEGACY_FORMAT.into();
+    let json = serde_json::to_string(&legacy).unwrap();
+    let old = with_meta_json(&bytes_of(&meta, &tensors), &json);
+    let m = Model::from_bytes(&old, None).unwrap();
+    assert_eq!(m.integrity(), Integrity::Unchecked);
+    // The current format without its checksum is refused.
+    let stripped = with_meta_json(
+        &bytes_of(&meta, &tensors),
+        &serde_json::to_string(&meta).unwrap(),
+    );
+    let err = Model::from_bytes(&stripped, None).unwrap_err();
+    assert!(
+        matches!(err, Error::BadMetadata { ref reason } if reason.contains("checksum")),
+        "{err}"
+    );
+    // Sealing the legacy file changes its metadata only and makes it verify.
+    let sealed = Model::sealed(&old).unwrap();
+    let m = Model::from_bytes(&sealed, None).unwrap();
+    assert_eq!(m.integrity(), Integrity::Verified);
+    assert_eq!(m.meta, meta);
+    let (a, b) = (
+        safetensors::SafeTensors::deserialize(&old).unwrap(),
+        safetensors::SafeTensors::deserialize(&sealed).unwrap(),
+    );
+    for (name, view) in a.tensors() {
+        assert_eq!(view.data(), b.tensor(&name).unwrap().data(), "{name}");
+    }
+}
+
+/// An empty-tensor header entry.
+fn empty_entries(count: usize) -> String {
+    (0..count)
+        .map(|i| format!("\"t{i:012}\":{{\"dtype\":\"F32\",\"shape\":[0],\"data_offsets\":[0,0]}}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn raw_file(header: &str) -> Vec<u8> {
+    let mut out = (header.len() as u64).to_le_bytes().to_vec();
+    out.extend_from_slice(header.as_bytes());
+    out
+}
+
+#[test]
+fn caps_refuse_huge_files_headers_and_tensor_counts_before_parsing() {
+    // The abuse case: a legal 99 MB file of 1.5 million empty tensors.
+    let big = raw_file(&format!("{{{}}}", empty_entries(1_500_000)));
+    assert!(big.len() > 95_000_000, "{}", big.len());
+    let t = std::time::Instant::now();
+    let err = Model::from_bytes(&big, Some(TaskId::P)).unwrap_err();
+    println!(
+        "99 MB file of 1.5 M empty tensors refused in {:?}: {err}",
+        t.elapsed()
+    );
+    assert!(
+        matches!(err, Error::TooLarge { what, .. } if what.contains("file")),
+        "{err}"
+    );
+    // Under the file cap, over the header cap.
+    let wide = raw_file(&format!("{{{}}}", empty_entries(20_000)));
+    assert!(wide.len() < ldl_ik::MAX_FILE_BYTES);
+    let err = Model::from_bytes(&wide, Some(TaskId::P)).unwrap_err();
+    assert!(
+        matches!(err, Error::TooLarge { what, .. } if what.contains("header")),
+        "{err}"
+    );
+    // Under the header cap, over the tensor count.
+    let many = raw_file(&format!("{{{}}}", empty_entries(ldl_ik::MAX_TENSORS + 1)));
+    let err = Model::from_bytes(&many, Some(TaskId::P)).unwrap_err();
+    assert!(
+        matches!(err, Error::TooLarge { what, .. } if what.contains("tensors")),
+        "{err}"
+    );
+}
+
+#[test]
+fn renamed_extra_and_missing_layers_are_refused() {
+    let (meta, tensors) = fresh(TaskId::P);
+    let renamed: Named = tensors
+        .iter()
+        .map(|(n, t)| {
+            (
+                if n == "fc2.weight" {
+                    "fc2.weightx".into()
+                } else {
+                    n.clone()
+                },
+                t.clone(),
+            )
+        })
+        .collect();
+    let err = Model::from_bytes(&bytes_of(&meta, &renamed), None).unwrap_err();
+    assert!(matches!(err, Error::UnexpectedTensor { .. }), "{err}");
+    let mut extra = tensors.clone();
+    extra.push(("fc1.extra".into(), tensors[0].1.clone()));
+    let err = Model::from_bytes(&bytes_of(&meta, &extra), None).unwrap_err();
+    assert!(
+        matches!(err, Error::UnexpectedTensor { ref tensor } if tensor == "fc1.extra"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_paper_checkpoint_with_a_renamed_layer_does_not_load_as_a_shallower_net() {
+    let path = paper_dir().join("p-jl.safetensors");
+    if !path.is_file() {
+        eprintln!("SKIPPED: paper checkpoints not found at {}", path.display());
+        return;
+    }
+    let bytes = std::fs::read(&path).unwrap();
+    let renamed = edit_header(&bytes, |h| {
+        let obj = h.as_object_mut().unwrap();
+        let v = obj.remove("fc7.weight").unwrap();
+        obj.insert("fc7.weighx".into(), v);
+    });
+    // Its own `layers` metadata says fc1..fc8, and fc7.weighx is no layer's.
+    let err = Model::from_bytes(&renamed, Some(TaskId::PJl)).unwrap_err();
+    assert!(
+        matches!(err, Error::BadMetadata { ref reason } if reason.contains("8 hidden layers")),
+        "{err}"
+    );
+    let no_layers = edit_header(&renamed, |h| {
+        h["__metadata__"].as_object_mut().unwrap().remove("layers");
+    });
+    let err = Model::from_bytes(&no_layers, Some(TaskId::PJl)).unwrap_err();
+    assert!(matches!(err, Error::UnexpectedTensor { .. }), "{err}");
+    // Its own metadata names its task: another task is refused.
+    let err = Model::from_bytes(&bytes, Some(TaskId::PJl1s)).unwrap_err();
+    assert!(
+        matches!(err, Error::BadMetadata { .. } | Error::ShapeMismatch { .. }),
+        "{err}"
+    );
+    assert_eq!(
+        Model::from_bytes(&bytes, Some(TaskId::PJl))
+            .unwrap()
+            .integrity(),
+        Integrity::Unchecked
+    );
+}
+
+#[test]
+fn arm_lengths_and_multipliers_are_checked() {
+    let (meta, tensors) = fresh(TaskId::PJl);
+    let cases: Vec<(&str, ModelMeta)> = vec![
+        (
+            "huge arm",
+            ModelMeta {
+                arm: ldl_ik::Arm {
+                    lengths: [1e20, 1.0, 1.0],
+                },
+                ..meta.clone()
+            },
+        ),
+        (
+            "max arm",
+            ModelMeta {
+                arm: ldl_ik::Arm {
+                    lengths: [3.4e38, 1.0, 1.0],
+                },
+                ..meta.clone()
+            },
+        ),
+        (
+            "another arm",
+            ModelMeta {
+                arm: ldl_ik::Arm {
+                    lengths: [1.0, 1.0, 2.0],
+                },
+                ..meta.clone()
+            },
+        ),
+        (
+            "negative multiplier",
+            ModelMeta {
+                multipliers: vec![1.0, -1.0, 1.0, 1.0],
+                ..meta.clone()
+            },
+        ),
+        (
+            "max multiplier",
+            ModelMeta {
+                multipliers: vec![1.0, f32::MAX, 1.0, f32::INFINITY],
+                ..meta.clone()
+            },
+        ),
+    ];
+    for (what, m) in cases {
+        let err = Model::from_bytes(&bytes_of(&m, &tensors), None).unwrap_err();
+        assert!(matches!(err, Error::BadMetadata { .. }), "{what}: {err}");
+    }
+    let negative: Named = tensors
+        .iter()
+        .map(|(n, t)| {
+            if n == MULTIPLIERS {
+                (n.clone(), (t.clone() * -1.0).unwrap())
+            } else {
+                (n.clone(), t.clone())
+            }
+        })
+        .collect();
+    let err = Model::from_bytes(&bytes_of(&meta, &negative), None).unwrap_err();
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+}
+
+#[test]
+fn a_non_finite_network_output_is_an_error_never_an_answer() {
+    let (meta, tensors) = fresh(TaskId::PJl4d);
+    // Finite weights whose outputs overflow: every hidden unit is positive, every output
+    // weight 3e38.
+    let overflowing: Named = tensors
+        .iter()
+        .map(|(n, t)| {
+            let v = if n == MULTIPLIERS {
+                t.clone()
+            } else if n.starts_with("out.weight") {
+                t.ones_like().unwrap().affine(3e38, 0.0).unwrap()
+            } else {
+                t.ones_like().unwrap()
+            };
+            (n.clone(), v)
+        })
+        .collect();
+    let solver = Solver::from_bytes(&bytes_of(&meta, &overflowing), None).unwrap();
+    let task = solver.task().clone();
+    let problem = task
+        .problem(
+            glam::Vec2::new(1.0, 1.0),
+            &[ldl_ik::Circle::try_new(glam::Vec2::new(-1.0, 0.5), 0.2).unwrap()],
+        )
+        .unwrap();
+    let is_non_finite = |e: Error| {
+        matches!(e, Error::NonFiniteOutput { .. }) && e.to_string().contains("non-finite angle")
+    };
+    assert!(is_non_finite(solver.solve(&problem).unwrap_err()));
+    assert!(is_non_finite(
+        solver
+            .solve_batch(&[problem.clone(), problem.clone()])
+            .unwrap_err()
+    ));
+    assert!(is_non_finite(
+        solver
+            .solve_refined(&problem, &ldl_ik::RefineOptions::NETWORK)
+            .unwrap_err()
+    ));
+    assert!(is_non_finite(
+        solver
+            .solve_refined_batch(
+                std::slice::from_ref(&problem),
+                &ldl_ik::RefineOptions::NETWORK
+            )
+            .unwrap_err()
+    ));
+    let row = ldl_ik::encode(&task, &problem).unwrap();
+    assert!(is_non_finite(solver.forward(&row).unwrap_err()));
+    assert!(is_non_finite(solver.forward_raw(&row).unwrap_err()));
 }

@@ -25,6 +25,43 @@ fi
 test "$(wc -l < "$tmp/part/p-jl-1s.metrics.jsonl")" -eq 6
 test -s "$tmp/full/p-jl-1s.training.svg"
 
+# The resumed log is the uninterrupted one byte for byte, but for the wall time of each record.
+no_time() { sed -E 's/"elapsed_s":[^,]*,//' "$1"; }
+cmp <(no_time "$tmp/full/p-jl-1s.metrics.jsonl") <(no_time "$tmp/part/p-jl-1s.metrics.jsonl")
+
+# A corrupted checkpoint is refused with an error naming it, and left as it was: one flipped
+# bit in its last byte (tensor data), then its progress edited from iteration 3 to 9.
+$bin train "${tiny[@]}" --iterations 6 --stop-after 3 --out "$tmp/bad" --checkpoint-dir "$tmp/bad-ck"
+ck="$tmp/bad-ck/p-jl-1s.ckpt.safetensors"
+cp "$ck" "$tmp/pristine"
+python3 - "$ck" <<'PY'
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+b[-1] ^= 1
+open(p, "wb").write(bytes(b))
+PY
+cp "$ck" "$tmp/bad-copy"
+if $bin train "${tiny[@]}" --iterations 6 --out "$tmp/bad" --checkpoint-dir "$tmp/bad-ck" --resume 2>"$tmp/err"; then
+  echo "a corrupted checkpoint was resumed" >&2; exit 1
+fi
+grep -q "p-jl-1s.ckpt.safetensors is corrupted" "$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
+cmp "$ck" "$tmp/bad-copy"
+test "$(wc -l < "$tmp/bad/p-jl-1s.metrics.jsonl")" -eq 3
+python3 - "$tmp/pristine" "$ck" <<'PY'
+import sys
+src, dst = sys.argv[1], sys.argv[2]
+b = open(src, "rb").read()
+old, new = b'\\"iteration\\":3,', b'\\"iteration\\":9,'
+assert b.count(old) == 1
+open(dst, "wb").write(b.replace(old, new))
+PY
+if $bin train "${tiny[@]}" --iterations 6 --out "$tmp/bad" --checkpoint-dir "$tmp/bad-ck" --resume 2>"$tmp/err"; then
+  echo "a checkpoint with edited progress was resumed" >&2; exit 1
+fi
+grep -q "is corrupted" "$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
+echo "corrupted checkpoints refused: $(head -c 300 "$tmp/err")"
+
 # Same seed, same machine: the resumed model scores exactly like the uninterrupted one.
 full=$($bin eval --model "$tmp/full/p-jl-1s.safetensors" --instances 500 --json)
 part=$($bin eval --model "$tmp/part/p-jl-1s.safetensors" --instances 500 --json)
@@ -47,6 +84,7 @@ echo "killed (SIGKILL) after $(logged) logged iterations"
 test ! -e "$tmp/kill/p-jl-1s.safetensors"
 $bin train "${long[@]}" --out "$tmp/kill" --checkpoint-dir "$tmp/kill-ck" --resume
 test "$(logged)" -eq 1000
+cmp <(no_time "$tmp/full1k/p-jl-1s.metrics.jsonl") <(no_time "$tmp/kill/p-jl-1s.metrics.jsonl")
 full=$($bin eval --model "$tmp/full1k/p-jl-1s.safetensors" --instances 500 --json)
 killed=$($bin eval --model "$tmp/kill/p-jl-1s.safetensors" --instances 500 --json)
 echo "uninterrupted: $full"

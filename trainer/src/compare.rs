@@ -21,8 +21,8 @@ pub struct Args {
     /// Tasks to compare (default: all five).
     #[arg(long, value_delimiter = ',')]
     pub tasks: Vec<TaskId>,
-    /// Fresh instances per task.
-    #[arg(long, default_value_t = 4000)]
+    /// Fresh instances per task, 1 to 1,000,000.
+    #[arg(long, default_value_t = 4000, value_parser = crate::eval::instance_count)]
     pub instances: usize,
     /// Seed of the test stream (the same instances as `eval --seed`).
     #[arg(long, default_value_t = 0)]

@@ -9,8 +9,8 @@ use crate::ModelArgs;
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Fresh instances to score.
-    #[arg(long, default_value_t = 4000)]
+    /// Fresh instances to score, 1 to 1,000,000 (`MAX_INSTANCES`).
+    #[arg(long, default_value_t = 4000, value_parser = instance_count)]
     pub instances: usize,
     /// Seed of the test stream (disjoint from every training and validation stream).
     #[arg(long, default_value_t = 0)]
@@ -21,6 +21,21 @@ pub struct Args {
     /// Refine the network's answers to exact feasibility (ldl_ik::RefineOptions::NETWORK).
     #[arg(long)]
     pub refine: bool,
+}
+
+/// Most instances one `eval` scores: about 100 MB of problems and 8 s of the 8 × 100 network.
+pub const MAX_INSTANCES: usize = 1_000_000;
+
+/// Parses `--instances`: an integer in `1..=MAX_INSTANCES`.
+pub fn instance_count(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|e| format!("{s:?} is not a whole number: {e}"))?;
+    if (1..=MAX_INSTANCES).contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!("must lie in 1..={MAX_INSTANCES}, found {n}"))
+    }
 }
 
 pub fn run(args: &Args) -> Result<()> {

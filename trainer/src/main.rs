@@ -4,6 +4,7 @@ mod compare;
 mod eval;
 mod plot;
 mod report;
+mod seal;
 mod solve;
 mod train;
 
@@ -37,6 +38,8 @@ enum Command {
     Report(report::Args),
     /// Redraws a training run's SVG plot from its metrics log.
     Plot(plot::Args),
+    /// Adds the checksum to `ldl-ik/1` model files (metadata only; tensors byte-identical).
+    Seal(seal::Args),
 }
 
 /// Options every model-reading command shares.
@@ -73,5 +76,6 @@ fn main() -> Result<()> {
         Command::Report(args) => report::run(&args),
         Command::Plot(args) => plot::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Seal(args) => seal::run(&args),
     }
 }

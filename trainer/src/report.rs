@@ -21,8 +21,8 @@ pub struct Args {
     /// Folder of our recipe's compact models (the refinement's fast start).
     #[arg(long, default_value = "www/models/compact")]
     pub compact_dir: PathBuf,
-    /// Fresh test instances per task.
-    #[arg(long, default_value_t = 4000)]
+    /// Fresh test instances per task, 1 to 1,000,000.
+    #[arg(long, default_value_t = 4000, value_parser = crate::eval::instance_count)]
     pub instances: usize,
     /// Seed of the test stream (the `eval` seed).
     #[arg(long, default_value_t = 0)]

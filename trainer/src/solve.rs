@@ -1,7 +1,8 @@
 //! `trainer solve`: JSON lines of problems in, JSON lines of angles out, in order.
 
 use std::io::{BufRead, BufReader, Write};
-use std::path::PathBuf;
+use std::os::unix::fs::MetadataExt;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use glam::Vec2;
@@ -44,6 +45,7 @@ struct Answer {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    refuse_same_file(&args.input, &args.output)?;
     let solver = args.model.load()?;
     let input: Box<dyn BufRead> = if args.input.as_os_str() == "-" {
         Box::new(BufReader::new(std::io::stdin()))
@@ -87,6 +89,27 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// `--output` must not be `--input`: by path, or as the same file through another path, a
+/// symlink or a hard link (same device and inode), since the output is written over it.
+fn refuse_same_file(input: &Path, output: &Path) -> Result<()> {
+    if input.as_os_str() == "-" || output.as_os_str() == "-" {
+        return Ok(());
+    }
+    let same = input == output
+        || match (std::fs::metadata(input), std::fs::metadata(output)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        };
+    if same {
+        bail!(
+            "--output {} is the input file {}; writing would replace the problems, so choose another output",
+            output.display(),
+            input.display()
+        );
+    }
+    Ok(())
+}
+
 fn solve_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<Answer>> {
     let mut out = Vec::with_capacity(problems.len());
     for chunk in problems.chunks(1024) {
@@ -114,6 +137,9 @@ fn refine_all(solver: &Solver, problems: &[Problem]) -> Result<Vec<Answer>> {
 
 /// One input line as a problem of `task`.
 fn parse_line(task: &Task, line: &str) -> Result<Problem> {
+    if line.trim().is_empty() {
+        bail!("blank line");
+    }
     let parsed: Line = serde_json::from_str(line).context("not a problem object")?;
     let goal = Vec2::from(parsed.goal);
     let given: Vec<Circle> = parsed

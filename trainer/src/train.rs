@@ -1,6 +1,8 @@
 //! `trainer train`: Lagrangian dual learning (Eqs. 11 and 13) with distal supervision.
 
 mod adam;
+#[cfg(test)]
+mod corruption_tests;
 pub mod data;
 pub mod files;
 pub mod log;
@@ -21,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 
 use adam::Adam;
 use data::{epoch_order, train_instances, Data};
-use files::{write_atomic, Checkpoint, Progress};
+use files::{check_finite, write_atomic, Checkpoint, Progress, Resume};
 use log::{message, progress_bar, MetricsLog, Record};
 use objective::Objective;
 use settings::{Overrides, Preset, Settings};
@@ -54,8 +56,8 @@ pub struct Args {
     /// Tasks trained at once, one thread each (this machine has 2 cores).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Fresh test instances scored at the end and recorded in the model file.
-    #[arg(long, default_value_t = 4000)]
+    /// Fresh test instances scored at the end and recorded in the model file, 1 to 1,000,000.
+    #[arg(long, default_value_t = 4000, value_parser = crate::eval::instance_count)]
     pub eval_instances: usize,
     /// Seed of those test instances (the `eval` seed).
     #[arg(long, default_value_t = 0)]
@@ -243,32 +245,23 @@ fn train_task(
     let mut elapsed_before = 0.0;
     let mut adam;
     let resumed = args.resume && paths.checkpoint.exists();
+    let mut kept_log = String::new();
     if resumed {
-        let ck = Checkpoint::load(&paths.checkpoint)?;
-        anyhow::ensure!(
-            ck.progress.task == id.name() && ck.progress.settings == *settings,
-            "checkpoint {} was written with other settings (or task); run without --resume to start over",
-            paths.checkpoint.display()
-        );
+        let Resume {
+            checkpoint: ck,
+            log,
+        } = Resume::check(&paths.checkpoint, &paths.log, id.name(), settings, &vars, c)?;
         for (name, var) in &vars {
-            let w = ck
-                .weights
-                .get(name)
-                .with_context(|| format!("checkpoint lacks {name}"))?;
-            var.set(w)?;
+            var.set(&ck.weights[name])?;
         }
         adam = Adam::new(vars.clone())?;
         adam.m = ck.m;
         adam.v = ck.v;
         adam.t = ck.progress.adam_t;
-        anyhow::ensure!(
-            adam.m.len() == vars.len() && adam.v.len() == vars.len() && ck.lambda.len() == c,
-            "checkpoint {} does not match the network",
-            paths.checkpoint.display()
-        );
         lambda = ck.lambda;
         start = ck.progress.iteration;
         elapsed_before = ck.progress.elapsed_s;
+        kept_log = log.text;
     } else {
         for (name, w) in initial_weights(arch, settings.seed)? {
             vars.get(&name)
@@ -288,7 +281,7 @@ fn train_task(
             Split::Validation.seed(settings.seed),
         ),
     )?;
-    let mut log = MetricsLog::open(&paths.log, start)?;
+    let mut log = MetricsLog::create(&paths.log, &kept_log)?;
     let spe = settings.steps_per_epoch();
     let mut order: Option<(u64, Vec<u32>)> = None;
     let mut data: Option<Data> = None;
@@ -332,6 +325,11 @@ fn train_task(
             anyhow::ensure!(l.is_finite(), "{id}: loss became {l} at step {step}");
             loss_sum += l;
             pb.inc(1);
+        }
+        // A weight that turned NaN or infinite stops the run here, before it is checkpointed.
+        for (name, var) in &vars {
+            check_finite("weight", name, var.as_tensor())
+                .with_context(|| format!("{id}: training diverged in iteration {}", it + 1))?;
         }
         let val = objective.validate(&mlp, &validation)?;
         objective.update_multipliers(&mut lambda, &val);

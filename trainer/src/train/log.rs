@@ -50,7 +50,54 @@ pub fn read_log(path: &Path) -> Result<Vec<Record>> {
         .collect()
 }
 
-/// An append-only metrics log that a resumed run first cuts back to its checkpoint.
+/// The records of a metrics log up to a checkpoint, kept as their original text so that a
+/// resumed log is byte-identical to an uninterrupted one (no re-serialisation).
+#[derive(Clone, Debug, Default)]
+pub struct ResumedLog {
+    /// The kept lines, each ending in a newline.
+    pub text: String,
+    /// The record of the checkpoint's iteration.
+    pub last: Option<Record>,
+}
+
+/// Reads the log at `path` up to `iteration` (a checkpoint's), checking that its first
+/// `iteration` lines are the records of iterations 1, 2, … with `steps_per_iteration` steps
+/// each. Later lines (a run killed after logging, before checkpointing) are dropped unread.
+pub fn resume_log(path: &Path, iteration: usize, steps_per_iteration: usize) -> Result<ResumedLog> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading log {}", path.display()))?;
+    let mut kept = ResumedLog::default();
+    let mut lines = text.split_inclusive('\n');
+    for k in 1..=iteration {
+        let line = lines.next().with_context(|| {
+            format!(
+                "log {} ends after {} records, the checkpoint is at iteration {iteration}",
+                path.display(),
+                k - 1
+            )
+        })?;
+        anyhow::ensure!(
+            line.ends_with('\n'),
+            "log {} line {k} is cut short",
+            path.display()
+        );
+        let r: Record = serde_json::from_str(line.trim_end_matches('\n'))
+            .with_context(|| format!("log {} line {k}: not a metrics record", path.display()))?;
+        anyhow::ensure!(
+            r.iteration == k && r.step == k * steps_per_iteration,
+            "log {} line {k} records iteration {} at step {}, expected iteration {k} at step {}",
+            path.display(),
+            r.iteration,
+            r.step,
+            k * steps_per_iteration
+        );
+        kept.text.push_str(line);
+        kept.last = Some(r);
+    }
+    Ok(kept)
+}
+
+/// An append-only metrics log.
 #[derive(Debug)]
 pub struct MetricsLog {
     path: PathBuf,
@@ -58,22 +105,10 @@ pub struct MetricsLog {
 }
 
 impl MetricsLog {
-    /// Opens `path`, keeping only the records up to `keep_through` iterations (a fresh run: 0).
-    pub fn open(path: &Path, keep_through: usize) -> Result<Self> {
-        let kept = if keep_through > 0 && path.exists() {
-            read_log(path)?
-                .into_iter()
-                .filter(|r| r.iteration <= keep_through)
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let mut text = String::new();
-        for r in &kept {
-            text.push_str(&serde_json::to_string(r)?);
-            text.push('\n');
-        }
-        write_atomic(path, text.as_bytes())?;
+    /// Writes `kept` (a fresh run: nothing; a resumed one: [`resume_log`]'s text) to `path`
+    /// and opens it for appending.
+    pub fn create(path: &Path, kept: &str) -> Result<Self> {
+        write_atomic(path, kept.as_bytes())?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
