@@ -5,9 +5,12 @@
 //! are checked here or in the core; every failure is a `JsError` carrying the core's message.
 
 use glam::Vec2;
+use js_sys::{Array, ArrayBuffer, Float32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 use crate::arm::DOF;
+use crate::checkpoint::MAX_FILE_BYTES;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
@@ -19,6 +22,10 @@ use crate::task::{Problem, TaskId};
 const TRIPLE: usize = 3;
 /// Largest heat-map side accepted by [`Solver::error_grid`] (cells per axis).
 const MAX_GRID_SIDE: u32 = 512;
+/// Most rows one call takes: `forward`'s encoded rows, or the cells of `errorGrid` and
+/// `solveGrid` (`nx × ny`). 262,144 = 512², 21 MB of input rows; checked before anything is
+/// copied or allocated.
+pub const MAX_ROWS: usize = 1 << 18;
 
 #[wasm_bindgen(start)]
 fn start() {
@@ -38,17 +45,57 @@ pub struct Solver {
 
 #[wasm_bindgen]
 impl Solver {
-    /// Loads a model file: one of ours (self-describing), or a paper checkpoint with `task` named.
+    /// Loads a model file (a `Uint8Array` or an `ArrayBuffer`): one of ours (self-describing),
+    /// or a paper checkpoint with `task` named (a string; omitted, `undefined` or `null` for
+    /// none). Any other type is an `Error`.
     #[wasm_bindgen(js_name = fromBytes)]
-    pub fn from_bytes(bytes: &[u8], task: Option<String>) -> Result<Solver, JsError> {
-        let task = task.map(|t| t.parse::<TaskId>()).transpose().map_err(js)?;
-        let inner = CoreSolver::from_bytes(bytes, task).map_err(js)?;
+    pub fn from_bytes(bytes: &JsValue, task: &JsValue) -> Result<Solver, JsError> {
+        let task = if task.is_undefined() || task.is_null() {
+            None
+        } else {
+            let name = task.as_string().ok_or_else(|| {
+                JsError::new(&format!(
+                    "fromBytes: task must be a task name string such as 'p-jl' (or omitted), \
+                     found {}",
+                    type_name(task)
+                ))
+            })?;
+            Some(name.parse::<TaskId>().map_err(js)?)
+        };
+        let bytes = if let Some(b) = bytes.dyn_ref::<Uint8Array>() {
+            b.clone()
+        } else if let Some(b) = bytes.dyn_ref::<ArrayBuffer>() {
+            Uint8Array::new(b)
+        } else {
+            return Err(JsError::new(&format!(
+                "fromBytes: bytes must be a Uint8Array or an ArrayBuffer, found {}",
+                type_name(bytes)
+            )));
+        };
+        let len = bytes.length() as usize;
+        if len > MAX_FILE_BYTES {
+            return Err(js(Error::TooLarge {
+                what: "model file bytes",
+                limit: MAX_FILE_BYTES,
+                found: len,
+            }));
+        }
+        let inner = CoreSolver::from_bytes(&bytes.to_vec(), task).map_err(js)?;
         Ok(Solver { inner })
     }
 
-    /// The raw network on `N` encoded 20-value rows: `N × 3` angles (radians), best head per row.
-    pub fn forward(&self, rows: &[f32]) -> Result<Vec<f32>, JsError> {
-        self.inner.forward(rows).map_err(js)
+    /// The raw network on `N` encoded 20-value rows (a `Float32Array` or an array of numbers,
+    /// `N ≤ maxRows()`): `N × 3` angles (radians), best head per row.
+    pub fn forward(&self, rows: &JsValue) -> Result<Vec<f32>, JsError> {
+        let rows = f32s(rows, "forward: rows", MAX_ROWS * INPUT_DIM)?;
+        self.inner.forward(&rows).map_err(js)
+    }
+
+    /// Whether the model file's content matched its recorded checksum (`verified`) or it
+    /// records none (`unchecked`: the paper's checkpoints).
+    #[wasm_bindgen(getter)]
+    pub fn integrity(&self) -> String {
+        self.inner.model().integrity().name().to_owned()
     }
 
     /// Solves one goal (metres) with the given dynamic obstacles (`x, y, r` triples, metres);
@@ -239,6 +286,14 @@ impl Solver {
                 )));
             }
         }
+        let cells = nx as usize * ny as usize;
+        if cells > MAX_ROWS {
+            return Err(js(Error::TooLarge {
+                what: "grid: cells (nx × ny)",
+                limit: MAX_ROWS,
+                found: cells,
+            }));
+        }
         let dynamic = self.dynamic(obstacles)?;
         let (dx, dy) = ((xmax - xmin) / nx as f32, (ymax - ymin) / ny as f32);
         let task = self.inner.task();
@@ -346,10 +401,10 @@ impl Solution {
             .to_vec()
     }
 
-    /// Whether no constraint is violated.
+    /// Whether no constraint is violated (and the error is finite: never true otherwise).
     #[wasm_bindgen(getter)]
     pub fn feasible(&self) -> bool {
-        self.inner.outcome.violations.none()
+        self.inner.outcome.violations.none() && self.inner.outcome.error_m.is_finite()
     }
 
     /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
@@ -383,11 +438,55 @@ impl Grid {
     }
 }
 
+/// Values of a `Float32Array` or an array (elements as JS numbers; non-numbers become NaN and
+/// fail later checks), at most `max` of them, checked before anything is copied.
+fn f32s(value: &JsValue, what: &str, max: usize) -> Result<Vec<f32>, JsError> {
+    let array = if let Some(a) = value.dyn_ref::<Float32Array>() {
+        a.clone()
+    } else if Array::is_array(value) {
+        let len = value.unchecked_ref::<Array>().length() as usize;
+        if len > max {
+            return Err(JsError::new(&format!(
+                "{what}: at most {max} values allowed, found {len}"
+            )));
+        }
+        Float32Array::new(value)
+    } else {
+        return Err(JsError::new(&format!(
+            "{what} must be a Float32Array or an array of numbers, found {}",
+            type_name(value)
+        )));
+    };
+    let len = array.length() as usize;
+    if len > max {
+        return Err(JsError::new(&format!(
+            "{what}: at most {max} values allowed, found {len}"
+        )));
+    }
+    Ok(array.to_vec())
+}
+
+/// A short description of a JS value's type for error messages.
+fn type_name(value: &JsValue) -> String {
+    match value.js_typeof().as_string().as_deref() {
+        Some("object") if value.is_null() => "null".to_owned(),
+        Some("object") if Array::is_array(value) => "an array".to_owned(),
+        Some(t) => t.to_owned(),
+        None => "a value of unknown type".to_owned(),
+    }
+}
+
 fn triples(circles: &[Circle]) -> Vec<f32> {
     circles
         .iter()
         .flat_map(|c| [c.center.x, c.center.y, c.radius])
         .collect()
+}
+
+/// Most rows one call of `forward`, `errorGrid` or `solveGrid` takes ([`MAX_ROWS`]).
+#[wasm_bindgen(js_name = maxRows)]
+pub fn max_rows() -> usize {
+    MAX_ROWS
 }
 
 /// Values per encoded row, for JS code that builds rows for `forward`.

@@ -9,7 +9,8 @@ use std::fmt::Debug;
 
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
-use ldl_ik::web::{input_dim, Solver};
+use js_sys::{Array, Float32Array, Object, Uint8Array};
+use ldl_ik::web::{input_dim, max_rows, Solver, MAX_ROWS};
 use ldl_ik::{decode, Arm, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -39,6 +40,17 @@ fn fails_with<T: Debug>(what: &str, r: Result<T, JsError>, needle: &str) {
     );
 }
 
+/// `Solver.fromBytes(bytes, task)` as JS calls it: a `Uint8Array` and a string or `undefined`.
+fn load(bytes: &[u8], task: Option<&str>) -> Result<Solver, JsError> {
+    let task = task.map_or(JsValue::UNDEFINED, JsValue::from);
+    Solver::from_bytes(&Uint8Array::from(bytes).into(), &task)
+}
+
+/// Encoded rows as JS passes them to `forward`: a `Float32Array`.
+fn rows(values: &[f32]) -> JsValue {
+    Float32Array::from(values).into()
+}
+
 fn case_of(task: TaskId) -> (&'static Case, &'static [u8]) {
     let golden = committed();
     let i = golden
@@ -50,56 +62,45 @@ fn case_of(task: TaskId) -> (&'static Case, &'static [u8]) {
 }
 
 fn solver(task: TaskId) -> Solver {
-    Solver::from_bytes(case_of(task).1, None).unwrap()
+    load(case_of(task).1, None).unwrap()
 }
 
 #[test]
 fn malformed_model_bytes_are_js_errors() {
     let good = MODELS[0].bytes;
-    fails_with("empty", Solver::from_bytes(&[], None), "safetensors");
+    fails_with("empty", load(&[], None), "safetensors");
+    // Its first 8 bytes, read as the header length, are far past the cap.
     fails_with(
         "text",
-        Solver::from_bytes(b"not a model", None),
-        "safetensors",
+        load(b"not a model", None),
+        "model file header bytes",
     );
     fails_with(
         "truncated",
-        Solver::from_bytes(&good[..good.len() / 2], None),
+        load(&good[..good.len() / 2], None),
         "safetensors",
     );
     let mut bad_header = good.to_vec();
     bad_header[8] = b'X';
-    fails_with(
-        "corrupt header",
-        Solver::from_bytes(&bad_header, None),
-        "safetensors",
-    );
+    fails_with("corrupt header", load(&bad_header, None), "safetensors");
     // A header length far beyond the file.
     let mut huge = good.to_vec();
     huge[..8].copy_from_slice(&u64::MAX.to_le_bytes());
-    err("huge header length", Solver::from_bytes(&huge, None));
+    err("huge header length", load(&huge, None));
 }
 
 #[test]
 fn unknown_or_contradicting_tasks_are_js_errors() {
     let (case, bytes) = case_of(TaskId::PJl);
-    fails_with(
-        "unknown task",
-        Solver::from_bytes(bytes, Some("p-jl-9".into())),
-        "unknown task",
-    );
-    fails_with(
-        "empty task",
-        Solver::from_bytes(bytes, Some(String::new())),
-        "unknown task",
-    );
+    fails_with("unknown task", load(bytes, Some("p-jl-9")), "unknown task");
+    fails_with("empty task", load(bytes, Some("")), "unknown task");
     fails_with(
         "other task",
-        Solver::from_bytes(bytes, Some("p-jl-4d".into())),
+        load(bytes, Some("p-jl-4d")),
         "trained for task",
     );
     // The right name is accepted.
-    let s = Solver::from_bytes(bytes, Some(case.header.task.name().into())).unwrap();
+    let s = load(bytes, Some(case.header.task.name())).unwrap();
     assert_eq!(s.task(), case.header.task.name());
 }
 
@@ -108,19 +109,19 @@ fn bad_rows_are_js_errors() {
     let s = solver(TaskId::PJl4d);
     assert_eq!(input_dim(), INPUT_DIM);
     let row = committed().cases[0].rows[..INPUT_DIM].to_vec();
-    fails_with("no rows", s.forward(&[]), "encoded rows");
+    fails_with("no rows", s.forward(&rows(&[])), "encoded rows");
     fails_with(
         "19 values",
-        s.forward(&row[..INPUT_DIM - 1]),
+        s.forward(&rows(&row[..INPUT_DIM - 1])),
         "encoded rows",
     );
     let mut longer = row.clone();
     longer.push(0.0);
-    fails_with("21 values", s.forward(&longer), "encoded rows");
+    fails_with("21 values", s.forward(&rows(&longer)), "encoded rows");
     for v in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
         let mut bad = row.repeat(2);
         bad[INPUT_DIM + 5] = v;
-        fails_with(&format!("{v} in a row"), s.forward(&bad), "finite");
+        fails_with(&format!("{v} in a row"), s.forward(&rows(&bad)), "finite");
     }
 }
 
@@ -218,11 +219,11 @@ fn good_calls_match_the_fixture() {
     let golden = committed();
     let (mut forward_worst, mut solve_worst, mut points_worst) = (0f32, 0f32, 0f32);
     for (case, file) in golden.cases.iter().zip(MODELS) {
-        let s = Solver::from_bytes(file.bytes, None).unwrap();
+        let s = load(file.bytes, None).unwrap();
         assert_eq!(s.task(), case.header.task.name(), "{}", file.path);
         assert_eq!(s.heads(), case.header.heads, "{}", file.path);
 
-        let out = s.forward(&case.rows).unwrap();
+        let out = s.forward(&rows(&case.rows)).unwrap();
         assert_eq!(out.len(), case.out.selected.len(), "{}", file.path);
         let d = max_diff(&out, &case.out.selected, Quantity::Network);
         assert!(d <= 1e-5, "{}: forward differs by {d:e}", file.path);
@@ -275,4 +276,157 @@ fn max_diff(a: &[f32], b: &[f32], q: Quantity) -> f32 {
             }
         })
         .fold(0.0, f32::max)
+}
+
+#[test]
+fn wrong_js_types_are_errors_not_traps() {
+    let (_, bytes) = case_of(TaskId::PJl);
+    let good: JsValue = Uint8Array::from(bytes).into();
+    let number = JsValue::from(123);
+    let object: JsValue = Object::new().into();
+    fails_with(
+        "task 123",
+        Solver::from_bytes(&good, &number),
+        "task must be a task name string",
+    );
+    fails_with(
+        "task {}",
+        Solver::from_bytes(&good, &object),
+        "task must be a task name string",
+    );
+    fails_with(
+        "task true",
+        Solver::from_bytes(&good, &JsValue::TRUE),
+        "task must be",
+    );
+    fails_with(
+        "bytes 123",
+        Solver::from_bytes(&number, &JsValue::UNDEFINED),
+        "bytes must be a Uint8Array",
+    );
+    fails_with(
+        "bytes {}",
+        Solver::from_bytes(&object, &JsValue::NULL),
+        "bytes must be a Uint8Array",
+    );
+    fails_with(
+        "bytes as a string",
+        Solver::from_bytes(&JsValue::from("abc"), &JsValue::UNDEFINED),
+        "bytes must be",
+    );
+    // null and undefined are "no task"; an ArrayBuffer works like its bytes.
+    let buffer: JsValue = Uint8Array::from(bytes).buffer().into();
+    let s = Solver::from_bytes(&buffer, &JsValue::NULL).unwrap();
+    assert_eq!(s.task(), "p-jl");
+    assert_eq!(s.integrity(), "verified");
+
+    let row = committed().cases[0].rows[..INPUT_DIM].to_vec();
+    fails_with(
+        "rows 123",
+        s.forward(&number),
+        "must be a Float32Array or an array",
+    );
+    fails_with(
+        "rows {}",
+        s.forward(&object),
+        "must be a Float32Array or an array",
+    );
+    fails_with(
+        "rows undefined",
+        s.forward(&JsValue::UNDEFINED),
+        "must be a Float32Array",
+    );
+    // A plain array of numbers is accepted; a non-number in it is NaN, refused as such.
+    let array: Array = row.iter().map(|&v| JsValue::from(v)).collect();
+    assert_eq!(s.forward(&array.clone().into()).unwrap().len(), DOF);
+    array.set(3, JsValue::from("x"));
+    fails_with("a string in the rows", s.forward(&array.into()), "finite");
+}
+
+#[test]
+fn row_limits_are_errors_before_anything_is_allocated() {
+    let s = solver(TaskId::PJl4d);
+    assert_eq!(max_rows(), MAX_ROWS);
+    // 40 million rows: the call must refuse them before copying them in. A 3.2 GB
+    // Float32Array is more than a test may take, so a sparse array of that length stands in.
+    let sparse = Array::new_with_length((40_000_000 * INPUT_DIM) as u32);
+    fails_with(
+        "40 M rows as an array",
+        s.forward(&sparse.into()),
+        "at most",
+    );
+    let over = Float32Array::new_with_length(((MAX_ROWS + 1) * INPUT_DIM) as u32);
+    fails_with("maxRows + 1 rows", s.forward(&over.into()), "at most");
+    // Exactly the limit is fine (zero rows are a legal encoding of an origin goal).
+    let ok = committed().cases[0].rows[..INPUT_DIM].repeat(MAX_ROWS);
+    assert_eq!(s.forward(&rows(&ok)).unwrap().len(), MAX_ROWS * DOF);
+    // The grids: each side and the number of cells.
+    fails_with(
+        "513 × 1 grid",
+        s.error_grid(&[], -1.0, 1.0, -1.0, 1.0, 513, 1),
+        "nx must lie in",
+    );
+    fails_with(
+        "1 × 0 grid",
+        s.solve_grid(&[], -1.0, 1.0, -1.0, 1.0, 1, 0),
+        "ny must lie in",
+    );
+}
+
+#[test]
+fn a_model_that_overflows_is_an_error_in_every_js_call() {
+    use candle_core::{DType, Device, Tensor};
+    use candle_nn::{VarBuilder, VarMap};
+    use ldl_ik::{Architecture, Mlp, Model, ModelMeta, MULTIPLIERS};
+    let arch = Architecture {
+        depth: 2,
+        width: 8,
+        heads: 2,
+    };
+    let map = VarMap::new();
+    Mlp::new(
+        VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu),
+        arch,
+    )
+    .unwrap();
+    let task = TaskId::PJl4d.task();
+    let mut tensors: Vec<(String, Tensor)> = map
+        .data()
+        .lock()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| {
+            let ones = v.as_tensor().ones_like().unwrap();
+            let t = if k == "out.weight" {
+                ones.affine(3e38, 0.0).unwrap()
+            } else {
+                ones
+            };
+            (k.clone(), t)
+        })
+        .collect();
+    tensors.push((
+        MULTIPLIERS.into(),
+        Tensor::ones(task.constraint_count(), DType::F32, &Device::Cpu).unwrap(),
+    ));
+    let mut meta = ModelMeta::for_task(&task, arch, "ours");
+    meta.multipliers = vec![1.0; task.constraint_count()];
+    let bytes = Model::to_bytes(&meta, &tensors).unwrap();
+    let s = load(&bytes, None).unwrap();
+    let o = [-1.0f32, 0.5, 0.2];
+    let angle = "non-finite angle";
+    fails_with("solve", s.solve(1.0, 1.0, &o), angle);
+    fails_with("solveRefined", s.solve_refined(1.0, 1.0, &o), angle);
+    fails_with(
+        "errorGrid",
+        s.error_grid(&o, -1.0, 1.0, -1.0, 1.0, 4, 4),
+        angle,
+    );
+    fails_with(
+        "solveGrid",
+        s.solve_grid(&o, -1.0, 1.0, -1.0, 1.0, 4, 4),
+        angle,
+    );
+    let row = committed().cases[0].rows[..INPUT_DIM].to_vec();
+    fails_with("forward", s.forward(&rows(&row)), angle);
 }
