@@ -30,6 +30,8 @@ export const ORIGINS = [
   { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
 ];
 
+const originById = (id) => ORIGINS.find((o) => o.id === id) ?? null;
+
 const VIEW = 3.3; // half-width of the drawn workspace (m)
 const HEAT_SIDE = 48; // heat-map cells per axis
 const HEAT_GAP_MS = 50; // least idle time of the worker between two grids
@@ -284,12 +286,14 @@ export class IkDemo extends HTMLElement {
     const t = this.getAttribute('task');
     return TASKS.some((x) => x.id === t) ? t : 'p-jl-4d';
   }
+  /** The model origin: only a known name (ORIGINS) picks a folder; anything else is `ours`. */
   get origin() {
-    return this.getAttribute('model') || 'ours';
+    const m = this.getAttribute('model');
+    return originById(m) ? m : 'ours';
   }
   get compareOrigin() {
     const c = this.getAttribute('compare');
-    return c && c !== 'none' && c !== this.origin ? c : null;
+    return originById(c) && c !== this.origin ? c : null;
   }
   get origins() {
     const list = (this.getAttribute('origins') || 'ours compact paper-recipe').split(/\s+/);
@@ -330,18 +334,25 @@ export class IkDemo extends HTMLElement {
 
   fillSelects() {
     const { ui } = this;
-    const opts = (list) => list.map((o) => `<option value="${o.id}">${o.label}</option>`).join('');
-    ui.task.innerHTML = opts(TASKS);
+    // Options are built as text (new Option), never markup: attribute values are untrusted.
+    const fill = (select, list) => select.replaceChildren(...list.map((o) => new Option(o.label, o.id)));
+    fill(ui.task, TASKS);
     ui.task.value = this.task;
-    const origins = this.origins.some((o) => o.id === this.origin)
-      ? this.origins
-      : [...this.origins, ORIGINS.find((o) => o.id === this.origin) ?? { id: this.origin, label: this.origin }];
-    ui.model.innerHTML = opts(origins);
+    const origins = this.origins.some((o) => o.id === this.origin) ? this.origins : [...this.origins, originById(this.origin)];
+    fill(ui.model, origins);
     ui.model.value = this.origin;
-    ui.compare.innerHTML = `<option value="none">nothing</option>` + opts(origins.filter((o) => o.id !== this.origin));
+    fill(ui.compare, [{ id: 'none', label: 'nothing' }, ...origins.filter((o) => o.id !== this.origin)]);
     ui.compare.value = this.compareOrigin ?? 'none';
     ui.heatmap.checked = this.hasAttribute('heatmap');
     ui.refine.checked = this.hasAttribute('refine');
+    const bad = [];
+    const t = this.getAttribute('task');
+    if (t !== null && !TASKS.some((x) => x.id === t)) bad.push(`unknown task “${t}”, showing ${this.task}`);
+    const m = this.getAttribute('model');
+    if (m !== null && !originById(m)) bad.push(`unknown model “${m}”, showing ${this.origin}`);
+    const c = this.getAttribute('compare');
+    if (c !== null && c !== 'none' && !originById(c)) bad.push(`unknown model to compare “${c}”, comparing nothing`);
+    this.notice = bad.join('; ');
   }
 
   /** Whether this wasm build offers the numerical refinement. */
@@ -370,7 +381,7 @@ export class IkDemo extends HTMLElement {
       if (previousTask !== task) this.resetObstaclesFor(p.solver);
       this.solveTimes = [];
       this.warmUp(p.solver);
-      this.showStatus(null);
+      this.showStatus(this.notice || null, !!this.notice);
       this.dataset.model = this.primary.key;
       this.dataset.task = task;
       this.dataset.heads = String(p.solver.heads);
@@ -424,16 +435,19 @@ export class IkDemo extends HTMLElement {
     const nObs = (lambda.length - labels.length) / 3;
     for (let k = 0; k < nObs; k++) for (const p of ['p1', 'p2', 'hand']) labels.push(`obstacle ${k + 1} · ${p}`);
     if (!lambda.length) {
-      ui.mult.innerHTML = `<span class="none">This file stores no multipliers.</span>`;
+      ui.mult.replaceChildren(Object.assign(document.createElement('span'), { className: 'none', textContent: 'This file stores no multipliers.' }));
       return;
     }
     const max = Math.max(...lambda, 1e-9);
-    ui.mult.innerHTML = lambda
-      .map(
-        (v, i) =>
-          `<span>${labels[i] ?? `#${i}`}</span><span class="bar"><i style="width:${((100 * v) / max).toFixed(1)}%"></i></span><span>${fmtLambda(v)}</span>`,
-      )
-      .join('');
+    const span = (text) => Object.assign(document.createElement('span'), { textContent: text });
+    ui.mult.replaceChildren(
+      ...lambda.flatMap((v, i) => {
+        const bar = Object.assign(document.createElement('span'), { className: 'bar' });
+        const fill = bar.appendChild(document.createElement('i'));
+        fill.style.width = `${((100 * v) / max).toFixed(1)}%`;
+        return [span(labels[i] ?? `#${i}`), bar, span(fmtLambda(v))];
+      }),
+    );
   }
 
   // ---- interaction --------------------------------------------------------------------------
@@ -1017,13 +1031,27 @@ export class IkDemo extends HTMLElement {
 
 if (!customElements.get('ik-demo')) customElements.define('ik-demo', IkDemo);
 
-/** Copies URL parameters (task, model, compare, heatmap, refine, controls, goal, obstacles, origins) onto an element. */
+/**
+ * Copies URL parameters (task, model, compare, heatmap, refine, controls, goal, obstacles, origins)
+ * onto an element. A link is untrusted: names must be known ones (tasks, model origins), and no
+ * parameter chooses where models are fetched from (`models` is an attribute for the embedder only).
+ */
 export function applyUrlParams(el, search = location.search) {
   const q = new URLSearchParams(search);
-  for (const name of ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'models']) {
-    if (q.has(name)) el.setAttribute(name, q.get(name));
+  const known = {
+    task: (v) => TASKS.some((t) => t.id === v),
+    model: (v) => !!originById(v),
+    compare: (v) => v === 'none' || !!originById(v),
+    controls: (v) => v === 'none',
+    origins: (v) => v.split(/\s+/).every((o) => originById(o)),
+    goal: (v) => /^[-+0-9.e, ]*$/i.test(v),
+    obstacles: (v) => /^[-+0-9.e,; ]*$/i.test(v),
+  };
+  for (const [name, ok] of Object.entries(known)) {
+    if (q.has(name) && ok(q.get(name))) el.setAttribute(name, q.get(name));
   }
   if (q.has('heatmap')) el.toggleAttribute('heatmap', !['0', 'false', 'off'].includes(q.get('heatmap')));
+  if (q.has('refine')) el.toggleAttribute('refine', !['0', 'false', 'off'].includes(q.get('refine')));
   // The paper's own checkpoints are offered when the server provides them (scripts/serve.py does,
   // from ../shared/reference/paper-checkpoints; they are never committed).
   if (q.has('checkpoints') && !q.has('origins')) el.setAttribute('origins', 'ours compact paper-recipe paper-checkpoints');
