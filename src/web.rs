@@ -72,8 +72,9 @@ impl Solver {
             .inner
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
-        Ok(Solution::from(
+        Ok(Solution::new(
             self.inner.solution(r.theta, &problem, r.start),
+            &problem,
         ))
     }
 
@@ -91,7 +92,7 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Vec<f32>, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (_, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
         Ok(solutions.iter().map(|s| s.outcome.error_m).collect())
     }
 
@@ -108,8 +109,13 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Grid, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (problems, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let reach = self.inner.arm().reach();
         Ok(Grid {
+            reachable: problems
+                .iter()
+                .map(|p| u8::from(p.goal.length() <= reach))
+                .collect(),
             errors: solutions.iter().map(|s| s.outcome.error_m).collect(),
             violated: solutions
                 .iter()
@@ -185,6 +191,12 @@ impl Solver {
         self.inner.task().joint_limit()
     }
 
+    /// How far the arm reaches (metres): the sum of its link lengths.
+    #[wasm_bindgen(getter)]
+    pub fn reach(&self) -> f32 {
+        self.inner.arm().reach()
+    }
+
     /// Link lengths (metres), base to tip.
     #[wasm_bindgen(getter, js_name = linkLengths)]
     pub fn link_lengths(&self) -> Vec<f32> {
@@ -210,7 +222,10 @@ impl Solver {
 
     /// Solves a checked problem; `solve` and any refined variant share this.
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
-        Ok(Solution::from(self.inner.solve(problem).map_err(js)?))
+        Ok(Solution::new(
+            self.inner.solve(problem).map_err(js)?,
+            problem,
+        ))
     }
 
     /// Solutions for the goals at the cell centres of a grid over `[xmin, xmax, ymin, ymax]`.
@@ -220,7 +235,7 @@ impl Solver {
         bounds: [f32; 4],
         nx: u32,
         ny: u32,
-    ) -> Result<Vec<CoreSolution>, JsError> {
+    ) -> Result<(Vec<Problem>, Vec<CoreSolution>), JsError> {
         for (what, v) in ["xmin", "xmax", "ymin", "ymax"].into_iter().zip(bounds) {
             if !v.is_finite() {
                 return Err(js(Error::NonFinite { what, value: v }));
@@ -249,7 +264,8 @@ impl Solver {
                 problems.push(task.problem(goal, &dynamic).map_err(js)?);
             }
         }
-        self.inner.solve_batch(&problems).map_err(js)
+        let solutions = self.inner.solve_batch(&problems).map_err(js)?;
+        Ok((problems, solutions))
     }
 
     /// Parses `x, y, r` triples into circles, with messages that name the obstacle.
@@ -296,11 +312,26 @@ impl Solver {
 #[derive(Clone, Copy, Debug)]
 pub struct Solution {
     inner: CoreSolution,
+    /// Bit `k` set where a checked point is inside obstacle `k` of the problem (static first).
+    hits: u8,
+    /// Obstacles of the problem (at most `MAX_OBSTACLES`).
+    obstacles: u8,
 }
 
-impl From<CoreSolution> for Solution {
-    fn from(inner: CoreSolution) -> Self {
-        Self { inner }
+impl Solution {
+    /// A core solution with, per obstacle of `problem`, whether a checked point is inside it.
+    fn new(inner: CoreSolution, problem: &Problem) -> Self {
+        let hits = problem
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| inner.points.iter().any(|&p| o.circle.contains(p)))
+            .fold(0u8, |bits, (k, _)| bits | (1 << k));
+        Self {
+            inner,
+            hits,
+            obstacles: problem.obstacles.len() as u8,
+        }
     }
 }
 
@@ -346,6 +377,13 @@ impl Solution {
             .to_vec()
     }
 
+    /// Per obstacle of the problem (static ones first, then the dynamic ones as passed): 1 where
+    /// a checked point (p1, p2, end effector) is inside it, else 0.
+    #[wasm_bindgen(getter, js_name = obstacleHits)]
+    pub fn obstacle_hits(&self) -> Vec<u8> {
+        (0..self.obstacles).map(|k| (self.hits >> k) & 1).collect()
+    }
+
     /// Whether no constraint is violated.
     #[wasm_bindgen(getter)]
     pub fn feasible(&self) -> bool {
@@ -366,6 +404,7 @@ impl Solution {
 pub struct Grid {
     errors: Vec<f32>,
     violated: Vec<u8>,
+    reachable: Vec<u8>,
 }
 
 #[wasm_bindgen]
@@ -380,6 +419,12 @@ impl Grid {
     #[wasm_bindgen(getter)]
     pub fn violated(&self) -> Vec<u8> {
         self.violated.clone()
+    }
+
+    /// 1 where the cell's goal is within the arm's reach (the sum of its link lengths), else 0.
+    #[wasm_bindgen(getter)]
+    pub fn reachable(&self) -> Vec<u8> {
+        self.reachable.clone()
     }
 }
 
