@@ -14,7 +14,7 @@ kb() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1024 }'; }
 wasm=$(gz www/pkg/ldl_ik_bg.wasm)
 glue=$(gz www/pkg/ldl_ik.js)
 page=0
-for f in www/*.js www/*.html www/*.css; do page=$((page + $(gz "$f"))); done
+for f in www/*.js www/ik/*.js www/*.html www/*.css; do page=$((page + $(gz "$f"))); done
 total=$((wasm + glue + page))
 printf 'size: wasm %d B raw, %d B gzipped; wasm-bindgen JS %d B gzipped; page JS/HTML/CSS %d B gzipped\n' \
   "$(wc -c < www/pkg/ldl_ik_bg.wasm)" "$wasm" "$glue" "$page"

@@ -1,5 +1,5 @@
 // The heat map's worker: batched inference over a grid of goals, off the main thread, so the
-// page keeps drawing at full rate while a grid is computed.
+// page keeps drawing at full rate while a grid is computed. Its client is ik/heatmap.js.
 import init, { Solver } from './pkg/ldl_ik.js';
 
 const ready = init();
@@ -23,11 +23,12 @@ self.onmessage = async (event) => {
       const grid = solver.solveGrid(msg.obstacles, bounds[0], bounds[1], bounds[2], bounds[3], nx, ny);
       const errors = grid.errors;
       const violated = grid.violated;
+      const reachable = grid.reachable;
       grid.free();
       const ms = performance.now() - t0;
       self.postMessage(
-        { type: 'grid', key: msg.key, version: msg.version, nx, ny, errors, violated, ms },
-        [errors.buffer, violated.buffer],
+        { type: 'grid', key: msg.key, version: msg.version, nx, ny, errors, violated, reachable, ms },
+        [errors.buffer, violated.buffer, reachable.buffer],
       );
     }
   } catch (err) {

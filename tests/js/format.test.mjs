@@ -1,0 +1,62 @@
+// The readout's text, and the heat map's colours.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierLabels, multiplierRows, otherText, startText, timeText, violationText } from '../../www/ik/format.js';
+import { heatColour, heatPixels } from '../../www/ik/heatmap.js';
+
+test('lengths in mm, cm or m; non-finite as a dash', () => {
+  assert.deepEqual([0.0016, 0.094, 0.5, 2.345, NaN, Infinity].map(fmtLen), ['1.6 mm', '9.4 cm', '50.0 cm', '2.35 m', '–', '–']);
+});
+
+test('multipliers: two significant figures, whole from 100', () => {
+  assert.deepEqual([0, 0.01234, 3.14159, 123.6, NaN].map(fmtLambda), ['0', '0.012', '3.14', '124', '–']);
+});
+
+test('violations are named; none reads "all satisfied"', () => {
+  assert.deepEqual(violationText([0, 0, 0], [0, 0, 0]), { text: 'all satisfied', ok: true });
+  assert.deepEqual(violationText([0, 1, 0], [0, 0, 1]), { text: 'θ1 past its limit; the hand inside an obstacle', ok: false });
+  assert.equal(violationText([0, 0, 0], [1, 1, 0]).text, 'p1 inside an obstacle; p2 inside an obstacle');
+});
+
+test('hypothesis: never more than the heads; the refinement start named apart', () => {
+  assert.equal(hypothesisText(1, 4), '2 of 4 (the one with the lowest error + violation score)');
+  assert.equal(hypothesisText(0, 2, 0), '1 of 2 (the one with the lowest error + violation score); refined from hypothesis 1');
+  // The start numbering of Refined::start: heads, then their mirror images, then random restarts.
+  assert.deepEqual([0, 1, 2, 3, 4, 5].map((s) => startText(s, 2)), [
+    'hypothesis 1', 'hypothesis 2', 'the mirror image of hypothesis 1', 'the mirror image of hypothesis 2', 'random restart 1', 'random restart 2',
+  ]);
+  assert.doesNotMatch(hypothesisText(1, 2, 5), /6 of 2/);
+});
+
+test('time, other arms and the model line', () => {
+  assert.deepEqual(timeText([10, 20, 30], false), { mean: 20, text: '20 µs (mean of last 3)' });
+  assert.equal(timeText([5], true).text, '5 µs (mean of last 1), network + refinement');
+  assert.equal(otherText({ error: 0.0942, feasible: false }), '9.4 cm, breaks a constraint');
+  assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
+  assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
+});
+
+test('multiplier labels follow the constraint order; bars are shares of the largest', () => {
+  assert.deepEqual(multiplierLabels(1, false), ['position (distal loss)']);
+  const l = multiplierLabels(16, true);
+  assert.deepEqual(l.slice(0, 5), ['position (distal loss)', 'joint limit θ0', 'joint limit θ1', 'joint limit θ2', 'obstacle 1 · p1']);
+  assert.equal(l[15], 'obstacle 4 · hand');
+  assert.deepEqual(multiplierLabels(3, false), ['position (distal loss)', '#1', '#2']);
+  const rows = multiplierRows([2, 1, 0], ['a', 'b', 'c']);
+  assert.deepEqual(rows.map((r) => r.share), [100, 50, 0]);
+  assert.deepEqual(rows.map((r) => r.text), ['2.00', '1.00', '0']);
+});
+
+test('heat colours: a log ramp from 1 mm to 10 cm, red where violated, blank out of reach', () => {
+  assert.equal(heatColour(0.001, 0, 0), null);
+  assert.deepEqual(heatColour(0.5, 1, 1), [220, 38, 38, 95]);
+  assert.deepEqual(heatColour(0.0001, 0, 1), [43, 122, 142, 70]);
+  assert.deepEqual(heatColour(0.001, 0, 1), [43, 122, 142, 70]);
+  assert.deepEqual(heatColour(0.01, 0, 1), [108, 197, 106, 125]);
+  assert.deepEqual(heatColour(0.1, 0, 1), [253, 231, 37, 180]);
+  assert.deepEqual(heatColour(5, 0, 1), [253, 231, 37, 180]);
+  const px = heatPixels({ nx: 2, ny: 2, errors: [0.1, 0.1, 0.001, 0.1], violated: [0, 1, 0, 0], reachable: [1, 1, 1, 0] });
+  // Grid row 0 (bottom) becomes image row 1; the unreachable cell stays transparent.
+  assert.deepEqual(Array.from(px), [43, 122, 142, 70, 0, 0, 0, 0, 253, 231, 37, 180, 220, 38, 38, 95]);
+});

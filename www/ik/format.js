@@ -1,0 +1,70 @@
+// The panel's words and numbers, as pure functions of what the solver returned (tested with
+// node:test). Every value becomes text; nothing here builds markup.
+
+/** A length (m) in the unit that reads best: mm under 1 cm, cm under 1 m. */
+export const fmtLen = (m) =>
+  !Number.isFinite(m) ? '–' : m < 0.01 ? `${(m * 1000).toFixed(1)} mm` : m < 1 ? `${(m * 100).toFixed(1)} cm` : `${m.toFixed(2)} m`;
+
+/** A multiplier with two significant figures, whole numbers from 100. */
+export const fmtLambda = (v) =>
+  !Number.isFinite(v) ? '–' : v === 0 ? '0' : Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(2);
+
+const POINTS = ['p1', 'p2', 'the hand'];
+
+/** The broken constraints of a solution (`jointLimit`, `collision`: one 0/1 per joint / checked point). */
+export function violationText(jointLimit, collision) {
+  const v = [];
+  jointLimit.forEach((b, j) => b && v.push(`θ${j} past its limit`));
+  collision.forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
+  return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
+}
+
+/**
+ * Where a refinement started, in the core's numbering (`Refined::start`): `h < heads` is
+ * hypothesis h, `heads + h` its mirror image, `2·heads` on the random restarts.
+ */
+export function startText(start, heads) {
+  if (start < heads) return `hypothesis ${start + 1}`;
+  if (start < 2 * heads) return `the mirror image of hypothesis ${start - heads + 1}`;
+  return `random restart ${start - 2 * heads + 1}`;
+}
+
+/**
+ * The hypothesis readout: `head` is the network's chosen hypothesis (< heads), `start` the
+ * refinement's start when refining (else undefined).
+ */
+export function hypothesisText(head, heads, start) {
+  const chosen = `${head + 1} of ${heads} (the one with the lowest error + violation score)`;
+  return start === undefined ? chosen : `${chosen}; refined from ${startText(start, heads)}`;
+}
+
+/** Mean solve time (µs) over recent frames. */
+export function timeText(times, refined) {
+  const mean = times.reduce((a, b) => a + b, 0) / times.length;
+  return { mean, text: `${mean.toFixed(0)} µs (mean of last ${times.length})${refined ? ', network + refinement' : ''}` };
+}
+
+/** One line about a second solution (network alone, or the compared model). */
+export const otherText = (s) => `${fmtLen(s.error)}${s.feasible ? '' : ', breaks a constraint'}`;
+
+/** The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights". */
+export const modelText = ({ taskLabel, depth, width, heads, parameters }) =>
+  `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}, ${parameters.toLocaleString('en')} weights`;
+
+/**
+ * Labels of the multipliers in constraint order: position, one per limited joint, three per
+ * obstacle (p1, p2, hand). `count` is the number of multipliers the file stores.
+ */
+export function multiplierLabels(count, jointLimited) {
+  const labels = ['position (distal loss)'];
+  if (jointLimited) labels.push('joint limit θ0', 'joint limit θ1', 'joint limit θ2');
+  const obstacles = Math.max(0, Math.floor((count - labels.length) / 3));
+  for (let k = 0; k < obstacles; k++) for (const p of ['p1', 'p2', 'hand']) labels.push(`obstacle ${k + 1} · ${p}`);
+  return Array.from({ length: count }, (_, i) => labels[i] ?? `#${i}`);
+}
+
+/** Bars for the multipliers: `[{ label, share (0–100 % of the largest), text }]`. */
+export function multiplierRows(lambda, labels) {
+  const max = Math.max(...lambda, 1e-9);
+  return lambda.map((v, i) => ({ label: labels[i], share: Number.isFinite(v) ? Math.max(0, (100 * v) / max) : 0, text: fmtLambda(v) }));
+}

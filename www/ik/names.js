@@ -1,0 +1,38 @@
+// The names a page may choose among, and the fixed sizes of the drawn workspace. A URL parameter or
+// attribute selects one of these by id; nothing else picks a task, a model folder or a file.
+
+export const TASKS = [
+  { id: 'p', label: 'P — reach only' },
+  { id: 'p-jl', label: 'P + JL — joint limits' },
+  { id: 'p-jl-1s', label: 'P + JL + 1S — 1 fixed obstacle' },
+  { id: 'p-jl-4s', label: 'P + JL + 4S — 4 fixed obstacles' },
+  { id: 'p-jl-4d', label: 'P + JL + 4D — 4 moving obstacles' },
+];
+
+/** Model folders under `models/`; `optional` ones are offered only when asked for (`origins`). */
+export const ORIGINS = [
+  { id: 'ours', label: 'ours' },
+  { id: 'compact', label: 'ours, compact (3×16: a fast start for refinement)' },
+  { id: 'paper-recipe', label: "paper's recipe" },
+  { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
+];
+
+export const DEFAULT_TASK = 'p-jl-4d';
+export const DEFAULT_ORIGIN = 'ours';
+export const DEFAULT_ORIGINS = ['ours', 'compact', 'paper-recipe'];
+
+export const taskById = (id) => TASKS.find((t) => t.id === id) ?? null;
+export const originById = (id) => ORIGINS.find((o) => o.id === id) ?? null;
+/** An origin's label without its parenthesised note ("ours, compact"). */
+export const originLabel = (id) => (originById(id)?.label ?? '').replace(/ \(.*\)$/, '');
+
+export const VIEW = 3.3; // half-width of the drawn workspace (m)
+export const MIN_R = 0.05; // obstacle radius range the page allows (m)
+export const MAX_R = 1.0;
+export const DEFAULT_GOAL = [1.55, 1.05];
+export const DEFAULT_DYNAMIC = [
+  [1.35, -0.25, 0.4],
+  [-0.6, 1.45, 0.4],
+  [-1.25, -0.7, 0.4],
+  [0.35, -1.45, 0.4],
+];

@@ -1,0 +1,125 @@
+// Attributes and URL parameters, read and validated (pure: no DOM). Values from a link or an
+// attribute are untrusted: they select among known names (names.js) or parse as numbers, and any
+// value that does not is reported as text (a notice), never used. Model locations come only from
+// the embedder's `models` attribute or the element's own folder, never from a URL parameter.
+import { DEFAULT_ORIGIN, DEFAULT_ORIGINS, DEFAULT_TASK, MAX_R, MIN_R, VIEW, originById, taskById } from './names.js';
+
+const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
+const NUMBER = /^\s*[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?\s*$/i;
+const numbers = (text, n) => {
+  const parts = text.split(',');
+  return parts.length === n && parts.every((p) => NUMBER.test(p)) ? parts.map(Number) : null;
+};
+
+/** "x,y" (metres) → [x, y] clamped to the workspace, or null if it is not two numbers. */
+export function parseGoal(text) {
+  const v = numbers(text ?? '', 2);
+  return v && v.map((c) => clamp(c, -VIEW, VIEW));
+}
+
+/** "x,y,r;x,y,r" (metres) → [[x, y, r], …] clamped to the workspace and radius range, or null. */
+export function parseObstacles(text) {
+  if (text === null || text === undefined) return null;
+  if (text.trim() === '') return [];
+  const out = [];
+  for (const part of text.split(';')) {
+    const v = numbers(part, 3);
+    if (!v || !(v[2] > 0)) return null;
+    out.push([clamp(v[0], -VIEW, VIEW), clamp(v[1], -VIEW, VIEW), clamp(v[2], MIN_R, MAX_R)]);
+  }
+  return out;
+}
+
+/** A present boolean parameter is on unless it says 0, false or off. */
+export const parseFlag = (text) => !['0', 'false', 'off'].includes(String(text).trim().toLowerCase());
+
+/** Quotes an untrusted value for a text notice, shortened so a long one cannot flood the panel. */
+export const quote = (v) => `“${String(v).length > 40 ? `${String(v).slice(0, 40)}…` : String(v)}”`;
+
+/**
+ * The element's settings from its attributes (`get(name)` returns the attribute or null):
+ * `{ task, origin, compare, origins, goal, obstacles, notices }`, every value valid, every
+ * rejected one named in `notices` (text).
+ */
+export function readAttributes(get) {
+  const notices = [];
+  const t = get('task');
+  const task = taskById(t) ? t : DEFAULT_TASK;
+  if (t !== null && task !== t) notices.push(`unknown task ${quote(t)}, showing ${task}`);
+  const listed = (get('origins') ?? DEFAULT_ORIGINS.join(' ')).split(/\s+/).filter(Boolean);
+  const unknown = listed.filter((o) => !originById(o));
+  if (unknown.length) notices.push(`unknown model origin ${unknown.map(quote).join(', ')} ignored`);
+  const origins = listed.filter((o) => originById(o));
+  const m = get('model');
+  const origin = originById(m) ? m : DEFAULT_ORIGIN;
+  if (m !== null && origin !== m) notices.push(`unknown model ${quote(m)}, showing ${origin}`);
+  const c = get('compare');
+  const compare = originById(c) && c !== origin ? c : null;
+  if (c !== null && c !== 'none' && !originById(c)) notices.push(`unknown model to compare ${quote(c)}, comparing nothing`);
+  const g = get('goal');
+  const goal = g === null ? null : parseGoal(g);
+  if (g !== null && !goal) notices.push(`goal ${quote(g)} is not "x,y" in metres`);
+  const o = get('obstacles');
+  const obstacles = o === null ? null : parseObstacles(o);
+  if (o !== null && !obstacles) notices.push(`obstacles ${quote(o)} are not "x,y,r;…" in metres`);
+  return { task, origin, compare, origins: origins.includes(origin) ? origins : [...origins, origin], goal, obstacles, notices };
+}
+
+/**
+ * Where a model file is: `models` is the embedder's base URL (an attribute, never a URL
+ * parameter), else `fallback` (the element's own `models/` folder). Only known names form the path.
+ */
+export function modelUrl(models, fallback, origin, task, baseURI) {
+  if (!originById(origin)) throw new Error(`unknown model origin ${quote(origin)}`);
+  if (!taskById(task)) throw new Error(`unknown task ${quote(task)}`);
+  const base = new URL(models || fallback, baseURI);
+  if (!base.pathname.endsWith('/')) base.pathname += '/';
+  base.search = '';
+  base.hash = '';
+  return new URL(`${origin}/${task}.safetensors`, base).href;
+}
+
+const URL_VALUES = {
+  task: (v) => !!taskById(v),
+  model: (v) => !!originById(v),
+  compare: (v) => v === 'none' || !!originById(v),
+  controls: (v) => v === 'none',
+  origins: (v) => {
+    const list = v.split(/\s+/).filter(Boolean);
+    return list.length > 0 && list.every((o) => originById(o));
+  },
+  goal: (v) => parseGoal(v) !== null,
+  obstacles: (v) => parseObstacles(v) !== null,
+};
+const URL_FLAGS = ['heatmap', 'refine'];
+
+/**
+ * What a page URL's query asks for: `{ set: [[attr, value]], toggle: [[attr, on]], rejected: [text] }`.
+ * Only the names above are read; `models` (and any other parameter) is never applied.
+ */
+export function readUrlParams(search) {
+  const q = new URLSearchParams(search);
+  const set = [];
+  const toggle = [];
+  const rejected = [];
+  for (const [name, ok] of Object.entries(URL_VALUES)) {
+    if (!q.has(name)) continue;
+    if (ok(q.get(name))) set.push([name, q.get(name)]);
+    else rejected.push(`URL parameter ${name}=${quote(q.get(name))} is not a known value; ignored`);
+  }
+  for (const name of URL_FLAGS) if (q.has(name)) toggle.push([name, parseFlag(q.get(name))]);
+  // The paper's own checkpoints are offered when the server provides them (scripts/serve.py does,
+  // from ../shared/reference/paper-checkpoints; they are never committed).
+  if (q.has('checkpoints') && !q.has('origins')) set.push(['origins', [...DEFAULT_ORIGINS, 'paper-checkpoints'].join(' ')]);
+  if (q.has('models')) rejected.push('URL parameter models is ignored: only the embedding page chooses where models come from');
+  return { set, toggle, rejected };
+}
+
+/** Copies a page URL's valid parameters onto an element; rejected ones become its text notice. */
+export function applyUrlParams(el, search = globalThis.location?.search ?? '') {
+  const { set, toggle, rejected } = readUrlParams(search);
+  for (const [name, value] of set) el.setAttribute(name, value);
+  for (const [name, on] of toggle) el.toggleAttribute(name, on);
+  if (rejected.length) el.setNotice?.('url', rejected.join('; '));
+  return { set, toggle, rejected };
+}
