@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The real-browser test of the demo page (Playwright + Debian's Chromium): builds the wasm
+# The real-browser tests of the demo page (Playwright + Debian's Chromium): builds the wasm
 # (prints wasm + JS gzipped size and each model file's size, failing past the budgets), then
-# drags, switches, embeds, and prints per-frame times. Screenshots: target/browser/.
+# drags, switches, embeds, and prints per-frame times (demo.test.mjs; screenshots:
+# target/browser/), then sends hostile values through every URL parameter and attribute and loads
+# the pages under a strict CSP (hostile.test.mjs; prints script runs, injected elements and
+# requests to other origins, all of which must be 0).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
@@ -17,3 +20,4 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/demo.test.mjs
+node tests/browser/hostile.test.mjs

@@ -11,30 +11,17 @@
 //
 // IK_MODEL_ORIGIN / IK_COMPARE_ORIGIN pick the model folders (default ours / paper-recipe);
 // IK_MODELS_DIR serves /models/ from another folder (development, before models are committed).
-import { spawn } from 'node:child_process';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { OUT, ROOT, checker, run, waitReady, watch } from './common.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const OUT = path.join(ROOT, 'target', 'browser');
 const ORIGIN = process.env.IK_MODEL_ORIGIN ?? 'ours';
 const COMPARE = process.env.IK_COMPARE_ORIGIN ?? 'paper-recipe';
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const ARGS = [
-  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run',
-];
 const TOLERANCE_M = 0.05;
 const DRAG_SECONDS = 5;
 const P99_BOUND_MS = 100;
 
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
+const { check, failures } = checker();
 const quantile = (xs, q) => {
   const s = [...xs].sort((a, b) => a - b);
   return s.length ? s[Math.min(s.length - 1, Math.floor(q * s.length))] : NaN;
@@ -43,56 +30,22 @@ const stats = (xs) =>
   `n ${xs.length}, median ${quantile(xs, 0.5).toFixed(2)} ms, p95 ${quantile(xs, 0.95).toFixed(2)} ms, ` +
   `p99 ${quantile(xs, 0.99).toFixed(2)} ms, max ${Math.max(...xs).toFixed(2)} ms`;
 
-function serve() {
-  return new Promise((resolve, reject) => {
-    const extra = process.env.IK_MODELS_DIR ? ['--models', process.env.IK_MODELS_DIR] : [];
-    const child = spawn('python3', [path.join(ROOT, 'scripts/serve.py'), '--port', '0', ...extra], {
-      stdio: ['ignore', 'pipe', 'inherit'],
-    });
-    child.on('error', reject);
-    child.stdout.setEncoding('utf8');
-    child.stdout.on('data', (text) => {
-      const m = text.match(/serving (http:\/\/\S+)/);
-      if (m) resolve({ child, url: m[1] });
-    });
-    child.on('exit', (code) => reject(new Error(`scripts/serve.py exited with ${code}`)));
-  });
-}
-
-async function main() {
-  mkdirSync(OUT, { recursive: true });
-  const { child, url } = await serve();
-  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS });
+/** Polls `fn` in the page until it is truthy or `ms` pass; returns whether it became truthy. */
+async function eventually(page, fn, arg, ms = 30000) {
   try {
-    await run(browser, url);
-  } finally {
-    await browser.close();
-    child.kill();
+    await page.waitForFunction(fn, arg, { timeout: ms });
+    return true;
+  } catch {
+    return false;
   }
 }
 
-function watch(page, problems) {
-  page.on('console', (m) => {
-    if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
+/** "2 of 4 (…)" → [2, 4] from the hypothesis readout, or null. */
+const hypothesis = (page) =>
+  page.evaluate(() => {
+    const m = document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent.match(/^(\d+) of (\d+)/);
+    return m ? [Number(m[1]), Number(m[2])] : null;
   });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
-  page.on('response', (r) => {
-    if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`);
-  });
-}
-
-async function waitReady(target, sel, model) {
-  await target.waitForFunction(
-    ([sel, model]) => {
-      const e = document.querySelector(sel);
-      if (e?.dataset.state === 'error') throw new Error(e.shadowRoot.querySelector('.status').textContent);
-      return e?.dataset.state === 'ready' && (!model || e.dataset.model === model) && e.dataset.eeX !== undefined;
-    },
-    [sel, model],
-    { timeout: 30000 },
-  );
-}
 
 const data = (target, sel) => target.evaluate((sel) => ({ ...document.querySelector(sel).dataset }), sel);
 const client = (page, sel, x, y) => page.evaluate(([sel, x, y]) => document.querySelector(sel).toClient(x, y), [sel, x, y]);
@@ -152,7 +105,8 @@ async function timedDrag(page, EL, label) {
   return { work, intervals, grids };
 }
 
-async function run(browser, url) {
+async function demo(browser, url) {
+  mkdirSync(OUT, { recursive: true });
   const context = await browser.newContext({ viewport: { width: 1280, height: 1000 }, deviceScaleFactor: 2 });
   const page = await context.newPage();
   const problems = [];
@@ -237,38 +191,57 @@ async function run(browser, url) {
     await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
   }
 
-  // 4b. Refinement toggle (when the wasm build has solveRefined): refined and network-only arms together.
-  if (await page.evaluate(() => typeof document.querySelector('ik-demo').primary?.solver.solveRefined === 'function')) {
+  // 4b. Refinement: the toggle is offered, the refined and network-only arms are drawn together,
+  // and the hypothesis readout names the network's head (never more than the heads) apart from
+  // the refinement's start.
+  {
+    const refineRow = page.locator('ik-demo label:has(input[name=refine])');
+    check(await refineRow.isVisible(), 'the refine toggle is offered');
     await page.locator('ik-demo input[name=refine]').check();
-    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refined === 'true');
+    check(await eventually(page, () => document.querySelector('ik-demo').dataset.refined === 'true'), 'refine on: the element reports refined frames');
     await frames(page);
     const r = await data(page, EL);
     check(r.networkEeX !== undefined, `refine on: network-only arm drawn too (hand at ${r.networkEeX}, ${r.networkEeY})`);
     check(Number(r.error) <= Number(r.networkError) + 1e-6, `refined error ${(r.error * 1000).toFixed(3)} mm ≤ network alone ${(r.networkError * 1000).toFixed(3)} mm`);
+    check(Number(r.error) < 1e-3 && r.feasible === 'true', `refined ${ORIGIN} answer is within 1 mm and feasible (${(r.error * 1000).toFixed(4)} mm, feasible ${r.feasible})`);
+    const hyp = await hypothesis(page);
+    check(hyp && hyp[1] === Number(r.heads) && hyp[0] >= 1 && hyp[0] <= hyp[1] && Number(r.head) === hyp[0] - 1,
+      `hypothesis readout ${hyp?.join(' of ')} (data-head ${r.head}, ${r.heads} heads, refinement start ${r.start})`);
     // The compact model (the fast refinement start): a cruder network answer, refined the same way.
     await select(page, 'model', 'compact');
     await waitReady(page, EL, 'compact/p-jl-4d');
     await frames(page);
     const c = await data(page, EL);
-    check(c.networkEeX !== undefined && Number(c.error) <= Number(c.networkError) + 1e-6, `compact model + refine: ${(c.error * 1000).toFixed(3)} mm, its network alone ${(c.networkError * 1000).toFixed(1)} mm`);
+    check(c.networkEeX !== undefined && Number(c.error) <= Number(c.networkError) + 1e-6 && Number(c.error) < 1e-3,
+      `compact model + refine: ${(c.error * 1000).toFixed(3)} mm, its network alone ${(c.networkError * 1000).toFixed(1)} mm`);
+    check(c.start !== undefined && Number(c.head) < Number(c.heads), `compact: head ${c.head} < ${c.heads} heads, refined from start ${c.start}`);
     await select(page, 'model', ORIGIN);
     await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
     await page.locator('ik-demo input[name=refine]').uncheck();
-    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refined === 'false');
-  } else {
-    console.log('note: this wasm build has no solveRefined; the refine toggle is hidden');
+    check(await eventually(page, () => document.querySelector('ik-demo').dataset.refined === 'false'), 'refine off: network-only frames again');
+    check((await data(page, EL)).start === undefined, 'refine off: no refinement start reported');
+  }
+
+  // 4c. Obstacles the arm touches come from wasm (Solution.obstacleHits): one flag per obstacle,
+  // and one set exactly when a checked point collides.
+  {
+    const d = await data(page, EL);
+    const hits = d.obstacleHits.split(',').map(Number);
+    const count = d.obstacles.split(';').length;
+    check(hits.length === count, `obstacle hits: one per obstacle (${hits.length} for ${count})`);
+    check(hits.some(Boolean) === (d.collision.split(',').map(Number).some(Boolean)), `obstacle hits ${d.obstacleHits} agree with the collision flags ${d.collision}`);
   }
 
   // 5. Heat map: computed in the worker, recomputed when an obstacle moves.
   {
     await page.locator('ik-demo input[name=heatmap]').check();
-    await page.waitForFunction(() => Number(document.querySelector('ik-demo').dataset.heatmapCount) >= 1, null, { timeout: 30000 });
+    check(await eventually(page, () => Number(document.querySelector('ik-demo').dataset.heatmapCount) >= 1), 'heat map: a first grid arrives');
     const n0 = Number((await data(page, EL)).heatmapCount);
     const d = await data(page, EL);
     const [ox, oy] = d.obstacles.split(';')[1].split(',').map(Number);
     await drag(page, await client(page, EL, ox, oy), await client(page, EL, ox - 0.3, oy + 0.2));
-    await page.waitForFunction((n) => Number(document.querySelector('ik-demo').dataset.heatmapCount) > n, n0, { timeout: 30000 });
-    check(true, `heat map recomputed after the obstacle moved (${n0} → ${(await data(page, EL)).heatmapCount} grids)`);
+    const again = await eventually(page, (n) => Number(document.querySelector('ik-demo').dataset.heatmapCount) > n, n0);
+    check(again, `heat map recomputed after the obstacle moved (${n0} → ${(await data(page, EL)).heatmapCount} grids)`);
   }
 
   // 6. The JS API rejects bad input with clear errors.
@@ -385,12 +358,4 @@ async function run(browser, url) {
   check(problems.length === 0, `no console errors, page errors or failed requests${problems.length ? ':\n  ' + problems.join('\n  ') : ''}`);
 }
 
-main()
-  .then(() => {
-    console.log(failures ? `browser test: ${failures} check(s) FAILED` : 'browser test: all checks passed');
-    process.exit(failures ? 1 : 0);
-  })
-  .catch((e) => {
-    console.error(`browser test: ${e.stack ?? e}`);
-    process.exit(1);
-  });
+run('browser test', demo, failures);
