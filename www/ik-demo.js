@@ -20,7 +20,7 @@
 // frame).
 import { drawFrame } from './ik/draw.js';
 import { HeatMap } from './ik/heatmap.js';
-import { loadModel, solveWith } from './ik/models.js';
+import { loadModel, solveFrame } from './ik/models.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
@@ -306,20 +306,11 @@ export class IkDemo extends HTMLElement {
     if (Math.round(this.cssSize * (window.devicePixelRatio || 1)) !== this.ui.canvas.width) this.resize(); // zoom
     const t0 = performance.now();
     const { scene, primary, ghost } = this;
-    const obstacles = scene.obstacles();
     try {
-      const refining = this.refining;
-      this.sol = solveWith(primary.solver, scene.goal, obstacles, refining);
-      this.netSol = refining ? solveWith(primary.solver, scene.goal, obstacles, false) : null;
-      this.ghostSol = ghost ? solveWith(ghost.solver, scene.goal, obstacles, false) : null;
+      Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining));
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
-    }
-    if (this.netSol && this.sol.start === undefined) {
-      // This wasm build's refined Solution has no `start`: its `head` is the refinement start.
-      this.sol.start = this.sol.head;
-      this.sol.head = this.netSol.head;
     }
     this.solveTimes.push(this.sol.us);
     if (this.solveTimes.length > SOLVE_TIMES) this.solveTimes.shift();

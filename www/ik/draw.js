@@ -119,9 +119,11 @@ function arm(ctx, vp, sol, ghost, limit) {
   const p = [[0, 0], [P[0], P[1]], [P[2], P[3]], [P[4], P[5]]].map(([x, y]) => [vp.x(x), vp.y(y)]);
   const wedge = vp.px(WEDGE_R);
   if (!ghost && limit !== undefined) {
-    let phi = 0;
+    // The joint points are the wasm solution's; a link's direction is read from them.
+    const world = [[0, 0], [P[0], P[1]], [P[2], P[3]]];
     for (let j = 0; j < 3; j++) {
       // The allowed |θj| ≤ θmax around the previous link's direction (canvas y is down: angles negate).
+      const phi = j === 0 ? 0 : Math.atan2(world[j][1] - world[j - 1][1], world[j][0] - world[j - 1][0]);
       const [x, y] = p[j];
       const bad = sol.jointLimit[j];
       ctx.beginPath();
@@ -143,7 +145,6 @@ function arm(ctx, vp, sol, ghost, limit) {
         ctx.stroke();
         ctx.setLineDash([]);
       }
-      phi += sol.theta[j];
     }
   }
   ctx.lineCap = 'round';
