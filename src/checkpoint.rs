@@ -8,6 +8,7 @@ use safetensors::tensor::{Dtype, SafeTensors, View};
 use serde::{Deserialize, Serialize};
 
 use crate::arm::Arm;
+use crate::constraint::Constraints;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
@@ -93,12 +94,12 @@ impl ModelMeta {
                 task.id
             ));
         }
-        if !self.multipliers.is_empty() && self.multipliers.len() != task.constraint_count() {
+        let constraints = Constraints::of(task).len();
+        if !self.multipliers.is_empty() && self.multipliers.len() != constraints {
             return bad(format!(
-                "{} multipliers, task {} has {} constraints",
+                "{} multipliers, task {} has {constraints} constraints",
                 self.multipliers.len(),
                 task.id,
-                task.constraint_count()
             ));
         }
         if self
@@ -201,7 +202,11 @@ impl Model {
         }
         let multipliers = match tensors.get(MULTIPLIERS) {
             Some((shape, values)) => {
-                expect_shape(MULTIPLIERS, shape.clone(), &[task_def.constraint_count()])?;
+                expect_shape(
+                    MULTIPLIERS,
+                    shape.clone(),
+                    &[Constraints::of(&task_def).len()],
+                )?;
                 values.clone()
             }
             None => Vec::new(),

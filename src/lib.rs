@@ -2,6 +2,7 @@
 
 mod arm;
 mod checkpoint;
+mod constraint;
 mod encoding;
 mod error;
 mod kernel;
@@ -19,6 +20,7 @@ pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
+pub use constraint::{constraint_values, constraint_values_tensor, Constraint, Constraints, Part};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -27,10 +29,7 @@ pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
-pub use penalty::{
-    constraint_values, constraint_values_tensor, joint_limit_violation, obstacle_violation,
-    position_term, Slopes,
-};
+pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

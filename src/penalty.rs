@@ -3,15 +3,14 @@
 //! Every g is written over a violation amount `v` (positive where the constraint is violated,
 //! zero on its boundary, negative where it holds): `g(v) = violated·v` for `v > 0`, else
 //! `satisfied·v`. For a joint limit `v = |θ| − θmax`; for an obstacle `v = r − ‖p − c‖`
-//! (the paper's Eq. 17 prints the opposite sign, which would reward collisions).
+//! (the paper's Eq. 17 prints the opposite sign, which would reward collisions). Which
+//! constraints a task has, in which order, is [`Constraints`](crate::Constraints)' to say.
 
-use candle_core::{Tensor, D};
+use candle_core::Tensor;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{Arm, DOF};
 use crate::obstacle::Circle;
-use crate::task::{Problem, Task};
 use crate::Result;
 
 /// The two slopes of a piecewise-linear penalty.
@@ -54,74 +53,4 @@ pub fn obstacle_violation(p: Vec2, circle: &Circle) -> f32 {
 /// The distal position term `0.5·‖FK(θ) − goal‖²` (m²), itself a constraint with a multiplier.
 pub fn position_term(ee: Vec2, goal: Vec2) -> f32 {
     0.5 * (ee - goal).length_squared()
-}
-
-/// Constraint values g for one instance, in multiplier order: position term, then each
-/// limited joint, then each obstacle's checked points (obstacle-major).
-pub fn constraint_values(
-    task: &Task,
-    arm: &Arm,
-    theta: &[f32; DOF],
-    problem: &Problem,
-    joint: Slopes,
-    obstacle: Slopes,
-) -> Vec<f32> {
-    let points = arm.joint_positions(theta);
-    let mut g = vec![position_term(points[DOF - 1], problem.goal)];
-    if let Some(max) = task.joint_limit() {
-        g.extend(
-            theta
-                .iter()
-                .map(|&t| joint.apply(joint_limit_violation(t, max))),
-        );
-    }
-    for o in &problem.obstacles {
-        g.extend(
-            points
-                .iter()
-                .map(|&p| obstacle.apply(obstacle_violation(p, &o.circle))),
-        );
-    }
-    g
-}
-
-/// The same values as [`constraint_values`] for a batch, differentiable in `theta`.
-///
-/// `theta` `[N, DOF]`, `goal` `[N, 2]`, `obstacles` `[N, K, 3]` (x, y, r; K may be 0);
-/// returns `[N, task.constraint_count()]`.
-pub fn constraint_values_tensor(
-    task: &Task,
-    arm: &Arm,
-    theta: &Tensor,
-    goal: &Tensor,
-    obstacles: &Tensor,
-    joint: Slopes,
-    obstacle: Slopes,
-) -> Result<Tensor> {
-    let (x, y) = arm.joint_positions_tensor(theta)?;
-    let ee_x = x.narrow(1, DOF - 1, 1)?;
-    let ee_y = y.narrow(1, DOF - 1, 1)?;
-    let dx = (ee_x - goal.narrow(1, 0, 1)?)?;
-    let dy = (ee_y - goal.narrow(1, 1, 1)?)?;
-    let mut columns = vec![((dx.sqr()? + dy.sqr()?)? * 0.5)?];
-    if let Some(max) = task.joint_limit() {
-        let v = (theta.abs()? - max as f64)?;
-        columns.push(joint.apply_tensor(&v)?);
-    }
-    let k = obstacles.dim(1)?;
-    if k > 0 {
-        // [N, K, 1] centre and radius against [N, 1, DOF] points -> [N, K, DOF].
-        let cx = obstacles.narrow(2, 0, 1)?;
-        let cy = obstacles.narrow(2, 1, 1)?;
-        let r = obstacles.narrow(2, 2, 1)?;
-        let px = x.unsqueeze(1)?;
-        let py = y.unsqueeze(1)?;
-        let ddx = px.broadcast_sub(&cx)?;
-        let ddy = py.broadcast_sub(&cy)?;
-        // A tiny epsilon keeps the gradient of the norm finite when a point sits on a centre.
-        let dist = ((ddx.sqr()? + ddy.sqr()?)? + 1e-12)?.sqrt()?;
-        let v = r.broadcast_sub(&dist)?;
-        columns.push(obstacle.apply_tensor(&v)?.flatten_from(1)?);
-    }
-    Ok(Tensor::cat(&columns, D::Minus1)?)
 }

@@ -179,11 +179,6 @@ impl Task {
         self.static_obstacles.len() + self.dynamic.map_or(0, |d| d.count)
     }
 
-    /// Constraints per instance: position, one per limited joint, one per obstacle and checked point.
-    pub fn constraint_count(&self) -> usize {
-        1 + if self.limits_enforced { DOF } else { 0 } + DOF * self.obstacle_count()
-    }
-
     /// The joint limit θmax (radians) if the task enforces one.
     pub fn joint_limit(&self) -> Option<f32> {
         self.limits_enforced.then_some(self.joint_range)

@@ -8,6 +8,7 @@ use glam::Vec2;
 use wasm_bindgen::prelude::*;
 
 use crate::arm::DOF;
+use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
@@ -154,11 +155,18 @@ impl Solver {
         self.inner.model().meta.architecture.parameters()
     }
 
-    /// The final Lagrange multipliers in constraint order: position, one per limited joint,
-    /// then three per obstacle (p1, p2, end effector). Empty if the file has none.
+    /// The final Lagrange multipliers, one per entry of `constraintNames`, in that order.
+    /// Empty if the file has none.
     #[wasm_bindgen(getter)]
     pub fn multipliers(&self) -> Vec<f32> {
         self.inner.model().meta.multipliers.clone()
+    }
+
+    /// The task's constraints in multiplier order (`position`, `joint 1 limit`, …,
+    /// `p1 in obstacle 1`, …, `hand in obstacle 4`), for labelling `multipliers`.
+    #[wasm_bindgen(getter, js_name = constraintNames)]
+    pub fn constraint_names(&self) -> Vec<String> {
+        Constraints::of(self.inner.task()).names()
     }
 
     /// The task's static obstacles as `x, y, r` triples (metres).

@@ -7,7 +7,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use ldl_ik::{Outcome, Problem, Solver, Split, Summary, TaskId};
+use ldl_ik::{Constraints, Outcome, Problem, Solver, Split, Summary, TaskId};
 
 macro_rules! models {
     ($dir:literal) => {
@@ -67,7 +67,7 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
     );
     assert_eq!(
         meta.multipliers.len(),
-        task.task().constraint_count(),
+        Constraints::of(&task.task()).len(),
         "{name}: multipliers"
     );
     assert!(

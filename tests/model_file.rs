@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
-use ldl_ik::{Architecture, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
+use ldl_ik::{Architecture, Constraints, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
 
 type Named = Vec<(String, Tensor)>;
 
@@ -32,10 +32,10 @@ fn fresh(task: TaskId) -> (ModelMeta, Vec<(String, Tensor)>) {
     let t = task.task();
     tensors.push((
         MULTIPLIERS.into(),
-        Tensor::ones(t.constraint_count(), DType::F32, &Device::Cpu).unwrap(),
+        Tensor::ones(Constraints::of(&t).len(), DType::F32, &Device::Cpu).unwrap(),
     ));
     let mut meta = ModelMeta::for_task(&t, tiny(), "ours");
-    meta.multipliers = vec![1.0; t.constraint_count()];
+    meta.multipliers = vec![1.0; Constraints::of(&t).len()];
     (meta, tensors)
 }
 
@@ -210,6 +210,6 @@ fn the_papers_checkpoints_load_into_the_paper_architecture() {
         let bytes = std::fs::read(dir.join(format!("{id}.safetensors"))).unwrap();
         let m = Model::from_bytes(&bytes, Some(id)).unwrap();
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);
-        assert_eq!(m.meta.multipliers.len(), id.task().constraint_count());
+        assert_eq!(m.meta.multipliers.len(), Constraints::of(&id.task()).len());
     }
 }

@@ -5,7 +5,7 @@ use candle_core::{Device, Tensor};
 use glam::Vec2;
 use ldl_ik::{
     constraint_values, constraint_values_tensor, decode, encode, joint_limit_violation,
-    obstacle_violation, Arm, Circle, Outcome, Slopes, TaskId, DOF,
+    obstacle_violation, Arm, Circle, Constraints, Outcome, Slopes, TaskId, DOF,
 };
 use proptest::prelude::*;
 
@@ -113,7 +113,7 @@ proptest! {
             ).unwrap().to_vec2::<f32>().unwrap();
             for (i, inst) in instances.iter().enumerate() {
                 let s = constraint_values(&task, &arm, &thetas[i], &inst.problem, task.joint_slopes, task.obstacle_slopes);
-                prop_assert_eq!(s.len(), task.constraint_count());
+                prop_assert_eq!(s.len(), Constraints::of(&task).len());
                 for (a, b) in s.iter().zip(&g[i]) {
                     prop_assert!((a - b).abs() < 1e-4 * (1.0 + a.abs()), "{id}: {a} vs {b}");
                 }

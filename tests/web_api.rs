@@ -10,7 +10,7 @@ use std::fmt::Debug;
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use ldl_ik::web::{input_dim, Solver};
-use ldl_ik::{decode, Arm, TaskId, DOF, INPUT_DIM};
+use ldl_ik::{decode, Arm, Constraints, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -260,6 +260,21 @@ fn good_calls_match_the_fixture() {
         }
     }
     report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5, relative above 1), solve theta {solve_worst:.3e} (bound 1e-5, relative above 1), solve points {points_worst:.3e} (bound 1e-4)");
+}
+
+#[test]
+fn constraint_names_label_every_multiplier() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let names = s.constraint_names();
+        assert_eq!(names, Constraints::of(&task.task()).names(), "{task}");
+        assert_eq!(names.len(), s.multipliers().len(), "{task}");
+        assert_eq!(names[0], "position", "{task}");
+    }
+    let names = solver(TaskId::PJl4d).constraint_names();
+    assert_eq!(names[1], "joint 1 limit");
+    assert_eq!(names[4], "p1 in obstacle 1");
+    assert_eq!(names[15], "hand in obstacle 4");
 }
 
 /// The largest difference of `a` from the expected `b`, as `q` measures it.

@@ -12,7 +12,8 @@ use candle_core::{Device, Tensor};
 use glam::Vec2;
 use ldl_ik::{
     constraint_values, constraint_values_tensor, decode, encode, selection_score, Arm, Circle,
-    Obstacle, Problem, Solver, Task, TaskId, COORD_LIMIT, DOF, INPUT_DIM, MAX_OBSTACLES,
+    Constraints, Obstacle, Problem, Solver, Task, TaskId, COORD_LIMIT, DOF, INPUT_DIM,
+    MAX_OBSTACLES,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -559,7 +560,7 @@ fn evaluate(file: &ModelFile<'_>, solver: &Solver, inputs: Inputs) -> Result<Cas
         sha256: file.sha256(),
         task: task.id,
         heads: solver.model().meta.architecture.heads,
-        constraints: task.constraint_count(),
+        constraints: Constraints::of(task).len(),
         groups: inputs.groups,
         angles: inputs.angles.len() / DOF,
     };

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use ldl_ik::TaskId;
+use ldl_ik::{Constraints, TaskId};
 use plotters::prelude::*;
 
 use crate::train::files::write_atomic;
@@ -17,21 +17,6 @@ fn series_color(i: usize) -> RGBColor {
     RGBColor(p.0, p.1, p.2)
 }
 
-/// The name of constraint `j` of `task` (multiplier order).
-pub fn constraint_name(task: TaskId, j: usize) -> String {
-    let t = task.task();
-    let joints = if t.limits_enforced { 3 } else { 0 };
-    const POINTS: [&str; 3] = ["p1", "p2", "ee"];
-    match j {
-        0 => "position".to_owned(),
-        j if j <= joints => format!("θ{} limit", j - 1),
-        j => {
-            let k = j - 1 - joints;
-            format!("obst{} {}", k / 3 + 1, POINTS[k % 3])
-        }
-    }
-}
-
 /// Draws the three panels of `log` into `out` (written atomically).
 pub fn training_plot(log: &Path, out: &Path, task: TaskId) -> Result<()> {
     let records = read_log(log)?;
@@ -40,6 +25,17 @@ pub fn training_plot(log: &Path, out: &Path, task: TaskId) -> Result<()> {
 }
 
 fn render(records: &[Record], task: TaskId) -> Result<String> {
+    let names = Constraints::of(&task.task()).names();
+    for r in records {
+        anyhow::ensure!(
+            r.multipliers.len() == names.len() && r.violation_pct.len() == names.len(),
+            "iteration {}: {} multipliers and {} violation rates, task {task} has {} constraints",
+            r.iteration,
+            r.multipliers.len(),
+            r.violation_pct.len(),
+            names.len()
+        );
+    }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area();
@@ -68,11 +64,11 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
             &xs,
         )?;
 
-        let c = records.first().map_or(0, |r| r.multipliers.len());
+        let c = names.len();
         let lambdas: Vec<(String, Vec<f64>)> = (0..c)
             .map(|j| {
                 (
-                    format!("λ {}", constraint_name(task, j)),
+                    format!("λ {}", names[j]),
                     records.iter().map(|r| r.multipliers[j] as f64).collect(),
                 )
             })
@@ -83,7 +79,7 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
         let rates: Vec<(String, Vec<f64>)> = (1..c)
             .map(|j| {
                 (
-                    constraint_name(task, j),
+                    names[j].clone(),
                     records.iter().map(|r| r.violation_pct[j]).collect(),
                 )
             })

@@ -3,7 +3,10 @@
 
 use anyhow::Result;
 use candle_core::{DType, Tensor, D};
-use ldl_ik::{constraint_values_tensor, Arm, Mlp, Slopes, Task, DOF, VIOLATION_WEIGHT};
+use ldl_ik::{
+    constraint_values_tensor, Arm, Constraint, Constraints, Mlp, Slopes, Task, DOF,
+    VIOLATION_WEIGHT,
+};
 
 use super::data::{Batch, Data};
 use super::settings::{DualRule, Penalty, PositionLoss, Reduce, Settings};
@@ -23,6 +26,8 @@ pub struct Objective {
     task: Task,
     arm: Arm,
     settings: Settings,
+    /// The task's constraints, in multiplier order.
+    constraints: Constraints,
     /// Margin of each constraint in multiplier order (0 for the position term).
     margins: Vec<f32>,
 }
@@ -48,22 +53,27 @@ pub struct Validation {
 impl Objective {
     /// The objective of `task` under `settings`.
     pub fn new(task: Task, settings: Settings) -> Self {
-        let mut margins = vec![0.0];
-        if task.limits_enforced {
-            margins.extend([settings.margin_joint; DOF]);
-        }
-        margins.extend(vec![settings.margin_obstacle; DOF * task.obstacle_count()]);
+        let constraints = Constraints::of(&task);
+        let margins = constraints
+            .iter()
+            .map(|c| match c {
+                Constraint::Position => 0.0,
+                Constraint::JointLimit { .. } => settings.margin_joint,
+                Constraint::Collision { .. } => settings.margin_obstacle,
+            })
+            .collect();
         Self {
             task,
             arm: Arm::default(),
             settings,
+            constraints,
             margins,
         }
     }
 
     /// Constraints per instance.
     pub fn constraints(&self) -> usize {
-        self.margins.len()
+        self.constraints.len()
     }
 
     /// Constraint values of every (instance, head): `[B·H, C]`, raw amounts (`slopes` = RAW) or g.
@@ -177,7 +187,7 @@ impl Objective {
             .flatten_all()?
             .to_vec1()?;
         let n = data.len;
-        let joints = if self.task.limits_enforced { DOF } else { 0 };
+        let kinds: Vec<Constraint> = self.constraints.iter().collect();
         let mut errors = Vec::with_capacity(n);
         let mut violated = vec![0usize; c];
         let (mut jl, mut col) = (0usize, 0usize);
@@ -204,10 +214,13 @@ impl Objective {
                     violated[j] += 1;
                 }
             }
-            if row[1..=joints].iter().any(|&v| v > 0.0) {
+            let violated_where = |kind: fn(&Constraint) -> bool| {
+                kinds.iter().zip(row).any(|(c, &v)| kind(c) && v > 0.0)
+            };
+            if violated_where(Constraint::is_joint_limit) {
                 jl += 1;
             }
-            if row[1 + joints..].iter().any(|&v| v > 0.0) {
+            if violated_where(Constraint::is_collision) {
                 col += 1;
             }
             for j in 0..c {
@@ -228,8 +241,11 @@ impl Objective {
         Ok(Validation {
             err_cm_mean: mean,
             err_cm_median: ldl_ik::quantile(&errors, 0.5),
-            jl_pct: (joints > 0).then(|| pct(jl)),
-            collision_pct: (self.task.obstacle_count() > 0).then(|| pct(col)),
+            jl_pct: kinds
+                .iter()
+                .any(Constraint::is_joint_limit)
+                .then(|| pct(jl)),
+            collision_pct: kinds.iter().any(Constraint::is_collision).then(|| pct(col)),
             violation_pct: violated.into_iter().map(pct).collect(),
             dual_signal: signal,
         })
