@@ -30,6 +30,6 @@ pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
+pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

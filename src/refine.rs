@@ -9,6 +9,7 @@
 //! [`Outcome`], so "converged" here means "succeeds" there; only the 3 × 3 solve is f64.
 
 use std::f32::consts::PI;
+use std::fmt;
 
 use glam::Vec2;
 use rand::{Rng, SeedableRng};
@@ -126,10 +127,55 @@ pub struct Refined {
     pub success: bool,
     /// Iterations used over all starts.
     pub iterations: usize,
-    /// The start it came from: an index into the given starts, or beyond them the random
-    /// restarts. For [`Solver::solve_refined`], `h < heads` is head `h`, `heads + h` its
-    /// [`mirrored`] pose, `2·heads` and more the random restarts.
-    pub start: usize,
+    /// The start the answer came from.
+    pub start: Start,
+    /// For [`Solver::solve_refined`], the hypothesis the network alone would have chosen
+    /// (the one [`Solver::solve`] returns); `None` for [`refine`].
+    pub head: Option<usize>,
+}
+
+/// Where a refined answer started from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Start {
+    /// `starts[k]` of [`refine`].
+    Given(usize),
+    /// The network's hypothesis (head) `h` ([`Solver::solve_refined`]).
+    Hypothesis(usize),
+    /// The [`mirrored`] pose of hypothesis `h`.
+    Mirror(usize),
+    /// Random restart `k` (0-based), tried after every other start failed.
+    Restart(usize),
+}
+
+impl Start {
+    /// The kind of start as one word: `given`, `hypothesis`, `mirror` or `restart`.
+    pub fn kind(self) -> &'static str {
+        match self {
+            Start::Given(_) => "given",
+            Start::Hypothesis(_) => "hypothesis",
+            Start::Mirror(_) => "mirror",
+            Start::Restart(_) => "restart",
+        }
+    }
+
+    /// The 0-based index within its kind.
+    pub fn index(self) -> usize {
+        match self {
+            Start::Given(k) | Start::Hypothesis(k) | Start::Mirror(k) | Start::Restart(k) => k,
+        }
+    }
+}
+
+/// 1-based and readable: `start 1`, `hypothesis 2`, `mirror of hypothesis 2`, `restart 3`.
+impl fmt::Display for Start {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Start::Given(k) => write!(f, "start {}", k + 1),
+            Start::Hypothesis(h) => write!(f, "hypothesis {}", h + 1),
+            Start::Mirror(h) => write!(f, "mirror of hypothesis {}", h + 1),
+            Start::Restart(k) => write!(f, "restart {}", k + 1),
+        }
+    }
 }
 
 /// Refines `starts` in order (then random restarts) until one succeeds; otherwise returns
@@ -181,7 +227,7 @@ fn refine_starts(
     };
     let mut rng: Option<ChaCha8Rng> = None;
     let mut used = 0;
-    let mut best: Option<(f32, [f32; DOF], usize)> = None;
+    let mut best: Option<(f32, [f32; DOF], Start)> = None;
     for k in 0..count + options.restarts {
         let (theta, budget) = if k < count {
             (start(k), options.iterations)
@@ -193,16 +239,21 @@ fn refine_starts(
         };
         let (theta, iterations, converged) = lm.run(theta, budget);
         used += iterations;
+        let from = if k < count {
+            Start::Given(k)
+        } else {
+            Start::Restart(k - count)
+        };
         if converged {
-            return Ok(lm.result(theta, used, k));
+            return Ok(lm.result(theta, used, from));
         }
         let score = selection_score(task, arm, &theta, problem);
         if best.is_none_or(|(s, _, _)| score < s) {
-            best = Some((score, theta, k));
+            best = Some((score, theta, from));
         }
     }
-    let (_, theta, k) = best.expect("invariant: at least one start was refined");
-    Ok(lm.result(theta, used, k))
+    let (_, theta, from) = best.expect("invariant: at least one start was refined");
+    Ok(lm.result(theta, used, from))
 }
 
 /// Output values of one problem that [`Solver::solve_refined`] keeps on the stack (eight
@@ -280,11 +331,14 @@ impl Solver {
             }
         };
         let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
-        if r.start < heads {
-            r.start = ranked(r.start);
-        } else if r.start < 2 * heads {
-            r.start = heads + ranked(r.start - heads);
+        if let Start::Given(k) = r.start {
+            r.start = if k < heads {
+                Start::Hypothesis(ranked(k))
+            } else {
+                Start::Mirror(ranked(k - heads))
+            };
         }
+        r.head = Some(ranked(0));
         Ok(r)
     }
 }
@@ -409,7 +463,7 @@ impl Lm<'_> {
     }
 
     /// Scores the final angles.
-    fn result(&self, theta: [f32; DOF], iterations: usize, start: usize) -> Refined {
+    fn result(&self, theta: [f32; DOF], iterations: usize, start: Start) -> Refined {
         let outcome = Outcome::of(self.task, self.arm, &theta, self.problem);
         Refined {
             theta,
@@ -417,6 +471,7 @@ impl Lm<'_> {
             success: outcome.success(self.options.tolerance_m),
             iterations,
             start,
+            head: None,
         }
     }
 

@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::kernel::Kernel;
 use crate::metrics::Outcome;
 use crate::penalty::{joint_limit_violation, obstacle_violation};
+use crate::refine::{Refined, Start};
 use crate::task::{Problem, Task, TaskId};
 
 /// A solved problem: the angles, where they put the arm, and how well they do.
@@ -20,8 +21,12 @@ pub struct Solution {
     pub points: [Vec2; DOF],
     /// Error and violations.
     pub outcome: Outcome,
-    /// Which of the network's hypotheses was chosen.
+    /// Which of the network's hypotheses it chose (0-based, below `hypotheses`).
     pub head: usize,
+    /// How many hypotheses the network proposes (its heads).
+    pub hypotheses: usize,
+    /// Where refinement started from, if the angles were refined ([`Solver::refined_solution`]).
+    pub start: Option<Start>,
 }
 
 /// A loaded model ready to solve its task.
@@ -132,6 +137,17 @@ impl Solver {
             points: arm.joint_positions(&theta),
             outcome: Outcome::of(&self.task, arm, &theta, problem),
             head,
+            hypotheses: self.model.meta.architecture.heads,
+            start: None,
+        }
+    }
+
+    /// A [`Refined`] answer of [`Solver::solve_refined`] as a [`Solution`]: its angles, the
+    /// hypothesis the network chose and the start refinement succeeded from, apart.
+    pub fn refined_solution(&self, refined: &Refined, problem: &Problem) -> Solution {
+        Solution {
+            start: Some(refined.start),
+            ..self.solution(refined.theta, problem, refined.head.unwrap_or(0))
         }
     }
 

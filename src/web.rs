@@ -12,7 +12,7 @@ use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
-use crate::refine::RefineOptions;
+use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
@@ -73,9 +73,7 @@ impl Solver {
             .inner
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
-        Ok(Solution::from(
-            self.inner.solution(r.theta, &problem, r.start),
-        ))
+        Ok(Solution::from(self.inner.refined_solution(&r, &problem)))
     }
 
     /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
@@ -360,11 +358,36 @@ impl Solution {
         self.inner.outcome.violations.none()
     }
 
-    /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
-    /// refinement succeeded from (the heads first, numbers past them are its further starts).
+    /// Which of the network's hypotheses it chose (0-based, below `hypotheses`); after
+    /// `solveRefined` too, where `start` says what the refinement started from.
     #[wasm_bindgen(getter)]
     pub fn head(&self) -> usize {
         self.inner.head
+    }
+
+    /// How many hypotheses the network proposes per goal.
+    #[wasm_bindgen(getter)]
+    pub fn hypotheses(&self) -> usize {
+        self.inner.hypotheses
+    }
+
+    /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
+    /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
+    #[wasm_bindgen(getter)]
+    pub fn start(&self) -> Option<String> {
+        self.inner.start.map(|s| s.to_string())
+    }
+
+    /// The kind of `start`: `hypothesis`, `mirror` or `restart`; `undefined` after `solve`.
+    #[wasm_bindgen(getter, js_name = startKind)]
+    pub fn start_kind(&self) -> Option<String> {
+        self.inner.start.map(|s| s.kind().to_owned())
+    }
+
+    /// The 0-based index of `start` within its kind (a hypothesis, or a restart's number).
+    #[wasm_bindgen(getter, js_name = startIndex)]
+    pub fn start_index(&self) -> Option<usize> {
+        self.inner.start.map(Start::index)
     }
 }
 

@@ -7,8 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::Vec2;
 use ldl_ik::{
-    mirrored, refine, Arm, Circle, Error, Instance, Method, Outcome, RefineOptions, Split, Task,
-    TaskId, DOF, HOME_POSE,
+    mirrored, refine, Arm, Circle, Error, Instance, Method, Outcome, RefineOptions, Split, Start,
+    Task, TaskId, DOF, HOME_POSE,
 };
 
 fn instances(task: &Task, n: usize) -> Vec<Instance> {
@@ -100,7 +100,12 @@ fn feasible_instances_stay_feasible() {
             )
             .unwrap();
             assert!(r.success, "{id}: {i:?} -> {r:?}");
-            assert_eq!(r.start, 0, "{id}: the feasible start itself must do");
+            assert_eq!(
+                r.start,
+                Start::Given(0),
+                "{id}: the feasible start itself must do"
+            );
+            assert_eq!(r.head, None);
         }
     }
 }
@@ -239,7 +244,10 @@ fn the_iteration_budget_is_kept() {
     for i in instances(&task, 100) {
         let r = refine(&task, &arm, &i.problem, &[HOME_POSE], &options).unwrap();
         assert!(r.iterations <= 3 + 2 * 5, "{r:?}");
-        assert!(r.start < 3);
+        assert!(
+            matches!(r.start, Start::Given(0) | Start::Restart(0 | 1)),
+            "{r:?}"
+        );
     }
 }
 
@@ -321,7 +329,21 @@ fn the_committed_models_refine_to_the_target() {
             assert_eq!(one, *r, "{path:?}: {p:?}");
         }
         let heads = solver.model().meta.architecture.heads;
-        let from_network = refined.iter().filter(|r| r.start < 2 * heads).count();
+        let from_network = refined
+            .iter()
+            .filter(|r| matches!(r.start, Start::Hypothesis(h) | Start::Mirror(h) if h < heads))
+            .count();
+        // The network's choice is reported apart from the start: the head `solve` picks.
+        for (p, r) in problems.iter().zip(&refined).take(200) {
+            let alone = solver.solve(p).unwrap();
+            assert_eq!(r.head, Some(alone.head), "{path:?}: {p:?}");
+            let s = solver.refined_solution(r, p);
+            assert_eq!(
+                (s.head, s.hypotheses, s.start),
+                (alone.head, heads, Some(r.start))
+            );
+            assert_eq!(s.theta, r.theta);
+        }
         assert!(
             from_network * 100 >= 95 * problems.len(),
             "{path:?}: only {from_network} of {} came from the network's hypotheses",

@@ -277,6 +277,42 @@ fn constraint_names_label_every_multiplier() {
     assert_eq!(names[15], "hand in obstacle 4");
 }
 
+#[test]
+fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let instances = task.task().sample_many(&Arm::default(), 50, 3);
+        for i in &instances {
+            let triples: Vec<f32> = i
+                .problem
+                .obstacles
+                .iter()
+                .filter(|o| o.dynamic)
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+                .collect();
+            let (x, y) = (i.problem.goal.x, i.problem.goal.y);
+            let alone = s.solve(x, y, &triples).unwrap();
+            let refined = s.solve_refined(x, y, &triples).unwrap();
+            assert_eq!(alone.hypotheses(), s.heads(), "{task}");
+            assert!(alone.head() < alone.hypotheses(), "{task}");
+            assert_eq!(alone.start(), None, "{task}");
+            // The refined answer keeps the network's choice as its head.
+            assert_eq!(refined.head(), alone.head(), "{task}");
+            let (kind, index) = (
+                refined.start_kind().unwrap(),
+                refined.start_index().unwrap(),
+            );
+            let start = refined.start().unwrap();
+            match kind.as_str() {
+                "hypothesis" | "mirror" => assert!(index < s.heads(), "{task}: {start}"),
+                "restart" => {}
+                other => panic!("{task}: start kind {other}"),
+            }
+            assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
+        }
+    }
+}
+
 /// The largest difference of `a` from the expected `b`, as `q` measures it.
 fn max_diff(a: &[f32], b: &[f32], q: Quantity) -> f32 {
     assert_eq!(a.len(), b.len());
