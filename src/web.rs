@@ -8,10 +8,11 @@ use glam::Vec2;
 use wasm_bindgen::prelude::*;
 
 use crate::arm::DOF;
+use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
-use crate::refine::RefineOptions;
+use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
@@ -73,7 +74,7 @@ impl Solver {
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
         Ok(Solution::new(
-            self.inner.solution(r.theta, &problem, r.start),
+            self.inner.refined_solution(&r, &problem),
             &problem,
         ))
     }
@@ -160,11 +161,18 @@ impl Solver {
         self.inner.model().meta.architecture.parameters()
     }
 
-    /// The final Lagrange multipliers in constraint order: position, one per limited joint,
-    /// then three per obstacle (p1, p2, end effector). Empty if the file has none.
+    /// The final Lagrange multipliers, one per entry of `constraintNames`, in that order.
+    /// Empty if the file has none.
     #[wasm_bindgen(getter)]
     pub fn multipliers(&self) -> Vec<f32> {
         self.inner.model().meta.multipliers.clone()
+    }
+
+    /// The task's constraints in multiplier order (`position`, `joint 1 limit`, …,
+    /// `p1 in obstacle 1`, …, `hand in obstacle 4`), for labelling `multipliers`.
+    #[wasm_bindgen(getter, js_name = constraintNames)]
+    pub fn constraint_names(&self) -> Vec<String> {
+        Constraints::of(self.inner.task()).names()
     }
 
     /// The task's static obstacles as `x, y, r` triples (metres).
@@ -390,11 +398,36 @@ impl Solution {
         self.inner.outcome.violations.none()
     }
 
-    /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
-    /// refinement succeeded from (the heads first, numbers past them are its further starts).
+    /// Which of the network's hypotheses it chose (0-based, below `hypotheses`); after
+    /// `solveRefined` too, where `start` says what the refinement started from.
     #[wasm_bindgen(getter)]
     pub fn head(&self) -> usize {
         self.inner.head
+    }
+
+    /// How many hypotheses the network proposes per goal.
+    #[wasm_bindgen(getter)]
+    pub fn hypotheses(&self) -> usize {
+        self.inner.hypotheses
+    }
+
+    /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
+    /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
+    #[wasm_bindgen(getter)]
+    pub fn start(&self) -> Option<String> {
+        self.inner.start.map(|s| s.to_string())
+    }
+
+    /// The kind of `start`: `hypothesis`, `mirror` or `restart`; `undefined` after `solve`.
+    #[wasm_bindgen(getter, js_name = startKind)]
+    pub fn start_kind(&self) -> Option<String> {
+        self.inner.start.map(|s| s.kind().to_owned())
+    }
+
+    /// The 0-based index of `start` within its kind (a hypothesis, or a restart's number).
+    #[wasm_bindgen(getter, js_name = startIndex)]
+    pub fn start_index(&self) -> Option<usize> {
+        self.inner.start.map(Start::index)
     }
 }
 

@@ -10,7 +10,7 @@ use std::fmt::Debug;
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use ldl_ik::web::{input_dim, Solver};
-use ldl_ik::{decode, Arm, TaskId, DOF, INPUT_DIM};
+use ldl_ik::{decode, Arm, Constraints, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -260,6 +260,57 @@ fn good_calls_match_the_fixture() {
         }
     }
     report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5, relative above 1), solve theta {solve_worst:.3e} (bound 1e-5, relative above 1), solve points {points_worst:.3e} (bound 1e-4)");
+}
+
+#[test]
+fn constraint_names_label_every_multiplier() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let names = s.constraint_names();
+        assert_eq!(names, Constraints::of(&task.task()).names(), "{task}");
+        assert_eq!(names.len(), s.multipliers().len(), "{task}");
+        assert_eq!(names[0], "position", "{task}");
+    }
+    let names = solver(TaskId::PJl4d).constraint_names();
+    assert_eq!(names[1], "joint 1 limit");
+    assert_eq!(names[4], "p1 in obstacle 1");
+    assert_eq!(names[15], "hand in obstacle 4");
+}
+
+#[test]
+fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let instances = task.task().sample_many(&Arm::default(), 50, 3);
+        for i in &instances {
+            let triples: Vec<f32> = i
+                .problem
+                .obstacles
+                .iter()
+                .filter(|o| o.dynamic)
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+                .collect();
+            let (x, y) = (i.problem.goal.x, i.problem.goal.y);
+            let alone = s.solve(x, y, &triples).unwrap();
+            let refined = s.solve_refined(x, y, &triples).unwrap();
+            assert_eq!(alone.hypotheses(), s.heads(), "{task}");
+            assert!(alone.head() < alone.hypotheses(), "{task}");
+            assert_eq!(alone.start(), None, "{task}");
+            // The refined answer keeps the network's choice as its head.
+            assert_eq!(refined.head(), alone.head(), "{task}");
+            let (kind, index) = (
+                refined.start_kind().unwrap(),
+                refined.start_index().unwrap(),
+            );
+            let start = refined.start().unwrap();
+            match kind.as_str() {
+                "hypothesis" | "mirror" => assert!(index < s.heads(), "{task}: {start}"),
+                "restart" => {}
+                other => panic!("{task}: start kind {other}"),
+            }
+            assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
+        }
+    }
 }
 
 /// The largest difference of `a` from the expected `b`, as `q` measures it.
