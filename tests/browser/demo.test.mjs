@@ -206,7 +206,10 @@ async function demo(browser, url) {
     check(Number(r.error) < 1e-3 && r.feasible === 'true', `refined ${ORIGIN} answer is within 1 mm and feasible (${(r.error * 1000).toFixed(4)} mm, feasible ${r.feasible})`);
     const hyp = await hypothesis(page);
     check(hyp && hyp[1] === Number(r.heads) && hyp[0] >= 1 && hyp[0] <= hyp[1] && Number(r.head) === hyp[0] - 1,
-      `hypothesis readout ${hyp?.join(' of ')} (data-head ${r.head}, ${r.heads} heads, refinement start ${r.start})`);
+      `hypothesis readout ${hyp?.join(' of ')} (data-head ${r.head}, ${r.heads} heads)`);
+    const START = /^(hypothesis|mirror of hypothesis|restart) \d+$/;
+    const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
+    check(START.test(r.start) && headText.endsWith(`refined from ${r.start}`), `the refinement start is named apart: "${headText}"`);
     // The compact model (the fast refinement start): a cruder network answer, refined the same way.
     await select(page, 'model', 'compact');
     await waitReady(page, EL, 'compact/p-jl-4d');
@@ -214,7 +217,7 @@ async function demo(browser, url) {
     const c = await data(page, EL);
     check(c.networkEeX !== undefined && Number(c.error) <= Number(c.networkError) + 1e-6 && Number(c.error) < 1e-3,
       `compact model + refine: ${(c.error * 1000).toFixed(3)} mm, its network alone ${(c.networkError * 1000).toFixed(1)} mm`);
-    check(c.start !== undefined && Number(c.head) < Number(c.heads), `compact: head ${c.head} < ${c.heads} heads, refined from start ${c.start}`);
+    check(START.test(c.start) && Number(c.head) < Number(c.heads), `compact: head ${c.head} < ${c.heads} heads, refined from ${c.start}`);
     await select(page, 'model', ORIGIN);
     await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
     await page.locator('ik-demo input[name=refine]').uncheck();

@@ -1,7 +1,7 @@
 // The readout's text, and the heat map's colours.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierLabels, multiplierRows, otherText, startText, timeText, violationText } from '../../www/ik/format.js';
+import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, violationText } from '../../www/ik/format.js';
 import { heatColour, heatPixels } from '../../www/ik/heatmap.js';
 
 test('lengths in mm, cm or m; non-finite as a dash', () => {
@@ -14,18 +14,14 @@ test('multipliers: two significant figures, whole from 100', () => {
 
 test('violations are named; none reads "all satisfied"', () => {
   assert.deepEqual(violationText([0, 0, 0], [0, 0, 0]), { text: 'all satisfied', ok: true });
-  assert.deepEqual(violationText([0, 1, 0], [0, 0, 1]), { text: 'θ1 past its limit; the hand inside an obstacle', ok: false });
+  assert.deepEqual(violationText([0, 1, 0], [0, 0, 1]), { text: 'joint 2 past its limit; the hand inside an obstacle', ok: false });
   assert.equal(violationText([0, 0, 0], [1, 1, 0]).text, 'p1 inside an obstacle; p2 inside an obstacle');
 });
 
-test('hypothesis: never more than the heads; the refinement start named apart', () => {
+test('hypothesis: the chosen head of the heads, the refinement start named apart', () => {
   assert.equal(hypothesisText(1, 4), '2 of 4 (the one with the lowest error + violation score)');
-  assert.equal(hypothesisText(0, 2, 0), '1 of 2 (the one with the lowest error + violation score); refined from hypothesis 1');
-  // The start numbering of Refined::start: heads, then their mirror images, then random restarts.
-  assert.deepEqual([0, 1, 2, 3, 4, 5].map((s) => startText(s, 2)), [
-    'hypothesis 1', 'hypothesis 2', 'the mirror image of hypothesis 1', 'the mirror image of hypothesis 2', 'random restart 1', 'random restart 2',
-  ]);
-  assert.doesNotMatch(hypothesisText(1, 2, 5), /6 of 2/);
+  assert.equal(hypothesisText(1, 2, 'mirror of hypothesis 2'), '2 of 2 (the one with the lowest error + violation score); refined from mirror of hypothesis 2');
+  assert.equal(hypothesisText(0, 1, undefined), '1 of 1 (the one with the lowest error + violation score)');
 });
 
 test('time, other arms and the model line', () => {
@@ -37,15 +33,13 @@ test('time, other arms and the model line', () => {
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
 });
 
-test('multiplier labels follow the constraint order; bars are shares of the largest', () => {
-  assert.deepEqual(multiplierLabels(1, false), ['position (distal loss)']);
-  const l = multiplierLabels(16, true);
-  assert.deepEqual(l.slice(0, 5), ['position (distal loss)', 'joint limit θ0', 'joint limit θ1', 'joint limit θ2', 'obstacle 1 · p1']);
-  assert.equal(l[15], 'obstacle 4 · hand');
-  assert.deepEqual(multiplierLabels(3, false), ['position (distal loss)', '#1', '#2']);
-  const rows = multiplierRows([2, 1, 0], ['a', 'b', 'c']);
+test('multiplier bars: the core’s names, shares of the largest', () => {
+  const rows = multiplierRows([2, 1, 0], ['position', 'joint 1 limit', 'joint 2 limit']);
+  assert.deepEqual(rows.map((r) => r.label), ['position', 'joint 1 limit', 'joint 2 limit']);
   assert.deepEqual(rows.map((r) => r.share), [100, 50, 0]);
   assert.deepEqual(rows.map((r) => r.text), ['2.00', '1.00', '0']);
+  assert.deepEqual(multiplierRows([1, 1], ['position']).map((r) => r.label), ['position', '#2'], 'a count the names do not cover is numbered');
+  assert.equal(multiplierRows([NaN], ['position'])[0].share, 0);
 });
 
 test('heat colours: a log ramp from 1 mm to 10 cm, red where violated, blank out of reach', () => {

@@ -11,31 +11,24 @@ export const fmtLambda = (v) =>
 
 const POINTS = ['p1', 'p2', 'the hand'];
 
-/** The broken constraints of a solution (`jointLimit`, `collision`: one 0/1 per joint / checked point). */
+/**
+ * The broken constraints of a solution (`jointLimit`, `collision`: one 0/1 per joint / checked
+ * point), numbered from 1 as the core's constraint names are ("joint 1 limit").
+ */
 export function violationText(jointLimit, collision) {
   const v = [];
-  jointLimit.forEach((b, j) => b && v.push(`θ${j} past its limit`));
+  jointLimit.forEach((b, j) => b && v.push(`joint ${j + 1} past its limit`));
   collision.forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
   return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
 }
 
 /**
- * Where a refinement started, in the core's numbering (`Refined::start`): `h < heads` is
- * hypothesis h, `heads + h` its mirror image, `2·heads` on the random restarts.
- */
-export function startText(start, heads) {
-  if (start < heads) return `hypothesis ${start + 1}`;
-  if (start < 2 * heads) return `the mirror image of hypothesis ${start - heads + 1}`;
-  return `random restart ${start - 2 * heads + 1}`;
-}
-
-/**
- * The hypothesis readout: `head` is the network's chosen hypothesis (< heads), `start` the
- * refinement's start when refining (else undefined).
+ * The hypothesis readout: `head` is the network's chosen hypothesis (0-based, below `heads`);
+ * `start` the refinement's start as the core words it ("mirror of hypothesis 2"), when refined.
  */
 export function hypothesisText(head, heads, start) {
   const chosen = `${head + 1} of ${heads} (the one with the lowest error + violation score)`;
-  return start === undefined ? chosen : `${chosen}; refined from ${startText(start, heads)}`;
+  return start === undefined ? chosen : `${chosen}; refined from ${start}`;
 }
 
 /** Mean solve time (µs) over recent frames. */
@@ -52,19 +45,10 @@ export const modelText = ({ taskLabel, depth, width, heads, parameters }) =>
   `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}, ${parameters.toLocaleString('en')} weights`;
 
 /**
- * Labels of the multipliers in constraint order: position, one per limited joint, three per
- * obstacle (p1, p2, hand). `count` is the number of multipliers the file stores.
+ * Bars for the multipliers: `[{ label, share (0–100 % of the largest), text }]`; `names` are the
+ * core's constraint names in multiplier order (`solver.constraintNames`).
  */
-export function multiplierLabels(count, jointLimited) {
-  const labels = ['position (distal loss)'];
-  if (jointLimited) labels.push('joint limit θ0', 'joint limit θ1', 'joint limit θ2');
-  const obstacles = Math.max(0, Math.floor((count - labels.length) / 3));
-  for (let k = 0; k < obstacles; k++) for (const p of ['p1', 'p2', 'hand']) labels.push(`obstacle ${k + 1} · ${p}`);
-  return Array.from({ length: count }, (_, i) => labels[i] ?? `#${i}`);
-}
-
-/** Bars for the multipliers: `[{ label, share (0–100 % of the largest), text }]`. */
-export function multiplierRows(lambda, labels) {
+export function multiplierRows(lambda, names) {
   const max = Math.max(...lambda, 1e-9);
-  return lambda.map((v, i) => ({ label: labels[i], share: Number.isFinite(v) ? Math.max(0, (100 * v) / max) : 0, text: fmtLambda(v) }));
+  return lambda.map((v, i) => ({ label: names[i] ?? `#${i + 1}`, share: Number.isFinite(v) ? Math.max(0, (100 * v) / max) : 0, text: fmtLambda(v) }));
 }

@@ -48,16 +48,11 @@ export function solveWith(solver, goal, obstacles, refined) {
 /**
  * One frame's solutions: `sol` (refined when `refining`), `netSol` (the network alone, when
  * refining) and `ghostSol` (the compared model's network, if any). `sol.head` is the network's
- * hypothesis, `sol.start` the refinement's start (when refining).
+ * hypothesis, `sol.start` (refined only) the refinement's start in the core's words.
  */
 export function solveFrame(solver, ghost, goal, obstacles, refining) {
   const sol = solveWith(solver, goal, obstacles, refining);
   const netSol = refining ? solveWith(solver, goal, obstacles, false) : null;
   const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false) : null;
-  if (netSol && sol.start === undefined) {
-    // This wasm build's refined Solution has no `start`: its `head` is the refinement start.
-    sol.start = sol.head;
-    sol.head = netSol.head;
-  }
   return { sol, netSol, ghostSol };
 }

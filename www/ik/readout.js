@@ -1,6 +1,6 @@
 // The live readout (panel text) and the test hooks (data-* attributes on the element, in metres):
 // both written from one frame's solutions, every value as text.
-import { fmtLen, hypothesisText, modelText, multiplierLabels, multiplierRows, otherText, timeText, violationText } from './format.js';
+import { fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, violationText } from './format.js';
 import { h } from './panel.js';
 
 /** The panel's per-model facts: the model line, which rows show, the multipliers. */
@@ -16,7 +16,7 @@ export function renderModel(ui, solver, ghost, canRefine) {
     ui.mult.replaceChildren(h('span', { className: 'none' }, 'This file stores no multipliers.'));
     return;
   }
-  const rows = multiplierRows(lambda, multiplierLabels(lambda.length, solver.jointLimit !== undefined));
+  const rows = multiplierRows(lambda, solver.constraintNames);
   ui.mult.replaceChildren(
     ...rows.flatMap(({ label, share, text }) => {
       const fill = h('i');
@@ -39,7 +39,9 @@ export function renderFrame(ui, f) {
   ui.r.violations.className = v.ok ? 'ok' : 'bad';
   const t = timeText(f.times, !!netSol);
   ui.r.time.textContent = t.text;
-  if (f.heads > 1) ui.r.head.textContent = hypothesisText(sol.head, f.heads, netSol ? sol.start : undefined);
+  // One head has nothing to choose; with refinement the row says where it started.
+  ui.headRows.forEach((e) => (e.hidden = f.heads < 2 && !netSol));
+  ui.r.head.textContent = hypothesisText(sol.head, f.heads, sol.start);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = `${otherText(netSol)}, ${netSol.us.toFixed(0)} µs`;
