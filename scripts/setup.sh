@@ -20,12 +20,27 @@ fi
 
 if [ "${1:-}" = "--demo-only" ]; then exit 0; fi
 
-if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
-  log "Debian chromium and chromium-driver"
+# The three browser engines the wasm and page tests run in, with their WebDriver servers:
+# Chromium (chromedriver), Firefox ESR (geckodriver, from crates.io: Debian has none) and
+# WebKitGTK, Safari's engine (WebKitWebDriver + MiniBrowser, under Xvfb).
+missing=()
+command -v chromium >/dev/null || missing+=(chromium)
+command -v chromedriver >/dev/null || missing+=(chromium-driver)
+command -v firefox-esr >/dev/null || missing+=(firefox-esr)
+command -v WebKitWebDriver >/dev/null || missing+=(webkit2gtk-driver)
+command -v xvfb-run >/dev/null || missing+=(xvfb xauth)
+if [ ${#missing[@]} -gt 0 ]; then
+  log "Debian packages: ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
   if [ "$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi
   $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq chromium chromium-driver >/dev/null
+  $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+geckodriver_version=0.37.0
+if [ "$(geckodriver --version 2>/dev/null | awk 'NR == 1 { print $2 }')" != "$geckodriver_version" ]; then
+  log "geckodriver $geckodriver_version (takes a few minutes)"
+  cargo install geckodriver --version "$geckodriver_version"
 fi
 
 if [ -f tests/browser/package.json ] && [ ! -d tests/browser/node_modules/playwright-core ]; then

@@ -1,46 +1,39 @@
 #!/usr/bin/env bash
-# wasm parity: the golden-fixture tests (tests/golden.rs) and the JS-facing API tests
-# (tests/web_api.rs), built once in release for wasm32 and run in Node, then in headless
-# Chromium through chromedriver. Prints the largest wasm-vs-native differences each observed.
+# wasm parity: the golden-fixture tests (tests/golden.rs), the JS-facing API tests
+# (tests/web_api.rs) and refinement (tests/refine.rs), built once in release for wasm32 and run
+# in Node, then in the three browser engines through their WebDriver servers: headless Chromium
+# (chromedriver), headless Firefox ESR (geckodriver) and WebKitGTK, Safari's engine
+# (WebKitWebDriver driving MiniBrowser under Xvfb; its own headless mode hangs).
+# Prints the largest wasm-vs-native differences each engine observed.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
+source scripts/engines.sh
 
-target=wasm32-unknown-unknown
-tests=(--test golden --test web_api)
+tests=(--test golden --test web_api --test refine)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-echo "-- build: cargo test --release --target $target ${tests[*]} --no-run"
-cargo test --release --target "$target" "${tests[@]}" --no-run
+echo "-- build: cargo test --release --target wasm32-unknown-unknown ${tests[*]} --no-run"
+cargo test --release --target wasm32-unknown-unknown "${tests[@]}" --no-run
 
-echo "-- run in Node $(node --version)"
-cargo test --release --target "$target" "${tests[@]}" -- --nocapture 2>&1 | tee "$work/node.log"
-
-chromium_bin=$(command -v chromium || command -v chromium-browser || echo /usr/bin/chromium)
-cat >"$work/webdriver.json" <<JSON
-{
-  "goog:chromeOptions": {
-    "binary": "$chromium_bin",
-    "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--no-first-run"]
-  }
-}
-JSON
-echo "-- run in headless $("$chromium_bin" --version 2>/dev/null | head -1)"
-CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver} \
-  WASM_BINDGEN_USE_BROWSER=1 \
-  WASM_BINDGEN_TEST_WEBDRIVER_JSON="$work/webdriver.json" \
-  cargo test --release --target "$target" "${tests[@]}" -- --nocapture 2>&1 | tee "$work/chromium.log"
+for engine in "${ENGINES[@]}"; do
+  echo "-- run in $(engine_version "$engine")"
+  run_wasm_tests "$engine" "$work" "${tests[@]}" -- --nocapture 2>&1 | tee "$work/$engine.log"
+  # The runner names the WebDriver it drove; a silent fallback to another engine fails here.
+  if [ "$engine" != node ] && ! grep -q "Running headless tests in $(engine_runner_name "$engine")" "$work/$engine.log"; then
+    echo "error: the $engine run did not say it ran in $(engine_runner_name "$engine")" >&2
+    exit 1
+  fi
+done
 
 echo
 echo "== largest differences observed, wasm vs the native golden fixture"
-for env in node chromium; do
-  n=$(grep -c 'max |diff|' "$work/$env.log" || true)
+for engine in "${ENGINES[@]}"; do
+  n=$(grep -c 'max |diff|' "$work/$engine.log" || true)
   if [ "$n" -lt 10 ]; then
-    echo "error: $env printed only $n difference lines; did the tests run with --nocapture?" >&2
+    echo "error: $engine printed only $n difference lines; did the tests run with --nocapture?" >&2
     exit 1
   fi
-  grep -h 'max |diff|' "$work/$env.log" | sed "s/^ */$env: /"
+  grep -h 'max |diff|' "$work/$engine.log" | sed "s/^ */$engine: /"
 done
