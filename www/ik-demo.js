@@ -164,13 +164,8 @@ export class IkDemo extends HTMLElement {
     ui.refine.checked = this.hasAttribute('refine');
   }
 
-  /** Whether this wasm build offers the numerical refinement. */
-  get canRefine() {
-    return typeof this.primary?.solver.solveRefined === 'function';
-  }
-
   get refining() {
-    return this.canRefine && this.hasAttribute('refine');
+    return this.hasAttribute('refine');
   }
 
   async reload() {
@@ -185,14 +180,17 @@ export class IkDemo extends HTMLElement {
       ]);
       if (token !== this.loadToken) return;
       const previousTask = this.primary?.solver.task;
-      this.primary = { ...p, key: `${origin}/${task}` };
+      const { solver } = p;
+      // The model's fixed facts, read once rather than through wasm getters every frame.
+      const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
+      this.primary = { ...p, facts, key: `${origin}/${task}` };
       this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
       if (previousTask !== task) this.scene.resetFor(p.solver.maxDynamicObstacles);
       this.solveTimes = [];
       this.warmUp(p.solver);
       this.showStatus(null);
       Object.assign(this.dataset, { model: this.primary.key, task, heads: String(p.solver.heads) });
-      renderModel(this.ui, p.solver, this.ghost, this.canRefine);
+      renderModel(this.ui, p.solver, this.ghost);
       this.heatImage = null;
       if (this.hasAttribute('heatmap')) this.setHeatmap(true);
       this.readyPending = true; // 'ready' once a frame with this model has been drawn
@@ -314,12 +312,10 @@ export class IkDemo extends HTMLElement {
     }
     this.solveTimes.push(this.sol.us);
     if (this.solveTimes.length > SOLVE_TIMES) this.solveTimes.shift();
-    const { solver } = primary;
+    const { facts } = primary;
     const vp = this.viewport();
     drawFrame(this.ctx, vp, this.ui.canvas.width / vp.size, {
-      reach: solver.reach,
-      statics: solver.staticObstacles,
-      jointLimit: solver.jointLimit,
+      ...facts,
       scene,
       sol: this.sol,
       netSol: this.netSol,
@@ -332,7 +328,7 @@ export class IkDemo extends HTMLElement {
       netSol: this.netSol,
       ghostSol: this.ghostSol,
       ghostLabel: ghost?.label,
-      heads: solver.heads,
+      heads: facts.heads,
       times: this.solveTimes,
       scene,
       radiusFocused: this.shadowRoot.activeElement === this.ui.radius,

@@ -54,7 +54,7 @@ export function buildPanel(root) {
   ui.compare = select('compare');
   ui.heatmap = h('input', { type: 'checkbox', name: 'heatmap' });
   ui.refine = h('input', { type: 'checkbox', name: 'refine' });
-  ui.refineRow = h('label', { className: 'check', hidden: true }, ui.refine, ' refine numerically');
+  ui.refineRow = h('label', { className: 'check' }, ui.refine, ' refine numerically');
   ui.add = h('button', { type: 'button', name: 'add' }, 'Add obstacle');
   ui.remove = h('button', { type: 'button', name: 'remove' }, 'Remove selected');
   ui.radius = h('input', { type: 'range', name: 'radius', min: String(MIN_R), max: String(MAX_R), step: '0.01' });

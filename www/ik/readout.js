@@ -4,11 +4,10 @@ import { fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText,
 import { h } from './panel.js';
 
 /** The panel's per-model facts: the model line, which rows show, the multipliers. */
-export function renderModel(ui, solver, ghost, canRefine) {
+export function renderModel(ui, solver, ghost) {
   ui.r.model.textContent = modelText(solver);
   ui.headRows.forEach((e) => (e.hidden = solver.heads < 2));
   ui.ghostRows.forEach((e) => (e.hidden = !ghost));
-  ui.refineRow.hidden = !canRefine;
   ui.ghostKey.hidden = !ghost;
   ui.ghostName.textContent = ghost ? `compared: ${ghost.label}` : '';
   const lambda = [...solver.multipliers];
