@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Unit tests of the page's pure modules (www/ik/: URL and attribute validation, scene hit tests
-# and keys, the viewport, the readout's text, the heat map's colours) with node:test: no browser,
-# no wasm build needed.
+# and keys, the viewport, the readout's text and test hooks, the heat map's colours, and a guard
+# that no page file parses markup or inlines scripts or styles) with node:test: no browser, no
+# wasm build needed.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 command -v node >/dev/null || { echo "js unit tests: node is missing (scripts/setup.sh installs it)" >&2; exit 1; }
