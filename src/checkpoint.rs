@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::arm::Arm;
+use crate::constraint::Constraints;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
@@ -112,12 +113,12 @@ impl ModelMeta {
                 task.id
             ));
         }
-        if !self.multipliers.is_empty() && self.multipliers.len() != task.constraint_count() {
+        let constraints = Constraints::of(task).len();
+        if !self.multipliers.is_empty() && self.multipliers.len() != constraints {
             return bad(format!(
-                "{} multipliers, task {} has {} constraints",
+                "{} multipliers, task {} has {constraints} constraints",
                 self.multipliers.len(),
                 task.id,
-                task.constraint_count()
             ));
         }
         if self
@@ -309,7 +310,11 @@ impl Model {
         }
         let multipliers = match tensors.get(MULTIPLIERS) {
             Some((shape, values)) => {
-                expect_shape(MULTIPLIERS, shape.clone(), &[task_def.constraint_count()])?;
+                expect_shape(
+                    MULTIPLIERS,
+                    shape.clone(),
+                    &[Constraints::of(&task_def).len()],
+                )?;
                 if let Some((i, m)) = values.iter().enumerate().find(|(_, m)| **m < 0.0) {
                     return Err(Error::BadMetadata {
                         reason: format!(

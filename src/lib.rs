@@ -2,6 +2,7 @@
 
 mod arm;
 mod checkpoint;
+mod constraint;
 mod encoding;
 mod error;
 mod kernel;
@@ -22,6 +23,7 @@ pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, CHECKSUM_KEY, ENCODING, FORMAT,
     LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
 };
+pub use constraint::{constraint_values, constraint_values_tensor, Constraint, Constraints, Part};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -30,10 +32,7 @@ pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
-pub use penalty::{
-    constraint_values, constraint_values_tensor, joint_limit_violation, obstacle_violation,
-    position_term, Slopes,
-};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
+pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
+pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, MAX_OUTPUT_ANGLE, VIOLATION_WEIGHT};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -11,10 +11,11 @@ use wasm_bindgen::JsCast;
 
 use crate::arm::DOF;
 use crate::checkpoint::MAX_FILE_BYTES;
+use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
-use crate::refine::RefineOptions;
+use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
@@ -119,8 +120,9 @@ impl Solver {
             .inner
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
-        Ok(Solution::from(
-            self.inner.solution(r.theta, &problem, r.start),
+        Ok(Solution::new(
+            self.inner.refined_solution(&r, &problem),
+            &problem,
         ))
     }
 
@@ -138,7 +140,7 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Vec<f32>, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (_, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
         Ok(solutions.iter().map(|s| s.outcome.error_m).collect())
     }
 
@@ -155,8 +157,13 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Grid, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (problems, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let reach = self.inner.arm().reach();
         Ok(Grid {
+            reachable: problems
+                .iter()
+                .map(|p| u8::from(p.goal.length() <= reach))
+                .collect(),
             errors: solutions.iter().map(|s| s.outcome.error_m).collect(),
             violated: solutions
                 .iter()
@@ -201,11 +208,18 @@ impl Solver {
         self.inner.model().meta.architecture.parameters()
     }
 
-    /// The final Lagrange multipliers in constraint order: position, one per limited joint,
-    /// then three per obstacle (p1, p2, end effector). Empty if the file has none.
+    /// The final Lagrange multipliers, one per entry of `constraintNames`, in that order.
+    /// Empty if the file has none.
     #[wasm_bindgen(getter)]
     pub fn multipliers(&self) -> Vec<f32> {
         self.inner.model().meta.multipliers.clone()
+    }
+
+    /// The task's constraints in multiplier order (`position`, `joint 1 limit`, …,
+    /// `p1 in obstacle 1`, …, `hand in obstacle 4`), for labelling `multipliers`.
+    #[wasm_bindgen(getter, js_name = constraintNames)]
+    pub fn constraint_names(&self) -> Vec<String> {
+        Constraints::of(self.inner.task()).names()
     }
 
     /// The task's static obstacles as `x, y, r` triples (metres).
@@ -230,6 +244,12 @@ impl Solver {
     #[wasm_bindgen(getter, js_name = jointLimit)]
     pub fn joint_limit(&self) -> Option<f32> {
         self.inner.task().joint_limit()
+    }
+
+    /// How far the arm reaches (metres): the sum of its link lengths.
+    #[wasm_bindgen(getter)]
+    pub fn reach(&self) -> f32 {
+        self.inner.arm().reach()
     }
 
     /// Link lengths (metres), base to tip.
@@ -257,7 +277,10 @@ impl Solver {
 
     /// Solves a checked problem; `solve` and any refined variant share this.
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
-        Ok(Solution::from(self.inner.solve(problem).map_err(js)?))
+        Ok(Solution::new(
+            self.inner.solve(problem).map_err(js)?,
+            problem,
+        ))
     }
 
     /// Solutions for the goals at the cell centres of a grid over `[xmin, xmax, ymin, ymax]`.
@@ -267,7 +290,7 @@ impl Solver {
         bounds: [f32; 4],
         nx: u32,
         ny: u32,
-    ) -> Result<Vec<CoreSolution>, JsError> {
+    ) -> Result<(Vec<Problem>, Vec<CoreSolution>), JsError> {
         for (what, v) in ["xmin", "xmax", "ymin", "ymax"].into_iter().zip(bounds) {
             if !v.is_finite() {
                 return Err(js(Error::NonFinite { what, value: v }));
@@ -304,7 +327,8 @@ impl Solver {
                 problems.push(task.problem(goal, &dynamic).map_err(js)?);
             }
         }
-        self.inner.solve_batch(&problems).map_err(js)
+        let solutions = self.inner.solve_batch(&problems).map_err(js)?;
+        Ok((problems, solutions))
     }
 
     /// Parses `x, y, r` triples into circles, with messages that name the obstacle.
@@ -351,11 +375,26 @@ impl Solver {
 #[derive(Clone, Copy, Debug)]
 pub struct Solution {
     inner: CoreSolution,
+    /// Bit `k` set where a checked point is inside obstacle `k` of the problem (static first).
+    hits: u8,
+    /// Obstacles of the problem (at most `MAX_OBSTACLES`).
+    obstacles: u8,
 }
 
-impl From<CoreSolution> for Solution {
-    fn from(inner: CoreSolution) -> Self {
-        Self { inner }
+impl Solution {
+    /// A core solution with, per obstacle of `problem`, whether a checked point is inside it.
+    fn new(inner: CoreSolution, problem: &Problem) -> Self {
+        let hits = problem
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| inner.points.iter().any(|&p| o.circle.contains(p)))
+            .fold(0u8, |bits, (k, _)| bits | (1 << k));
+        Self {
+            inner,
+            hits,
+            obstacles: problem.obstacles.len() as u8,
+        }
     }
 }
 
@@ -401,17 +440,49 @@ impl Solution {
             .to_vec()
     }
 
+    /// Per obstacle of the problem (static ones first, then the dynamic ones as passed): 1 where
+    /// a checked point (p1, p2, end effector) is inside it, else 0.
+    #[wasm_bindgen(getter, js_name = obstacleHits)]
+    pub fn obstacle_hits(&self) -> Vec<u8> {
+        (0..self.obstacles).map(|k| (self.hits >> k) & 1).collect()
+    }
+
     /// Whether no constraint is violated (and the error is finite: never true otherwise).
     #[wasm_bindgen(getter)]
     pub fn feasible(&self) -> bool {
         self.inner.outcome.violations.none() && self.inner.outcome.error_m.is_finite()
     }
 
-    /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
-    /// refinement succeeded from (the heads first, numbers past them are its further starts).
+    /// Which of the network's hypotheses it chose (0-based, below `hypotheses`); after
+    /// `solveRefined` too, where `start` says what the refinement started from.
     #[wasm_bindgen(getter)]
     pub fn head(&self) -> usize {
         self.inner.head
+    }
+
+    /// How many hypotheses the network proposes per goal.
+    #[wasm_bindgen(getter)]
+    pub fn hypotheses(&self) -> usize {
+        self.inner.hypotheses
+    }
+
+    /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
+    /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
+    #[wasm_bindgen(getter)]
+    pub fn start(&self) -> Option<String> {
+        self.inner.start.map(|s| s.to_string())
+    }
+
+    /// The kind of `start`: `hypothesis`, `mirror` or `restart`; `undefined` after `solve`.
+    #[wasm_bindgen(getter, js_name = startKind)]
+    pub fn start_kind(&self) -> Option<String> {
+        self.inner.start.map(|s| s.kind().to_owned())
+    }
+
+    /// The 0-based index of `start` within its kind (a hypothesis, or a restart's number).
+    #[wasm_bindgen(getter, js_name = startIndex)]
+    pub fn start_index(&self) -> Option<usize> {
+        self.inner.start.map(Start::index)
     }
 }
 
@@ -421,6 +492,7 @@ impl Solution {
 pub struct Grid {
     errors: Vec<f32>,
     violated: Vec<u8>,
+    reachable: Vec<u8>,
 }
 
 #[wasm_bindgen]
@@ -435,6 +507,12 @@ impl Grid {
     #[wasm_bindgen(getter)]
     pub fn violated(&self) -> Vec<u8> {
         self.violated.clone()
+    }
+
+    /// 1 where the cell's goal is within the arm's reach (the sum of its link lengths), else 0.
+    #[wasm_bindgen(getter)]
+    pub fn reachable(&self) -> Vec<u8> {
+        self.reachable.clone()
     }
 }
 
