@@ -9,6 +9,7 @@ mod kernel;
 mod metrics;
 mod model;
 mod obstacle;
+mod path;
 mod penalty;
 mod refine;
 mod solver;
@@ -29,6 +30,9 @@ pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
+pub use path::{
+    joint_change, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+};
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};

@@ -1,0 +1,469 @@
+//! Continuity: solving with the previous pose in mind, and whole trajectories in one batch.
+//!
+//! IK has several solution branches (elbow up, elbow down, …), and a network with several heads
+//! proposes one hypothesis per branch. Solving each goal on its own picks the best-scoring
+//! hypothesis, which can switch branch between two nearby goals: the arm jumps. Here the choice
+//! looks at joint motion too:
+//! - [`solve_near`] takes, among the feasible hypotheses (and their mirrored poses, and their
+//!   refined versions when refining), the one nearest to the previous pose;
+//! - [`solve_path`] runs the network once over every waypoint, then picks one candidate per
+//!   waypoint by dynamic programming so that the whole path moves least, feasible first, and
+//!   marks the steps where no continuous feasible branch exists among the candidates.
+
+use std::f32::consts::{PI, TAU};
+
+use glam::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::arm::{Arm, DOF};
+use crate::encoding::{encode, INPUT_DIM};
+use crate::error::{finite, Error, Result};
+use crate::metrics::Outcome;
+use crate::obstacle::Circle;
+use crate::refine::{mirrored, refine, RefineOptions, Start};
+use crate::solver::{selection_score, Solution, Solver};
+use crate::task::{Instance, Problem, Task};
+
+/// A change of any joint above this (radians) between two waypoints counts as a jump.
+pub const JUMP_RAD: f32 = 0.5;
+
+/// The most waypoints one [`solve_path`] call takes (about 6 MB of work buffers).
+pub const MAX_WAYPOINTS: usize = 20_000;
+
+/// Without refinement, a candidate counts as feasible within this end-effector error (metres).
+pub const REACH_M: f32 = 0.01;
+
+/// Cost of a jump, on top of its motion, in radians: fewer jumps come before less motion, and
+/// before a short stretch of infeasible waypoints.
+const JUMP_COST: f32 = 1e3;
+/// Cost of an infeasible candidate: a path takes up to ten of them to avoid one jump.
+const INFEASIBLE_COST: f32 = 1e2;
+/// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
+const SCORE_WEIGHT: f32 = 10.0;
+
+/// The largest change of any joint from `a` to `b` (radians), each joint's change taken the
+/// short way round (a joint turned by 2π is where it was).
+pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = (y - x).rem_euclid(TAU);
+            d.min(TAU - d)
+        })
+        .fold(0.0, f32::max)
+}
+
+/// One waypoint of a solved path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathStep {
+    /// The angles chosen and how they score.
+    pub solution: Solution,
+    /// [`joint_change`] from the previous waypoint's angles (0 at the first).
+    pub change: f32,
+    /// A jump ([`JUMP_RAD`]) the solver could not avoid: no continuous feasible branch reaches
+    /// this waypoint from the previous one among the network's candidates (nor, refining,
+    /// by tracking one).
+    pub unavoidable: bool,
+}
+
+/// The network's candidates for one problem: each hypothesis, then each one's mirrored pose.
+fn candidates(hyps: &[f32], goal: Vec2) -> Result<Vec<([f32; DOF], usize, bool)>> {
+    for &v in hyps {
+        finite("network output angle", v)?;
+    }
+    let heads = hyps.len() / DOF;
+    let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
+    let mut out: Vec<_> = (0..heads).map(|h| (head(h), h, false)).collect();
+    out.extend((0..heads).map(|h| (mirrored(&head(h), goal), h, true)));
+    Ok(out)
+}
+
+fn feasible(outcome: &Outcome, refine: Option<&RefineOptions>) -> bool {
+    outcome.success(refine.map_or(REACH_M, |o| o.tolerance_m))
+}
+
+/// Solves `problem` preferring the pose nearest to `previous` (radians).
+///
+/// Among the network's feasible hypotheses and their mirrored poses (feasible: error below
+/// [`REACH_M`], or the refinement tolerance when refining, and no violation) it takes the one
+/// with the smallest [`joint_change`] from `previous`; with `refine`, every candidate and
+/// `previous` itself are refined first and the feasible results compete the same way. Only when
+/// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
+/// [`Solver::solve_refined`]).
+pub fn solve_near(
+    solver: &Solver,
+    problem: &Problem,
+    previous: &[f32; DOF],
+    refine_with: Option<&RefineOptions>,
+) -> Result<Solution> {
+    for &v in previous {
+        finite("previous pose angle", v)?;
+    }
+    let row = encode(solver.task(), problem)?;
+    let hyps = solver.forward_raw(&row)?;
+    let cands = candidates(&hyps, problem.goal)?;
+    let mut best: Option<(f32, Solution)> = None;
+    let mut consider = |s: Solution| {
+        if feasible(&s.outcome, refine_with) {
+            let d = joint_change(previous, &s.theta);
+            if best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, s));
+            }
+        }
+    };
+    match refine_with {
+        None => {
+            for &(theta, head, _) in &cands {
+                consider(solver.solution(theta, problem, head));
+            }
+        }
+        Some(options) => {
+            let quick = options.without_restarts();
+            let task = solver.task();
+            let arm = solver.arm();
+            let r = refine(task, arm, problem, &[*previous], &quick)?;
+            consider(Solution {
+                start: Some(Start::Given(0)),
+                ..solver.solution(r.theta, problem, 0)
+            });
+            for &(theta, head, mirror) in &cands {
+                let r = refine(task, arm, problem, &[theta], &quick)?;
+                let start = if mirror {
+                    Start::Mirror(head)
+                } else {
+                    Start::Hypothesis(head)
+                };
+                consider(Solution {
+                    start: Some(start),
+                    ..solver.solution(r.theta, problem, head)
+                });
+            }
+        }
+    }
+    match (best, refine_with) {
+        (Some((_, s)), _) => Ok(s),
+        (None, None) => solver.solve(problem),
+        (None, Some(options)) => {
+            let r = solver.solve_refined(problem, options)?;
+            Ok(solver.refined_solution(&r, problem))
+        }
+    }
+}
+
+/// Solves a path of waypoints with one batched forward pass and dynamic programming over the
+/// candidates (hypotheses and their mirrored poses), minimising joint motion with feasibility
+/// first and jumps (changes above [`JUMP_RAD`]) second; then, with `refine`, refines each
+/// waypoint warm-started from the chosen candidate and from the previous waypoint's refined
+/// pose, keeping the feasible one nearest to the previous pose.
+///
+/// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
+///
+/// ```
+/// use ldl_ik::{sample_path, solve_path, Arm, Solver, TaskId, JUMP_RAD};
+/// let solver = Solver::from_bytes(include_bytes!("../www/models/ours/p-jl.safetensors"), None)?;
+/// let path = sample_path(solver.task(), &Arm::default(), 50, 7);
+/// let waypoints: Vec<_> = path.into_iter().map(|i| i.problem).collect();
+/// let steps = solve_path(&solver, &waypoints, None)?;
+/// assert_eq!(steps.len(), 50);
+/// assert!(steps.iter().all(|s| s.change <= JUMP_RAD || s.unavoidable));
+/// # Ok::<(), ldl_ik::Error>(())
+/// ```
+pub fn solve_path(
+    solver: &Solver,
+    waypoints: &[Problem],
+    refine_with: Option<&RefineOptions>,
+) -> Result<Vec<PathStep>> {
+    if waypoints.is_empty() || waypoints.len() > MAX_WAYPOINTS {
+        return Err(Error::BadLength {
+            what: "path waypoints",
+            expected: format!("1 to {MAX_WAYPOINTS}"),
+            found: waypoints.len(),
+        });
+    }
+    let task = solver.task();
+    let arm = solver.arm();
+    let mut rows = Vec::with_capacity(waypoints.len() * INPUT_DIM);
+    for p in waypoints {
+        rows.extend_from_slice(&encode(task, p)?);
+    }
+    let raw = solver.forward_raw(&rows)?;
+    let outputs = raw.len() / waypoints.len();
+
+    // Candidates and their node costs, waypoint by waypoint.
+    let mut cands = Vec::with_capacity(waypoints.len());
+    let mut node = Vec::with_capacity(waypoints.len());
+    for (problem, hyps) in waypoints.iter().zip(raw.chunks_exact(outputs)) {
+        let c = candidates(hyps, problem.goal)?;
+        node.push(
+            c.iter()
+                .map(|(theta, _, _)| {
+                    let outcome = Outcome::of(task, arm, theta, problem);
+                    let score = selection_score(task, arm, theta, problem);
+                    let infeasible = !outcome.violations.none() || outcome.error_m >= REACH_M;
+                    SCORE_WEIGHT * score + if infeasible { INFEASIBLE_COST } else { 0.0 }
+                })
+                .collect::<Vec<f32>>(),
+        );
+        cands.push(c);
+    }
+
+    // Forward pass of the dynamic programme: cost[t][c] and the argmin predecessor.
+    let k = cands[0].len();
+    let edge = |a: &[f32; DOF], b: &[f32; DOF]| {
+        let d = joint_change(a, b);
+        d + if d > JUMP_RAD { JUMP_COST } else { 0.0 }
+    };
+    let mut cost = node[0].clone();
+    let mut from = vec![vec![0usize; k]; waypoints.len()];
+    for t in 1..waypoints.len() {
+        let mut next = vec![f32::INFINITY; k];
+        for c in 0..k {
+            let (best, arg) = (0..k)
+                .map(|p| (cost[p] + edge(&cands[t - 1][p].0, &cands[t][c].0), p))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .expect("invariant: a model has at least one head");
+            next[c] = best + node[t][c];
+            from[t][c] = arg;
+        }
+        cost = next;
+    }
+    let mut chosen = vec![0usize; waypoints.len()];
+    chosen[waypoints.len() - 1] = (0..k)
+        .min_by(|&a, &b| cost[a].total_cmp(&cost[b]))
+        .expect("invariant: a model has at least one head");
+    for t in (1..waypoints.len()).rev() {
+        chosen[t - 1] = from[t][chosen[t]];
+    }
+
+    let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
+    for (t, problem) in waypoints.iter().enumerate() {
+        let (theta, head, mirror) = cands[t][chosen[t]];
+        let solution = match refine_with {
+            None => solver.solution(theta, problem, head),
+            Some(options) => {
+                let start = if mirror {
+                    Start::Mirror(head)
+                } else {
+                    Start::Hypothesis(head)
+                };
+                let previous = steps.last().map(|s| s.solution.theta);
+                refine_step(solver, problem, (theta, head, start), previous, options)?
+            }
+        };
+        let change = steps
+            .last()
+            .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
+        steps.push(PathStep {
+            solution,
+            change,
+            unavoidable: false,
+        });
+    }
+    if let Some(options) = refine_with {
+        bridge_jumps(solver, waypoints, &mut steps, options)?;
+    }
+    // The programme took every jump it could avoid among the candidates (and, refining, the
+    // bridges every one they could), so a jump left is one it could not.
+    for s in &mut steps {
+        s.unavoidable = s.change > JUMP_RAD;
+    }
+    Ok(steps)
+}
+
+/// Removes the jumps left after refinement where a continuous branch exists that the
+/// network's candidates missed: from the pose before a jump, track forward (each waypoint
+/// refined from the previous tracked pose) until the path rejoins; failing that, track
+/// backward from the pose after the jump until it rejoins or reaches the path's start. A
+/// tracked pose must succeed and move at most [`JUMP_RAD`] from its neighbour; a bridge that
+/// cannot is dropped and the jump stays.
+fn bridge_jumps(
+    solver: &Solver,
+    waypoints: &[Problem],
+    steps: &mut [PathStep],
+    options: &RefineOptions,
+) -> Result<()> {
+    let quick = options.without_restarts();
+    let track = |from: [f32; DOF], k: usize, head: usize| -> Result<Option<Solution>> {
+        let r = refine(solver.task(), solver.arm(), &waypoints[k], &[from], &quick)?;
+        Ok((r.success && joint_change(&from, &r.theta) <= JUMP_RAD).then(|| Solution {
+            start: Some(Start::Given(0)),
+            ..solver.solution(r.theta, &waypoints[k], head)
+        }))
+    };
+    let n = steps.len();
+    let mut t = 1;
+    while t < n {
+        if steps[t].change <= JUMP_RAD {
+            t += 1;
+            continue;
+        }
+        // Forward: from t - 1 through t, t + 1, … until within a jump of the path again.
+        let mut forward = Vec::new();
+        let mut pose = steps[t - 1].solution.theta;
+        let mut joined = false;
+        for k in t..n {
+            if joint_change(&pose, &steps[k].solution.theta) <= JUMP_RAD && k > t {
+                joined = true;
+                break;
+            }
+            match track(pose, k, steps[k].solution.head)? {
+                Some(s) => {
+                    pose = s.theta;
+                    forward.push(s);
+                }
+                None => break,
+            }
+        }
+        let forward_ok = joined || t + forward.len() == n;
+        // Backward: from t through t - 1, t - 2, … until within a jump of the path or at 0.
+        let mut backward = Vec::new();
+        if !forward_ok {
+            let mut pose = steps[t].solution.theta;
+            let mut joined = false;
+            for k in (0..t).rev() {
+                if joint_change(&pose, &steps[k].solution.theta) <= JUMP_RAD && k + 1 < t {
+                    joined = true;
+                    break;
+                }
+                match track(pose, k, steps[k].solution.head)? {
+                    Some(s) => {
+                        pose = s.theta;
+                        backward.push(s);
+                    }
+                    None => break,
+                }
+            }
+            if !(joined || backward.len() == t) {
+                backward.clear();
+            }
+        }
+        if forward_ok {
+            for (i, s) in forward.into_iter().enumerate() {
+                steps[t + i].solution = s;
+            }
+        } else {
+            for (i, s) in backward.into_iter().enumerate() {
+                steps[t - 1 - i].solution = s;
+            }
+        }
+        for k in 1..n {
+            steps[k].change = joint_change(&steps[k - 1].solution.theta, &steps[k].solution.theta);
+        }
+        t += 1;
+    }
+    Ok(())
+}
+
+/// Refines one waypoint from the chosen candidate and from the previous refined pose; the
+/// feasible result nearest to the previous pose wins; if neither is feasible, the full
+/// options (random restarts) from the candidate.
+fn refine_step(
+    solver: &Solver,
+    problem: &Problem,
+    (theta, head, start): ([f32; DOF], usize, Start),
+    previous: Option<[f32; DOF]>,
+    options: &RefineOptions,
+) -> Result<Solution> {
+    let task = solver.task();
+    let arm = solver.arm();
+    let quick = options.without_restarts();
+    let mut best: Option<(f32, Solution)> = None;
+    let tries = [Some((theta, start)), previous.map(|p| (p, Start::Given(0)))];
+    for (from, start) in tries.into_iter().flatten() {
+        let r = refine(task, arm, problem, &[from], &quick)?;
+        if r.success {
+            let d = previous.map_or(0.0, |p| joint_change(&p, &r.theta));
+            if best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((
+                    d,
+                    Solution {
+                        start: Some(start),
+                        ..solver.solution(r.theta, problem, head)
+                    },
+                ));
+            }
+        }
+    }
+    if let Some((_, s)) = best {
+        return Ok(s);
+    }
+    let r = refine(task, arm, problem, &[theta], options)?;
+    Ok(Solution {
+        start: Some(match r.start {
+            Start::Given(_) => start,
+            other => other,
+        }),
+        ..solver.solution(r.theta, problem, head)
+    })
+}
+
+/// A seeded smooth path of `waypoints` instances for `task`: problems that a continuous,
+/// feasible joint motion (the instances' angles) traces, so a flip-free answer exists: the joints follow a sum of slow sinusoids
+/// around a feasible pose, and on tasks with dynamic obstacles the obstacles drift smoothly
+/// too; a drawn path on which any pose violates a constraint is drawn again, with motions
+/// 5 % smaller each time (so it ends: at zero motion the feasible pose itself is the path).
+pub fn sample_path(task: &Task, arm: &Arm, waypoints: usize, seed: u64) -> Vec<Instance> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7061_7468); // "path"
+    let range = task.joint_limit().unwrap_or(PI);
+    let mut shrink = 1.0f32;
+    loop {
+        let base = task.sample(arm, &mut rng);
+        // Per joint: amplitude up to 0.6 rad, one or two periods over the path.
+        let waves: Vec<[f32; 3]> = (0..DOF)
+            .map(|_| {
+                [
+                    shrink * rng.random_range(0.1..0.6),
+                    rng.random_range(1.0..2.0),
+                    rng.random_range(0.0..TAU),
+                ]
+            })
+            .collect();
+        // Dynamic obstacles drift up to 0.25 m around where the instance put them.
+        let drift: Vec<[f32; 3]> = base
+            .problem
+            .obstacles
+            .iter()
+            .map(|_| {
+                [
+                    shrink * rng.random_range(0.0..0.25),
+                    rng.random_range(0.5..1.5),
+                    rng.random_range(0.0..TAU),
+                ]
+            })
+            .collect();
+        let mut path = Vec::with_capacity(waypoints);
+        let ok = (0..waypoints).all(|i| {
+            let s = i as f32 / waypoints.max(2).saturating_sub(1) as f32;
+            let theta: [f32; DOF] = std::array::from_fn(|j| {
+                let [a, f, p] = waves[j];
+                (base.theta[j] + a * ((TAU * f * s + p).sin() - p.sin())).clamp(-range, range)
+            });
+            let moved: Vec<Circle> = base
+                .problem
+                .obstacles
+                .iter()
+                .zip(&drift)
+                .filter(|(o, _)| o.dynamic)
+                .map(|(o, [a, f, p])| {
+                    let w = TAU * f * s + p;
+                    Circle {
+                        center: o.circle.center + *a * Vec2::new(w.cos() - p.cos(), w.sin() - p.sin()),
+                        radius: o.circle.radius,
+                    }
+                })
+                .collect();
+            let Ok(problem) = task.problem(arm.end_effector(&theta), &moved) else {
+                return false;
+            };
+            let clear = Outcome::of(task, arm, &theta, &problem).violations.none()
+                && moved.iter().all(|c| c.clearance(Vec2::ZERO) > 0.0);
+            path.push(Instance { problem, theta });
+            clear
+        });
+        if ok {
+            return path;
+        }
+        shrink *= 0.95;
+    }
+}

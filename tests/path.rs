@@ -1,0 +1,158 @@
+//! Continuity and paths: the nearest feasible hypothesis, the dynamic programme over a path's
+//! candidates, refinement along it, the seeded smooth paths, and bad input. The same bodies run
+//! natively and in wasm (scripts/check.d/20-wasm-tests.sh).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use ldl_ik::{
+    joint_change, sample_path, solve_near, solve_path, Arm, Error, Outcome, RefineOptions,
+    Solver, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS,
+};
+
+#[macro_use]
+mod common;
+use common::models::MODELS;
+
+fn ours(task: TaskId) -> Solver {
+    let path = format!("www/models/ours/{}.safetensors", task.name());
+    let file = MODELS
+        .iter()
+        .find(|m| m.path == path)
+        .unwrap_or_else(|| panic!("{path} is not among the embedded models"));
+    Solver::from_bytes(file.bytes, None).unwrap()
+}
+
+/// Seeds of the paths here; the README's path table uses others (`trainer path-bench`).
+const SEEDS: std::ops::Range<u64> = 1000..1006;
+const WAYPOINTS: usize = 200;
+
+#[test]
+fn joint_change_takes_the_short_way_round() {
+    let a = [0.0; DOF];
+    assert!((joint_change(&a, &[0.1, -0.3, 0.2]) - 0.3).abs() < 1e-6);
+    let turned = [std::f32::consts::TAU - 0.1, 0.0, 0.0];
+    assert!((joint_change(&a, &turned) - 0.1).abs() < 1e-5);
+    assert_eq!(joint_change(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]), 0.0);
+}
+
+#[test]
+fn sampled_paths_are_smooth_and_feasible() {
+    let arm = Arm::default();
+    for id in TaskId::ALL {
+        let task = id.task();
+        for seed in SEEDS {
+            let path = sample_path(&task, &arm, WAYPOINTS, seed);
+            assert_eq!(path.len(), WAYPOINTS);
+            for i in &path {
+                let o = Outcome::of(&task, &arm, &i.theta, &i.problem);
+                assert!(o.success(1e-5), "{id:?} seed {seed}: the drawn pose is not a solution");
+            }
+            for w in path.windows(2) {
+                let d = joint_change(&w[0].theta, &w[1].theta);
+                assert!(d < 0.05, "{id:?} seed {seed}: the drawn motion moves {d} rad in a step");
+            }
+            assert_eq!(path, sample_path(&task, &arm, WAYPOINTS, seed), "deterministic");
+        }
+    }
+}
+
+fn problems(solver: &Solver, seed: u64) -> Vec<ldl_ik::Problem> {
+    sample_path(solver.task(), solver.arm(), WAYPOINTS, seed)
+        .into_iter()
+        .map(|i| i.problem)
+        .collect()
+}
+
+/// Steps with a jump, and waypoints reached within `tol` with no violation, over `SEEDS`.
+fn score(solver: &Solver, refine: Option<&RefineOptions>, tol: f32) -> (usize, usize, usize) {
+    let (mut flips, mut reached, mut total) = (0, 0, 0);
+    for seed in SEEDS {
+        let path = problems(solver, seed);
+        let steps = solve_path(solver, &path, refine).unwrap();
+        assert_eq!(steps.len(), path.len());
+        assert_eq!(steps[0].change, 0.0);
+        for (k, (s, p)) in steps.iter().zip(&path).enumerate() {
+            let o = Outcome::of(solver.task(), solver.arm(), &s.solution.theta, p);
+            assert_eq!(o, s.solution.outcome, "the step's outcome is its angles' outcome");
+            if k > 0 {
+                let d = joint_change(&steps[k - 1].solution.theta, &s.solution.theta);
+                assert_eq!(d, s.change, "change is the joint change from the previous step");
+            }
+            assert_eq!(s.unavoidable, s.change > JUMP_RAD, "every jump left is marked");
+            total += 1;
+            reached += usize::from(o.success(tol));
+            flips += usize::from(s.change > JUMP_RAD);
+        }
+    }
+    (flips, reached, total)
+}
+
+/// Jumps of the per-waypoint choice (`Solver::solve`, today's page) on the same paths.
+fn independent_flips(solver: &Solver) -> usize {
+    SEEDS
+        .map(|seed| {
+            let s = solver.solve_batch(&problems(solver, seed)).unwrap();
+            s.windows(2)
+                .filter(|w| joint_change(&w[0].theta, &w[1].theta) > JUMP_RAD)
+                .count()
+        })
+        .sum()
+}
+
+#[test]
+fn paths_jump_less_than_solving_each_waypoint() {
+    for id in TaskId::ALL {
+        let solver = ours(id);
+        let each = independent_flips(&solver);
+        let (flips, reached, total) = score(&solver, None, 0.01);
+        let (flips_r, reached_r, total_r) = score(&solver, Some(&RefineOptions::NETWORK), 0.001);
+        report!(
+            "path {}: each waypoint alone {each} jumps; network + DP {flips} jumps, {:.2} % within 1 cm and feasible; + refine {flips_r} jumps, {:.2} % within 1 mm and feasible ({total} waypoints)",
+            id.name(),
+            100.0 * reached as f64 / total as f64,
+            100.0 * reached_r as f64 / total_r as f64
+        );
+        assert!(flips <= each, "{id:?}: the programme jumps more ({flips}) than solving each waypoint ({each})");
+        assert!(flips_r <= flips, "{id:?}: refining added jumps");
+        assert!(reached_r * 100 >= total_r * 99, "{id:?}: refined paths reach {reached_r} of {total_r}");
+    }
+}
+
+#[test]
+fn solving_near_a_pose_stays_on_its_branch() {
+    let arm = Arm::default();
+    for id in TaskId::ALL {
+        let solver = ours(id);
+        let path = sample_path(solver.task(), &arm, WAYPOINTS, 2000);
+        let (mut near_jumps, mut best_jumps) = (0, 0);
+        let mut prev = solver.solve(&path[0].problem).unwrap().theta;
+        let mut prev_best = prev;
+        for i in &path[1..] {
+            let s = solve_near(&solver, &i.problem, &prev, None).unwrap();
+            let b = solver.solve(&i.problem).unwrap();
+            near_jumps += usize::from(joint_change(&prev, &s.theta) > JUMP_RAD);
+            best_jumps += usize::from(joint_change(&prev_best, &b.theta) > JUMP_RAD);
+            if b.outcome.success(0.01) {
+                assert!(s.outcome.success(0.01), "{id:?}: a feasible hypothesis existed");
+            }
+            prev = s.theta;
+            prev_best = b.theta;
+        }
+        let refined = solve_near(&solver, &path[5].problem, &path[5].theta, Some(&RefineOptions::NETWORK)).unwrap();
+        assert!(refined.outcome.success(1e-3), "{id:?}: refining from the true pose succeeds");
+        assert!(joint_change(&refined.theta, &path[5].theta) < 0.1, "{id:?}: and stays near it");
+        report!("solve_near {}: {near_jumps} jumps over {} steps (best score alone: {best_jumps})", id.name(), WAYPOINTS - 1);
+        assert!(near_jumps <= best_jumps);
+    }
+}
+
+#[test]
+fn bad_paths_are_typed_errors() {
+    let solver = ours(TaskId::PJl4d);
+    assert!(matches!(solve_path(&solver, &[], None), Err(Error::BadLength { .. })));
+    let one = problems(&solver, 1)[0].clone();
+    let long = vec![one.clone(); MAX_WAYPOINTS + 1];
+    assert!(matches!(solve_path(&solver, &long, None), Err(Error::BadLength { .. })));
+    assert!(solve_near(&solver, &one, &[f32::NAN, 0.0, 0.0], None).is_err());
+}
