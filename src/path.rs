@@ -123,10 +123,16 @@ pub fn solve_near(
             let task = solver.task();
             let arm = solver.arm();
             let r = refine(task, arm, problem, &[*previous], &quick)?;
-            consider(Solution {
+            let warm = Solution {
                 start: Some(Start::Given(0)),
                 ..solver.solution(r.theta, problem, 0)
-            });
+            };
+            // The common case of a drag: the last pose refines to a feasible one a small step
+            // away, and no other candidate can be nearer by more than that step.
+            if r.success && joint_change(previous, &r.theta) <= JUMP_RAD / 10.0 {
+                return Ok(warm);
+            }
+            consider(warm);
             for &(theta, head, mirror) in &cands {
                 let r = refine(task, arm, problem, &[theta], &quick)?;
                 let start = if mirror {
@@ -286,10 +292,12 @@ fn bridge_jumps(
     let quick = options.without_restarts();
     let track = |from: [f32; DOF], k: usize, head: usize| -> Result<Option<Solution>> {
         let r = refine(solver.task(), solver.arm(), &waypoints[k], &[from], &quick)?;
-        Ok((r.success && joint_change(&from, &r.theta) <= JUMP_RAD).then(|| Solution {
-            start: Some(Start::Given(0)),
-            ..solver.solution(r.theta, &waypoints[k], head)
-        }))
+        Ok(
+            (r.success && joint_change(&from, &r.theta) <= JUMP_RAD).then(|| Solution {
+                start: Some(Start::Given(0)),
+                ..solver.solution(r.theta, &waypoints[k], head)
+            }),
+        )
     };
     let n = steps.len();
     let mut t = 1;
@@ -302,12 +310,12 @@ fn bridge_jumps(
         let mut forward = Vec::new();
         let mut pose = steps[t - 1].solution.theta;
         let mut joined = false;
-        for k in t..n {
-            if joint_change(&pose, &steps[k].solution.theta) <= JUMP_RAD && k > t {
+        for (k, step) in steps.iter().enumerate().skip(t) {
+            if joint_change(&pose, &step.solution.theta) <= JUMP_RAD && k > t {
                 joined = true;
                 break;
             }
-            match track(pose, k, steps[k].solution.head)? {
+            match track(pose, k, step.solution.head)? {
                 Some(s) => {
                     pose = s.theta;
                     forward.push(s);
@@ -448,7 +456,8 @@ pub fn sample_path(task: &Task, arm: &Arm, waypoints: usize, seed: u64) -> Vec<I
                 .map(|(o, [a, f, p])| {
                     let w = TAU * f * s + p;
                     Circle {
-                        center: o.circle.center + *a * Vec2::new(w.cos() - p.cos(), w.sin() - p.sin()),
+                        center: o.circle.center
+                            + *a * Vec2::new(w.cos() - p.cos(), w.sin() - p.sin()),
                         radius: o.circle.radius,
                     }
                 })

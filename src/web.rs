@@ -12,6 +12,7 @@ use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
+use crate::path;
 use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
@@ -121,6 +122,81 @@ impl Solver {
             violated: solutions
                 .iter()
                 .map(|s| u8::from(!s.outcome.violations.none()))
+                .collect(),
+        })
+    }
+
+    /// [`Solver::solve`] preferring the pose nearest to `previous` (3 angles, radians): among
+    /// the feasible hypotheses (refined ones too with `refine`), the nearest in joint space;
+    /// the best score only if none is feasible. A drag calls this with the last pose, so the
+    /// arm does not flip between solution branches.
+    #[wasm_bindgen(js_name = solveNear)]
+    pub fn solve_near(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+        previous: &[f32],
+        refine: bool,
+    ) -> Result<Solution, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let previous: [f32; DOF] = previous.try_into().map_err(|_| {
+            js(Error::BadLength {
+                what: "previous pose",
+                expected: DOF.to_string(),
+                found: previous.len(),
+            })
+        })?;
+        let options = refine.then(RefineOptions::default);
+        let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
+        Ok(Solution::new(s, &problem))
+    }
+
+    /// Solves a path of `T` waypoints in one batch (`ldl_ik::solve_path`): `goals` holds `T`
+    /// x, y pairs (metres); `obstacles` holds the same number `K` of dynamic obstacles for
+    /// every waypoint, `T × K` x, y, r triples (empty for none); with `refine`, refinement
+    /// warm-started along the path. At most `ldl_ik::MAX_WAYPOINTS` waypoints.
+    #[wasm_bindgen(js_name = solvePath)]
+    pub fn solve_path(
+        &self,
+        goals: &[f32],
+        obstacles: &[f32],
+        refine: bool,
+    ) -> Result<Path, JsError> {
+        if goals.is_empty()
+            || !goals.len().is_multiple_of(2)
+            || goals.len() / 2 > path::MAX_WAYPOINTS
+        {
+            return Err(js(Error::BadLength {
+                what: "path goals (x, y pairs)",
+                expected: format!("2 to {} values, an even count", 2 * path::MAX_WAYPOINTS),
+                found: goals.len(),
+            }));
+        }
+        let t = goals.len() / 2;
+        if !obstacles.len().is_multiple_of(t * TRIPLE) {
+            return Err(js(Error::BadLength {
+                what: "path obstacles (the same number of x, y, r triples per waypoint)",
+                expected: format!("a multiple of {}", t * TRIPLE),
+                found: obstacles.len(),
+            }));
+        }
+        let per = obstacles.len() / t;
+        let problems = goals
+            .chunks_exact(2)
+            .enumerate()
+            .map(|(k, g)| self.problem(g[0], g[1], &obstacles[k * per..(k + 1) * per]))
+            .collect::<Result<Vec<_>, _>>()?;
+        let options = refine.then(RefineOptions::default);
+        let steps = path::solve_path(&self.inner, &problems, options.as_ref()).map_err(js)?;
+        Ok(Path {
+            theta: steps.iter().flat_map(|s| s.solution.theta).collect(),
+            change: steps.iter().map(|s| s.change).collect(),
+            unavoidable: steps.iter().map(|s| u8::from(s.unavoidable)).collect(),
+            errors: steps.iter().map(|s| s.solution.outcome.error_m).collect(),
+            violated: steps
+                .iter()
+                .map(|s| u8::from(!s.solution.outcome.violations.none()))
                 .collect(),
         })
     }
@@ -478,4 +554,49 @@ pub fn input_dim() -> usize {
 #[wasm_bindgen]
 pub fn dof() -> usize {
     DOF
+}
+
+/// A solved path: per waypoint the angles, the joint change from the previous waypoint, whether
+/// a jump there was unavoidable, the end-effector error and whether a constraint is violated.
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Path {
+    theta: Vec<f32>,
+    change: Vec<f32>,
+    unavoidable: Vec<u8>,
+    errors: Vec<f32>,
+    violated: Vec<u8>,
+}
+
+#[wasm_bindgen]
+impl Path {
+    /// `T × 3` relative joint angles (radians).
+    #[wasm_bindgen(getter)]
+    pub fn theta(&self) -> Vec<f32> {
+        self.theta.clone()
+    }
+
+    /// Per waypoint, the largest joint change from the previous one (radians; 0 at the first).
+    #[wasm_bindgen(getter)]
+    pub fn change(&self) -> Vec<f32> {
+        self.change.clone()
+    }
+
+    /// Per waypoint, 1 where a jump (above `ldl_ik::JUMP_RAD`) could not be avoided.
+    #[wasm_bindgen(getter)]
+    pub fn unavoidable(&self) -> Vec<u8> {
+        self.unavoidable.clone()
+    }
+
+    /// Per waypoint, the end-effector error (metres).
+    #[wasm_bindgen(getter)]
+    pub fn errors(&self) -> Vec<f32> {
+        self.errors.clone()
+    }
+
+    /// Per waypoint, 1 where a constraint is violated.
+    #[wasm_bindgen(getter)]
+    pub fn violated(&self) -> Vec<u8> {
+        self.violated.clone()
+    }
 }

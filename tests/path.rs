@@ -6,8 +6,8 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    joint_change, sample_path, solve_near, solve_path, Arm, Error, Outcome, RefineOptions,
-    Solver, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS,
+    joint_change, sample_path, solve_near, solve_path, Arm, Error, Outcome, RefineOptions, Solver,
+    TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS,
 };
 
 #[macro_use]
@@ -46,13 +46,23 @@ fn sampled_paths_are_smooth_and_feasible() {
             assert_eq!(path.len(), WAYPOINTS);
             for i in &path {
                 let o = Outcome::of(&task, &arm, &i.theta, &i.problem);
-                assert!(o.success(1e-5), "{id:?} seed {seed}: the drawn pose is not a solution");
+                assert!(
+                    o.success(1e-5),
+                    "{id:?} seed {seed}: the drawn pose is not a solution"
+                );
             }
             for w in path.windows(2) {
                 let d = joint_change(&w[0].theta, &w[1].theta);
-                assert!(d < 0.05, "{id:?} seed {seed}: the drawn motion moves {d} rad in a step");
+                assert!(
+                    d < 0.05,
+                    "{id:?} seed {seed}: the drawn motion moves {d} rad in a step"
+                );
             }
-            assert_eq!(path, sample_path(&task, &arm, WAYPOINTS, seed), "deterministic");
+            assert_eq!(
+                path,
+                sample_path(&task, &arm, WAYPOINTS, seed),
+                "deterministic"
+            );
         }
     }
 }
@@ -74,12 +84,22 @@ fn score(solver: &Solver, refine: Option<&RefineOptions>, tol: f32) -> (usize, u
         assert_eq!(steps[0].change, 0.0);
         for (k, (s, p)) in steps.iter().zip(&path).enumerate() {
             let o = Outcome::of(solver.task(), solver.arm(), &s.solution.theta, p);
-            assert_eq!(o, s.solution.outcome, "the step's outcome is its angles' outcome");
+            assert_eq!(
+                o, s.solution.outcome,
+                "the step's outcome is its angles' outcome"
+            );
             if k > 0 {
                 let d = joint_change(&steps[k - 1].solution.theta, &s.solution.theta);
-                assert_eq!(d, s.change, "change is the joint change from the previous step");
+                assert_eq!(
+                    d, s.change,
+                    "change is the joint change from the previous step"
+                );
             }
-            assert_eq!(s.unavoidable, s.change > JUMP_RAD, "every jump left is marked");
+            assert_eq!(
+                s.unavoidable,
+                s.change > JUMP_RAD,
+                "every jump left is marked"
+            );
             total += 1;
             reached += usize::from(o.success(tol));
             flips += usize::from(s.change > JUMP_RAD);
@@ -113,9 +133,15 @@ fn paths_jump_less_than_solving_each_waypoint() {
             100.0 * reached as f64 / total as f64,
             100.0 * reached_r as f64 / total_r as f64
         );
-        assert!(flips <= each, "{id:?}: the programme jumps more ({flips}) than solving each waypoint ({each})");
+        assert!(
+            flips <= each,
+            "{id:?}: the programme jumps more ({flips}) than solving each waypoint ({each})"
+        );
         assert!(flips_r <= flips, "{id:?}: refining added jumps");
-        assert!(reached_r * 100 >= total_r * 99, "{id:?}: refined paths reach {reached_r} of {total_r}");
+        assert!(
+            reached_r * 100 >= total_r * 99,
+            "{id:?}: refined paths reach {reached_r} of {total_r}"
+        );
     }
 }
 
@@ -134,15 +160,34 @@ fn solving_near_a_pose_stays_on_its_branch() {
             near_jumps += usize::from(joint_change(&prev, &s.theta) > JUMP_RAD);
             best_jumps += usize::from(joint_change(&prev_best, &b.theta) > JUMP_RAD);
             if b.outcome.success(0.01) {
-                assert!(s.outcome.success(0.01), "{id:?}: a feasible hypothesis existed");
+                assert!(
+                    s.outcome.success(0.01),
+                    "{id:?}: a feasible hypothesis existed"
+                );
             }
             prev = s.theta;
             prev_best = b.theta;
         }
-        let refined = solve_near(&solver, &path[5].problem, &path[5].theta, Some(&RefineOptions::NETWORK)).unwrap();
-        assert!(refined.outcome.success(1e-3), "{id:?}: refining from the true pose succeeds");
-        assert!(joint_change(&refined.theta, &path[5].theta) < 0.1, "{id:?}: and stays near it");
-        report!("solve_near {}: {near_jumps} jumps over {} steps (best score alone: {best_jumps})", id.name(), WAYPOINTS - 1);
+        let refined = solve_near(
+            &solver,
+            &path[5].problem,
+            &path[5].theta,
+            Some(&RefineOptions::NETWORK),
+        )
+        .unwrap();
+        assert!(
+            refined.outcome.success(1e-3),
+            "{id:?}: refining from the true pose succeeds"
+        );
+        assert!(
+            joint_change(&refined.theta, &path[5].theta) < 0.1,
+            "{id:?}: and stays near it"
+        );
+        report!(
+            "solve_near {}: {near_jumps} jumps over {} steps (best score alone: {best_jumps})",
+            id.name(),
+            WAYPOINTS - 1
+        );
         assert!(near_jumps <= best_jumps);
     }
 }
@@ -150,9 +195,86 @@ fn solving_near_a_pose_stays_on_its_branch() {
 #[test]
 fn bad_paths_are_typed_errors() {
     let solver = ours(TaskId::PJl4d);
-    assert!(matches!(solve_path(&solver, &[], None), Err(Error::BadLength { .. })));
+    assert!(matches!(
+        solve_path(&solver, &[], None),
+        Err(Error::BadLength { .. })
+    ));
     let one = problems(&solver, 1)[0].clone();
     let long = vec![one.clone(); MAX_WAYPOINTS + 1];
-    assert!(matches!(solve_path(&solver, &long, None), Err(Error::BadLength { .. })));
+    assert!(matches!(
+        solve_path(&solver, &long, None),
+        Err(Error::BadLength { .. })
+    ));
     assert!(solve_near(&solver, &one, &[f32::NAN, 0.0, 0.0], None).is_err());
+}
+
+#[cfg(target_arch = "wasm32")]
+#[test]
+fn the_js_path_api_is_the_core_path() {
+    use ldl_ik::web::Solver as JsSolver;
+    let id = TaskId::PJl4d;
+    let file = MODELS
+        .iter()
+        .find(|m| m.path == "www/models/ours/p-jl-4d.safetensors")
+        .unwrap();
+    let js = JsSolver::from_bytes(file.bytes, None).unwrap();
+    let solver = ours(id);
+    let path = problems(&solver, 3);
+    let goals: Vec<f32> = path.iter().flat_map(|p| [p.goal.x, p.goal.y]).collect();
+    let obstacles: Vec<f32> = path
+        .iter()
+        .flat_map(|p| {
+            p.obstacles
+                .iter()
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+        })
+        .collect();
+    for refine in [false, true] {
+        let options = refine.then(RefineOptions::default);
+        let core = solve_path(&solver, &path, options.as_ref()).unwrap();
+        let p = js.solve_path(&goals, &obstacles, refine).unwrap();
+        let theta: Vec<f32> = core.iter().flat_map(|s| s.solution.theta).collect();
+        assert_eq!(p.theta(), theta);
+        assert_eq!(
+            p.change(),
+            core.iter().map(|s| s.change).collect::<Vec<_>>()
+        );
+        assert_eq!(
+            p.unavoidable(),
+            core.iter()
+                .map(|s| u8::from(s.unavoidable))
+                .collect::<Vec<_>>()
+        );
+    }
+    let near = js
+        .solve_near(
+            goals[2],
+            goals[3],
+            &obstacles[12..24],
+            &core_theta(&solver, &path),
+            false,
+        )
+        .unwrap();
+    assert_eq!(near.theta().len(), DOF);
+    assert!(js.solve_path(&[], &[], false).is_err(), "an empty path");
+    assert!(
+        js.solve_path(&goals[..3], &[], false).is_err(),
+        "an odd goal count"
+    );
+    assert!(
+        js.solve_path(&goals, &obstacles[..5], false).is_err(),
+        "obstacles not per waypoint"
+    );
+    assert!(js.solve_path(&[f32::NAN, 0.0], &[], false).is_err(), "NaN");
+    let too_long = vec![1.0f32; 2 * (MAX_WAYPOINTS + 1)];
+    assert!(js.solve_path(&too_long, &[], false).is_err(), "too long");
+    assert!(
+        js.solve_near(1.0, 1.0, &[], &[0.0, 0.0], false).is_err(),
+        "a short pose"
+    );
+}
+
+#[cfg(target_arch = "wasm32")]
+fn core_theta(solver: &Solver, path: &[ldl_ik::Problem]) -> Vec<f32> {
+    solver.solve(&path[0]).unwrap().theta.to_vec()
 }

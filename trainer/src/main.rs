@@ -2,6 +2,8 @@
 
 mod compare;
 mod eval;
+mod path;
+mod path_bench;
 mod plot;
 mod report;
 mod solve;
@@ -29,6 +31,10 @@ enum Command {
     Eval(eval::Args),
     /// Solves JSON-lines problems with a model.
     Solve(solve::Args),
+    /// Solves one path of JSON-lines waypoints in one batch, without branch flips.
+    Path(path::Args),
+    /// Path methods side by side on seeded smooth paths (markdown): jumps, reach, time.
+    PathBench(path_bench::Args),
     /// Network, network + refinement and numerical IK on the same instances (markdown).
     Compare(compare::Args),
     /// Trains models with Lagrangian dual learning.
@@ -69,6 +75,8 @@ fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Eval(args) => eval::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Path(args) => path::run(&args),
+        Command::PathBench(args) => path_bench::run(&args),
         Command::Train(args) => train::run(&args),
         Command::Report(args) => report::run(&args),
         Command::Plot(args) => plot::run(&args),

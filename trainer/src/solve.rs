@@ -1,7 +1,7 @@
 //! `trainer solve`: JSON lines of problems in, JSON lines of angles out, in order.
 
 use std::io::{BufRead, BufReader, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use glam::Vec2;
@@ -45,18 +45,30 @@ struct Answer {
 
 pub fn run(args: &Args) -> Result<()> {
     let solver = args.model.load()?;
-    let input: Box<dyn BufRead> = if args.input.as_os_str() == "-" {
+    let problems = read_problems(&args.input, solver.task())?;
+    let answers = if args.refine {
+        refine_all(&solver, &problems)?
+    } else {
+        solve_all(&solver, &problems)?
+    };
+    write_lines(&args.output, &answers)
+}
+
+/// The problems of a JSON-lines input (`-` for stdin), in order; every bad line is reported
+/// with its number, and then nothing is returned.
+pub fn read_problems(input: &Path, task: &Task) -> Result<Vec<Problem>> {
+    let reader: Box<dyn BufRead> = if input.as_os_str() == "-" {
         Box::new(BufReader::new(std::io::stdin()))
     } else {
-        let f = std::fs::File::open(&args.input)
-            .with_context(|| format!("opening input {}", args.input.display()))?;
+        let f = std::fs::File::open(input)
+            .with_context(|| format!("opening input {}", input.display()))?;
         Box::new(BufReader::new(f))
     };
     let mut problems = Vec::new();
     let mut errors = Vec::new();
-    for (i, line) in input.lines().enumerate() {
+    for (i, line) in reader.lines().enumerate() {
         let line = line.with_context(|| format!("reading input line {}", i + 1))?;
-        match parse_line(solver.task(), &line) {
+        match parse_line(task, &line) {
             Ok(p) => problems.push(p),
             Err(e) => errors.push(format!("line {}: {e:#}", i + 1)),
         }
@@ -68,21 +80,21 @@ pub fn run(args: &Args) -> Result<()> {
             errors.join("\n")
         );
     }
-    let answers = if args.refine {
-        refine_all(&solver, &problems)?
-    } else {
-        solve_all(&solver, &problems)?
-    };
+    Ok(problems)
+}
+
+/// Writes one JSON line per item to `output` (`-` for stdout), all at once.
+pub fn write_lines<T: Serialize>(output: &Path, items: &[T]) -> Result<()> {
     let mut text = String::new();
-    for a in &answers {
+    for a in items {
         text.push_str(&serde_json::to_string(a)?);
         text.push('\n');
     }
-    if args.output.as_os_str() == "-" {
+    if output.as_os_str() == "-" {
         std::io::stdout().write_all(text.as_bytes())?;
     } else {
-        std::fs::write(&args.output, text)
-            .with_context(|| format!("writing output {}", args.output.display()))?;
+        std::fs::write(output, text)
+            .with_context(|| format!("writing output {}", output.display()))?;
     }
     Ok(())
 }

@@ -1,0 +1,197 @@
+//! `trainer path-bench`: the ways of solving a path side by side on seeded smooth paths that
+//! a continuous feasible joint motion traces (`ldl_ik::sample_path`; moving obstacles on
+//! `p-jl-4d`), so a flip-free answer exists: reach, violations, the largest per-step joint
+//! change, steps above `JUMP_RAD`, and time per waypoint.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use ldl_ik::{
+    joint_change, refine, sample_path, solve_near, solve_path, Problem, RefineOptions, Solver,
+    TaskId, DOF, HOME_POSE, JUMP_RAD,
+};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Paths per task.
+    #[arg(long, default_value_t = 12)]
+    pub paths: usize,
+    /// Waypoints per path.
+    #[arg(long, default_value_t = 200)]
+    pub waypoints: usize,
+    /// First path seed (paths use seeds from here on; the tests use 1000–1005 and 2000).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Only this task.
+    #[arg(long)]
+    pub task: Option<TaskId>,
+    /// Folder of the models (`<task>.safetensors`).
+    #[arg(long, default_value = "www/models/ours")]
+    pub models: PathBuf,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Way {
+    EachAlone,
+    EachAloneRefined,
+    Near,
+    NearRefined,
+    Programme,
+    ProgrammeRefined,
+    NumericalWarm,
+}
+
+impl Way {
+    const ALL: [Way; 7] = [
+        Way::EachAlone,
+        Way::EachAloneRefined,
+        Way::Near,
+        Way::NearRefined,
+        Way::Programme,
+        Way::ProgrammeRefined,
+        Way::NumericalWarm,
+    ];
+
+    fn label(self) -> &'static str {
+        match self {
+            Way::EachAlone => "each waypoint alone, best score (today)",
+            Way::EachAloneRefined => "each waypoint alone + refine",
+            Way::Near => "nearest feasible to the last pose",
+            Way::NearRefined => "nearest feasible to the last pose + refine",
+            Way::Programme => "network + dynamic programming",
+            Way::ProgrammeRefined => "network + dynamic programming + refine",
+            Way::NumericalWarm => "numerical IK warm-started from the last waypoint",
+        }
+    }
+
+    fn refined(self) -> bool {
+        !matches!(self, Way::EachAlone | Way::Near | Way::Programme)
+    }
+
+    /// The angles for every waypoint of `path`.
+    fn solve(self, solver: &Solver, path: &[Problem]) -> Result<Vec<[f32; DOF]>> {
+        let options = RefineOptions::NETWORK;
+        let out = match self {
+            Way::EachAlone => solver.solve_batch(path)?.iter().map(|s| s.theta).collect(),
+            Way::EachAloneRefined => solver
+                .solve_refined_batch(path, &options)?
+                .iter()
+                .map(|r| r.theta)
+                .collect(),
+            Way::Near | Way::NearRefined => {
+                let refine = self.refined().then_some(&options);
+                let mut prev = solver.solve(&path[0])?.theta;
+                let mut out = Vec::with_capacity(path.len());
+                for p in path {
+                    prev = solve_near(solver, p, &prev, refine)?.theta;
+                    out.push(prev);
+                }
+                out
+            }
+            Way::Programme | Way::ProgrammeRefined => {
+                let refine = self.refined().then_some(&options);
+                solve_path(solver, path, refine)?
+                    .iter()
+                    .map(|s| s.solution.theta)
+                    .collect()
+            }
+            Way::NumericalWarm => {
+                let mut prev = HOME_POSE;
+                let mut out = Vec::with_capacity(path.len());
+                for p in path {
+                    let r = refine(
+                        solver.task(),
+                        solver.arm(),
+                        p,
+                        &[prev],
+                        &RefineOptions::NUMERICAL.without_restarts(),
+                    )?;
+                    prev = r.theta;
+                    out.push(prev);
+                }
+                out
+            }
+        };
+        Ok(out)
+    }
+}
+
+#[derive(Default)]
+struct Tally {
+    waypoints: usize,
+    reached: usize,
+    violated: usize,
+    error_m: f64,
+    jumps: usize,
+    largest: f32,
+    /// Seconds per waypoint, one figure per path.
+    times: Vec<f64>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    anyhow::ensure!(
+        args.paths >= 1 && args.waypoints >= 2,
+        "need at least 1 path of 2 waypoints"
+    );
+    let tasks: Vec<TaskId> = args.task.map_or(TaskId::ALL.to_vec(), |t| vec![t]);
+    println!(
+        "{} paths of {} waypoints per task (seeds {}..{}); reached = error below 1 cm (1 mm refined) and no violation; a jump = a joint moving more than {JUMP_RAD} rad in one step.\n",
+        args.paths,
+        args.waypoints,
+        args.seed,
+        args.seed + args.paths as u64
+    );
+    println!("| task | method | reached | violated | mean error | largest step | steps > {JUMP_RAD} rad | µs per waypoint |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|");
+    for id in tasks {
+        let file = args.models.join(format!("{}.safetensors", id.name()));
+        let bytes = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
+        let solver = Solver::from_bytes(&bytes, None)
+            .with_context(|| format!("loading {}", file.display()))?;
+        let paths: Vec<Vec<Problem>> = (0..args.paths as u64)
+            .map(|k| {
+                sample_path(solver.task(), solver.arm(), args.waypoints, args.seed + k)
+                    .into_iter()
+                    .map(|i| i.problem)
+                    .collect()
+            })
+            .collect();
+        for way in Way::ALL {
+            let tol = if way.refined() { 1e-3 } else { 1e-2 };
+            let mut t = Tally::default();
+            for path in &paths {
+                let start = Instant::now();
+                let thetas = way.solve(&solver, path)?;
+                t.times
+                    .push(start.elapsed().as_secs_f64() / path.len() as f64);
+                for (k, (theta, p)) in thetas.iter().zip(path).enumerate() {
+                    let o = ldl_ik::Outcome::of(solver.task(), solver.arm(), theta, p);
+                    t.waypoints += 1;
+                    t.reached += usize::from(o.success(tol));
+                    t.violated += usize::from(!o.violations.none());
+                    t.error_m += f64::from(o.error_m);
+                    if k > 0 {
+                        let d = joint_change(&thetas[k - 1], theta);
+                        t.largest = t.largest.max(d);
+                        t.jumps += usize::from(d > JUMP_RAD);
+                    }
+                }
+            }
+            t.times.sort_by(f64::total_cmp);
+            let pct = |n: usize| 100.0 * n as f64 / t.waypoints as f64;
+            println!(
+                "| {} | {} | {:.2} % | {:.2} % | {:.3} mm | {:.2} rad | {} | {:.2} |",
+                id.label(),
+                way.label(),
+                pct(t.reached),
+                pct(t.violated),
+                1e3 * t.error_m / t.waypoints as f64,
+                t.largest,
+                t.jumps,
+                1e6 * t.times[t.times.len() / 2]
+            );
+        }
+    }
+    Ok(())
+}
