@@ -17,6 +17,8 @@ use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
+/// Values `Solver::solve_into` writes: angles, joint points, error, feasible, head.
+const INTO_LEN: usize = 3 * DOF + 3;
 /// Values per obstacle on the JS side: x, y, r (metres).
 const TRIPLE: usize = 3;
 /// Largest heat-map side accepted by [`Solver::error_grid`] (cells per axis).
@@ -150,6 +152,66 @@ impl Solver {
         let options = refine.then(RefineOptions::default);
         let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
         Ok(Solution::new(s, &problem))
+    }
+
+    /// The per-goal path without allocation: solves like `solve` (or `solveRefined` with
+    /// `refine`, or `solveNear` when `previous` holds 3 angles; empty for none) and writes into
+    /// the caller's `out` (at least `Solver.intoLength` values, reused from call to call):
+    /// θ0 θ1 θ2, p1 p2 end-effector x y pairs, error (m), feasible (1/0), head.
+    #[wasm_bindgen(js_name = solveInto)]
+    pub fn solve_into(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+        previous: &[f32],
+        refine: bool,
+        out: &mut [f32],
+    ) -> Result<(), JsError> {
+        if out.len() < INTO_LEN {
+            return Err(js(Error::BadLength {
+                what: "solveInto output",
+                expected: format!("at least {INTO_LEN}"),
+                found: out.len(),
+            }));
+        }
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let options = refine.then(RefineOptions::default);
+        let s = match previous.len() {
+            0 => match &options {
+                None => self.inner.solve(&problem).map_err(js)?,
+                Some(o) => {
+                    let r = self.inner.solve_refined(&problem, o).map_err(js)?;
+                    self.inner.refined_solution(&r, &problem)
+                }
+            },
+            DOF => {
+                let prev = [previous[0], previous[1], previous[2]];
+                path::solve_near(&self.inner, &problem, &prev, options.as_ref()).map_err(js)?
+            }
+            n => {
+                return Err(js(Error::BadLength {
+                    what: "previous pose",
+                    expected: format!("0 or {DOF}"),
+                    found: n,
+                }))
+            }
+        };
+        out[..DOF].copy_from_slice(&s.theta);
+        for (k, p) in s.points.iter().enumerate() {
+            out[DOF + 2 * k] = p.x;
+            out[DOF + 2 * k + 1] = p.y;
+        }
+        out[3 * DOF] = s.outcome.error_m;
+        out[3 * DOF + 1] = f32::from(u8::from(s.outcome.violations.none()));
+        out[3 * DOF + 2] = s.head as f32;
+        Ok(())
+    }
+
+    /// How many values `solveInto` writes.
+    #[wasm_bindgen(getter, js_name = intoLength)]
+    pub fn into_length(&self) -> usize {
+        INTO_LEN
     }
 
     /// Solves a path of `T` waypoints in one batch (`ldl_ik::solve_path`): `goals` holds `T`

@@ -256,6 +256,42 @@ fn the_js_path_api_is_the_core_path() {
         )
         .unwrap();
     assert_eq!(near.theta().len(), DOF);
+    let mut out = vec![0.0f32; js.into_length()];
+    for (previous, refine) in [
+        (vec![], false),
+        (vec![], true),
+        (near.theta(), false),
+        (near.theta(), true),
+    ] {
+        js.solve_into(
+            goals[2],
+            goals[3],
+            &obstacles[12..24],
+            &previous,
+            refine,
+            &mut out,
+        )
+        .unwrap();
+        let s = match (previous.is_empty(), refine) {
+            (true, false) => js.solve(goals[2], goals[3], &obstacles[12..24]).unwrap(),
+            (true, true) => js
+                .solve_refined(goals[2], goals[3], &obstacles[12..24])
+                .unwrap(),
+            (false, r) => js
+                .solve_near(goals[2], goals[3], &obstacles[12..24], &previous, r)
+                .unwrap(),
+        };
+        assert_eq!(&out[..3], &s.theta()[..]);
+        assert_eq!(&out[3..9], &s.points()[..]);
+        assert_eq!(out[9], s.error());
+        assert_eq!(out[10], f32::from(u8::from(s.feasible())));
+        assert_eq!(out[11], s.head() as f32);
+    }
+    assert!(
+        js.solve_into(1.0, 1.0, &[], &[], false, &mut out[..5])
+            .is_err(),
+        "a short output"
+    );
     assert!(js.solve_path(&[], &[], false).is_err(), "an empty path");
     assert!(
         js.solve_path(&goals[..3], &[], false).is_err(),

@@ -77,17 +77,31 @@ const API = `const [problems] = arguments;
   const solver = mod.Solver.fromBytes(bytes);
   const thetas = problems.map(([x, y, o]) => { const s = solver.solve(x, y, new Float32Array(o)); const t = Array.from(s.theta); s.free(); return t; });
   const obstacles = new Float32Array(problems[0][2]);
-  const once = () => { const s = solver.solve(1.2, 0.8, obstacles); const t = s.theta; const p = s.points; s.free(); return t[0] + p[0]; };
-  for (let i = 0; i < 2000; i += 1) once();
-  const times = [];
-  for (let round = 0; round < 7; round += 1) {
-    const t0 = performance.now();
-    for (let i = 0; i < 2000; i += 1) once();
-    times.push((performance.now() - t0) * 1000 / 2000);
-  }
-  times.sort((a, b) => a - b);
+  const out = new Float32Array(solver.intoLength);
+  const none = new Float32Array(0);
+  const row = new Float32Array(20);
+  row.set([1.2, 0.8, -2.094395, 2.094395, 1.0, -0.5, 0.4, 0]);
+  const ways = {
+    getters: () => { const s = solver.solve(1.2, 0.8, obstacles); const t = s.theta; const p = s.points; s.free(); return t[0] + p[0]; },
+    into: () => { solver.solveInto(1.2, 0.8, obstacles, none, false, out); return out[0] + out[3]; },
+    forward: () => solver.forward(row)[0],
+  };
+  const median = (f) => {
+    for (let i = 0; i < 2000; i += 1) f();
+    const times = [];
+    for (let round = 0; round < 7; round += 1) {
+      const t0 = performance.now();
+      for (let i = 0; i < 2000; i += 1) f();
+      times.push((performance.now() - t0) * 1000 / 2000);
+    }
+    return times.sort((a, b) => a - b)[3];
+  };
+  // Interleaved rounds, so a burst of load on the machine hits every way alike.
+  const us = { getters: [], into: [], forward: [] };
+  for (let pass = 0; pass < 3; pass += 1) for (const k of Object.keys(ways)) us[k].push(median(ways[k]));
+  const mid = (xs) => xs.sort((a, b) => a - b)[1];
   solver.free();
-  return { thetas, perGoalUs: times[3] };`;
+  return { thetas, perGoalUs: mid(us.getters), intoUs: mid(us.into), forwardUs: mid(us.forward) };`;
 
 async function runEngine(name, url, reference) {
   const cfg = ENGINES[name];
@@ -158,7 +172,9 @@ async function runEngine(name, url, reference) {
     const api = await s.runAsync(API, PROBLEMS);
     result.perGoalUs = api.perGoalUs;
     result.thetas = api.thetas;
-    console.log(`time [${name}] solve() + theta + points: ${api.perGoalUs.toFixed(2)} µs per goal (median of 7 rounds of 2,000)`);
+    result.intoUs = api.intoUs;
+    result.forwardUs = api.forwardUs;
+    console.log(`time [${name}] per goal: solve() + theta + points ${api.perGoalUs.toFixed(2)} µs, solveInto() ${api.intoUs.toFixed(2)} µs, network forward of one row ${api.forwardUs.toFixed(2)} µs (median of 7 rounds of 2,000, middle of 3 interleaved passes)`);
     if (reference) {
       let worst = 0;
       api.thetas.forEach((t, i) => t.forEach((v, j) => {
@@ -200,11 +216,12 @@ async function main() {
     child.kill();
   }
   const chrome = results.find((r) => r.name === 'chromium')?.perGoalUs;
-  console.log('\n| engine | browser | solve() + getters, µs per goal | × Chromium | touch |');
-  console.log('|---|---|---:|---:|---|');
+  const f = (v, d = 2) => (v === undefined ? '–' : v.toFixed(d));
+  console.log('\n| engine | browser | solve() + getters, µs | × Chromium | solveInto(), µs | forward of one row, µs | solveInto ÷ forward | touch |');
+  console.log('|---|---|---:|---:|---:|---:|---:|---|');
   for (const r of results) {
     const us = r.perGoalUs;
-    console.log(`| ${r.name} | ${r.browser} | ${us?.toFixed(2) ?? '–'} | ${us && chrome ? (us / chrome).toFixed(2) : '–'} | ${r.touch ?? '–'} |`);
+    console.log(`| ${r.name} | ${r.browser} | ${f(us)} | ${us && chrome ? f(us / chrome) : '–'} | ${f(r.intoUs)} | ${f(r.forwardUs)} | ${r.intoUs ? f(r.intoUs / r.forwardUs) : '–'} | ${r.touch ?? '–'} |`);
   }
   console.log(`\n${failures === 0 ? 'engines: every check passed' : `engines: ${failures} check(s) FAILED`}`);
   process.exit(failures === 0 ? 0 : 1);
