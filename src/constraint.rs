@@ -242,6 +242,34 @@ pub fn constraint_values_tensor(
     Ok(Tensor::cat(&columns, D::Minus1)?)
 }
 
+/// Weight of a unit of violation (radian or metre) against a metre of end-effector error.
+pub const VIOLATION_WEIGHT: f32 = 10.0;
+
+/// How bad a hypothesis is: end-effector error (m) plus weighted violation amounts, the
+/// score that picks a head ([`Solver`](crate::Solver)) and the best failed refinement start.
+pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> f32 {
+    let points = arm.joint_positions(theta);
+    let joints = task
+        .joint_limit()
+        .into_iter()
+        .flat_map(|max| theta.iter().map(move |&t| joint_limit_violation(t, max)));
+    let obstacles = problem
+        .obstacles
+        .iter()
+        .flat_map(|o| points.iter().map(|&p| obstacle_violation(p, &o.circle)));
+    score_of(
+        (points[DOF - 1] - problem.goal).length(),
+        joints.chain(obstacles),
+    )
+}
+
+/// The selection score from its parts: `error_m + VIOLATION_WEIGHT · Σ max(0, v)` over the
+/// violation amounts `v` (radians or metres, positive where violated). Training's validation
+/// picks heads with it too, from the raw constraint values.
+pub fn score_of(error_m: f32, violations: impl IntoIterator<Item = f32>) -> f32 {
+    error_m + VIOLATION_WEIGHT * violations.into_iter().map(|v| v.max(0.0)).sum::<f32>()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -20,7 +20,10 @@ pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
-pub use constraint::{constraint_values, constraint_values_tensor, Constraint, Constraints, Part};
+pub use constraint::{
+    constraint_values, constraint_values_tensor, score_of, selection_score, Constraint,
+    Constraints, Part, VIOLATION_WEIGHT,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -30,6 +33,6 @@ pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
-pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
+pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
+pub use solver::{Solution, Solver};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

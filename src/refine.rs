@@ -17,11 +17,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
-use crate::encoding::{encode, INPUT_DIM};
+use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::collides;
-use crate::solver::{selection_score, Solver};
 use crate::task::{Problem, Task};
 
 /// The fixed start of the numerical baseline (radians): bent, away from the straight-arm
@@ -129,8 +128,8 @@ pub struct Refined {
     pub iterations: usize,
     /// The start the answer came from.
     pub start: Start,
-    /// For [`Solver::solve_refined`], the hypothesis the network alone would have chosen
-    /// (the one [`Solver::solve`] returns); `None` for [`refine`].
+    /// For [`Solver::solve_refined`](crate::Solver::solve_refined), the hypothesis the network alone would have chosen
+    /// (the one [`Solver::solve`](crate::Solver::solve) returns); `None` for [`refine`].
     pub head: Option<usize>,
 }
 
@@ -139,7 +138,7 @@ pub struct Refined {
 pub enum Start {
     /// `starts[k]` of [`refine`].
     Given(usize),
-    /// The network's hypothesis (head) `h` ([`Solver::solve_refined`]).
+    /// The network's hypothesis (head) `h` ([`Solver::solve_refined`](crate::Solver::solve_refined)).
     Hypothesis(usize),
     /// The [`mirrored`] pose of hypothesis `h`.
     Mirror(usize),
@@ -203,7 +202,7 @@ pub fn refine(
 
 /// [`refine`] over `count` starts made on demand by `start(k)` (finite, checked by the
 /// caller), so that starts never needed are never made.
-fn refine_starts(
+pub(crate) fn refine_starts(
     task: &Task,
     arm: &Arm,
     problem: &Problem,
@@ -254,156 +253,6 @@ fn refine_starts(
     }
     let (_, theta, from) = best.expect("invariant: at least one start was refined");
     Ok(lm.result(theta, used, from))
-}
-
-/// Output values of one problem that [`Solver::solve_refined`] keeps on the stack (eight
-/// heads); a model with more heads uses the heap.
-const STACK_OUTPUTS: usize = 8 * DOF;
-
-impl Solver {
-    /// Solves with the network, then refines its hypotheses best first (by
-    /// [`selection_score`]), then their [`mirrored`] poses and, if none succeeds, random restarts.
-    pub fn solve_refined_batch(
-        &self,
-        problems: &[Problem],
-        options: &RefineOptions,
-    ) -> Result<Vec<Refined>> {
-        if problems.is_empty() {
-            return Ok(Vec::new());
-        }
-        let mut rows = Vec::with_capacity(problems.len() * INPUT_DIM);
-        for p in problems {
-            rows.extend_from_slice(&encode(self.task(), p)?);
-        }
-        let raw = self.forward_raw(&rows)?;
-        let outputs = raw.len() / problems.len();
-        problems
-            .iter()
-            .zip(raw.chunks_exact(outputs))
-            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options))
-            .collect()
-    }
-
-    /// [`Solver::solve_refined_batch`] for one problem, without allocating for models of up
-    /// to eight heads (the path a live page or a control loop takes).
-    pub fn solve_refined(&self, problem: &Problem, options: &RefineOptions) -> Result<Refined> {
-        let row = encode(self.task(), problem)?;
-        let outputs = self.model().meta.architecture.heads * DOF;
-        let mut stack = [0f32; STACK_OUTPUTS];
-        let mut heap = Vec::new();
-        let hyps = if outputs <= STACK_OUTPUTS {
-            &mut stack[..outputs]
-        } else {
-            heap.resize(outputs, 0.0);
-            &mut heap[..]
-        };
-        self.forward_raw_into(&row, hyps)?;
-        self.refine_hypotheses(problem, hyps, options)
-    }
-
-    /// Refines one problem's raw network outputs (`heads × DOF` angles).
-    fn refine_hypotheses(
-        &self,
-        problem: &Problem,
-        hyps: &[f32],
-        options: &RefineOptions,
-    ) -> Result<Refined> {
-        for &v in hyps {
-            finite("network output angle", v)?;
-        }
-        let heads = hyps.len() / DOF;
-        let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
-        // Heads best first, each scored once.
-        let mut order: Vec<(f32, usize)> = Vec::new();
-        if heads > 1 {
-            order.extend((0..heads).map(|h| {
-                let score = selection_score(self.task(), self.arm(), &head(h), problem);
-                (score, h)
-            }));
-            order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        }
-        let ranked = |k: usize| order.get(k).map_or(k, |&(_, h)| h);
-        let start = |k: usize| {
-            if k < heads {
-                head(ranked(k))
-            } else {
-                mirrored(&head(ranked(k - heads)), problem.goal)
-            }
-        };
-        let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
-        if let Start::Given(k) = r.start {
-            r.start = if k < heads {
-                Start::Hypothesis(ranked(k))
-            } else {
-                Start::Mirror(ranked(k - heads))
-            };
-        }
-        r.head = Some(ranked(0));
-        Ok(r)
-    }
-}
-
-/// The ways of solving that `trainer compare` sets side by side, in its table's order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// The network alone ([`Solver::solve`]).
-    Network,
-    /// The network, then refinement ([`Solver::solve_refined`], [`RefineOptions::NETWORK`]).
-    NetworkRefined,
-    /// A compact network (`www/models/compact`), then the same refinement: the fast path.
-    CompactRefined,
-    /// The numerical method alone from [`HOME_POSE`], no restarts ([`RefineOptions::NUMERICAL`]).
-    FixedPose,
-    /// The numerical method from [`HOME_POSE`], then random restarts ([`RefineOptions::NUMERICAL`]).
-    Restarts,
-}
-
-impl Method {
-    /// All five, in table order.
-    pub const ALL: [Method; 5] = [
-        Method::Network,
-        Method::NetworkRefined,
-        Method::CompactRefined,
-        Method::FixedPose,
-        Method::Restarts,
-    ];
-
-    /// A short stable name (`network+refine`), used as a key in timing files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Network => "network",
-            Method::NetworkRefined => "network+refine",
-            Method::CompactRefined => "compact+refine",
-            Method::FixedPose => "numerical-fixed",
-            Method::Restarts => "numerical-restarts",
-        }
-    }
-
-    /// Whether [`Method::solve`] should be given the compact model rather than the main one.
-    pub fn uses_compact_model(self) -> bool {
-        self == Method::CompactRefined
-    }
-
-    /// Solves `problem` this way with `solver`: the main model, or the compact one if
-    /// [`Method::uses_compact_model`] (the numerical ones use only its task and arm).
-    pub fn solve(self, solver: &Solver, problem: &Problem) -> Result<Outcome> {
-        let (task, arm) = (solver.task(), solver.arm());
-        Ok(match self {
-            Method::Network => solver.solve(problem)?.outcome,
-            Method::NetworkRefined | Method::CompactRefined => {
-                solver
-                    .solve_refined(problem, &RefineOptions::NETWORK)?
-                    .outcome
-            }
-            Method::FixedPose => {
-                let options = RefineOptions::NUMERICAL.without_restarts();
-                refine(task, arm, problem, &[HOME_POSE], &options)?.outcome
-            }
-            Method::Restarts => {
-                refine(task, arm, problem, &[HOME_POSE], &RefineOptions::NUMERICAL)?.outcome
-            }
-        })
-    }
 }
 
 /// `theta` reflected across the line from the base through `goal`: the same end-effector

@@ -1,15 +1,16 @@
-//! From problems to joint angles: encode, run the network, pick the best hypothesis.
+//! From problems to joint angles: encode, run the network, pick the best hypothesis, and
+//! refine the hypotheses to exact feasibility (with [`crate::refine`]'s method).
 
 use glam::Vec2;
 
 use crate::arm::{Arm, DOF};
 use crate::checkpoint::Model;
+use crate::constraint::selection_score;
 use crate::encoding::{decode, encode, INPUT_DIM};
-use crate::error::{Error, Result};
+use crate::error::{finite, Error, Result};
 use crate::kernel::Kernel;
 use crate::metrics::Outcome;
-use crate::penalty::{joint_limit_violation, obstacle_violation};
-use crate::refine::{Refined, Start};
+use crate::refine::{mirrored, refine_starts, RefineOptions, Refined, Start};
 use crate::task::{Problem, Task, TaskId};
 
 /// A solved problem: the angles, where they put the arm, and how well they do.
@@ -165,26 +166,92 @@ impl Solver {
     }
 }
 
-/// Weight of a unit of violation (radian or metre) against a metre of end-effector error.
-pub const VIOLATION_WEIGHT: f32 = 10.0;
+/// Output values of one problem that [`Solver::solve_refined`] keeps on the stack (eight
+/// heads); a model with more heads uses the heap.
+const STACK_OUTPUTS: usize = 8 * DOF;
 
-/// How bad a hypothesis is: end-effector error (m) plus weighted violation amounts.
-pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> f32 {
-    let points = arm.joint_positions(theta);
-    let mut violation = 0.0;
-    if let Some(max) = task.joint_limit() {
-        violation += theta
+/// Network hypotheses as refinement starts: best first, then their mirror images.
+impl Solver {
+    /// Solves with the network, then refines its hypotheses best first (by
+    /// [`selection_score`]), then their [`mirrored`] poses and, if none succeeds, random restarts.
+    pub fn solve_refined_batch(
+        &self,
+        problems: &[Problem],
+        options: &RefineOptions,
+    ) -> Result<Vec<Refined>> {
+        if problems.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut rows = Vec::with_capacity(problems.len() * INPUT_DIM);
+        for p in problems {
+            rows.extend_from_slice(&encode(self.task(), p)?);
+        }
+        let raw = self.forward_raw(&rows)?;
+        let outputs = raw.len() / problems.len();
+        problems
             .iter()
-            .map(|&t| joint_limit_violation(t, max).max(0.0))
-            .sum::<f32>();
+            .zip(raw.chunks_exact(outputs))
+            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options))
+            .collect()
     }
-    for o in &problem.obstacles {
-        violation += points
-            .iter()
-            .map(|&p| obstacle_violation(p, &o.circle).max(0.0))
-            .sum::<f32>();
+
+    /// [`Solver::solve_refined_batch`] for one problem, without allocating for models of up
+    /// to eight heads (the path a live page or a control loop takes).
+    pub fn solve_refined(&self, problem: &Problem, options: &RefineOptions) -> Result<Refined> {
+        let row = encode(self.task(), problem)?;
+        let outputs = self.model().meta.architecture.heads * DOF;
+        let mut stack = [0f32; STACK_OUTPUTS];
+        let mut heap = Vec::new();
+        let hyps = if outputs <= STACK_OUTPUTS {
+            &mut stack[..outputs]
+        } else {
+            heap.resize(outputs, 0.0);
+            &mut heap[..]
+        };
+        self.forward_raw_into(&row, hyps)?;
+        self.refine_hypotheses(problem, hyps, options)
     }
-    (points[DOF - 1] - problem.goal).length() + VIOLATION_WEIGHT * violation
+
+    /// Refines one problem's raw network outputs (`heads × DOF` angles).
+    fn refine_hypotheses(
+        &self,
+        problem: &Problem,
+        hyps: &[f32],
+        options: &RefineOptions,
+    ) -> Result<Refined> {
+        for &v in hyps {
+            finite("network output angle", v)?;
+        }
+        let heads = hyps.len() / DOF;
+        let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
+        // Heads best first, each scored once.
+        let mut order: Vec<(f32, usize)> = Vec::new();
+        if heads > 1 {
+            order.extend((0..heads).map(|h| {
+                let score = selection_score(self.task(), self.arm(), &head(h), problem);
+                (score, h)
+            }));
+            order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let ranked = |k: usize| order.get(k).map_or(k, |&(_, h)| h);
+        let start = |k: usize| {
+            if k < heads {
+                head(ranked(k))
+            } else {
+                mirrored(&head(ranked(k - heads)), problem.goal)
+            }
+        };
+        let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
+        if let Start::Given(k) = r.start {
+            r.start = if k < heads {
+                Start::Hypothesis(ranked(k))
+            } else {
+                Start::Mirror(ranked(k - heads))
+            };
+        }
+        r.head = Some(ranked(0));
+        Ok(r)
+    }
 }
 
 fn rows_in(rows: &[f32]) -> Result<usize> {

@@ -7,8 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::Vec2;
 use ldl_ik::{
-    mirrored, refine, Arm, Circle, Error, Instance, Method, Outcome, RefineOptions, Split, Start,
-    Task, TaskId, DOF, HOME_POSE,
+    mirrored, refine, Arm, Circle, Error, Instance, Outcome, RefineOptions, Split, Start, Task,
+    TaskId, DOF, HOME_POSE,
 };
 
 fn instances(task: &Task, n: usize) -> Vec<Instance> {
@@ -286,12 +286,6 @@ fn bad_arguments_are_typed_errors() {
     assert!(matches!(err, Error::BadLength { .. }), "{err}");
     let err = refine(&task, &arm, &problem, &[[0.0, f32::NAN, 0.0]], &n).unwrap_err();
     assert!(matches!(err, Error::NonFinite { .. }), "{err}");
-}
-
-#[test]
-fn method_names_are_distinct() {
-    let names: std::collections::BTreeSet<_> = Method::ALL.iter().map(|m| m.name()).collect();
-    assert_eq!(names.len(), Method::ALL.len());
 }
 
 /// The committed models, main and compact, refined: at least 99.5 % success@1mm on fresh

@@ -5,12 +5,8 @@
 //! with `--include-ignored` and feeds the `COMPARE {json}` lines to `trainer compare --wasm`.
 #![cfg(target_arch = "wasm32")]
 
-use ldl_ik::{quantile, Method, Solver, Split, TaskId};
-
-/// Instances a method solves in a row before the next method's turn, and timed passes (a
-/// method's time is the median of its passes' medians): `trainer compare`'s.
-const TURN: usize = 50;
-const ROUNDS: usize = 3;
+use ldl_ik::{Problem, Solver, Split, TaskId};
+use measure::{timed_turns, warm_up};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, Instant};
 
 /// The committed models (wasm has no filesystem): each task's main and compact model.
@@ -39,55 +35,28 @@ fn run(n: usize, seed: u64) {
         .map(|(task, main, compact)| {
             let main = Solver::from_bytes(main, Some(task)).expect("committed model loads");
             let compact = Solver::from_bytes(compact, Some(task)).expect("committed model loads");
-            let instances = main
+            let problems: Vec<Problem> = main
                 .task()
-                .sample_many(main.arm(), n, Split::Test.seed(seed));
-            (task, main, compact, instances)
+                .sample_many(main.arm(), n, Split::Test.seed(seed))
+                .into_iter()
+                .map(|i| i.problem)
+                .collect();
+            (task, main, compact, problems)
         })
         .collect();
-    let solver = |main, compact, method: Method| {
-        if method.uses_compact_model() {
-            compact
-        } else {
-            main
-        }
-    };
     // One untimed pass over every task first, so that V8 has tiered every function up to
     // optimised code (on two cores its background compiles would otherwise compete with the
-    // first task's timing); then the methods take turns of TURN instances, as natively.
-    for (_, main, compact, instances) in &setups {
-        for i in instances {
-            for method in Method::ALL {
-                method
-                    .solve(solver(main, compact, method), &i.problem)
-                    .expect("solves");
-            }
-        }
+    // first task's timing); then the methods take timed turns, as natively.
+    for (_, main, compact, problems) in &setups {
+        warm_up(main, compact, problems).expect("solves");
     }
-    for (task, main, compact, instances) in &setups {
-        let mut medians = vec![Vec::with_capacity(ROUNDS); Method::ALL.len()];
-        for _ in 0..ROUNDS {
-            let mut times = vec![Vec::with_capacity(n); Method::ALL.len()];
-            for block in instances.chunks(TURN) {
-                for (k, method) in Method::ALL.into_iter().enumerate() {
-                    for i in block {
-                        let t = Instant::now();
-                        method
-                            .solve(solver(main, compact, method), &i.problem)
-                            .expect("solves");
-                        times[k].push(t.elapsed().as_secs_f64() * 1e6);
-                    }
-                }
-            }
-            for (m, mut t) in medians.iter_mut().zip(times) {
-                t.sort_by(f64::total_cmp);
-                m.push(quantile(&t, 0.5));
-            }
-        }
+    let origin = Instant::now();
+    let now_us = || origin.elapsed().as_secs_f64() * 1e6;
+    for (task, main, compact, problems) in &setups {
+        let timings = timed_turns(main, compact, problems, now_us).expect("solves");
         let mut fields = vec![format!("\"task\":\"{task}\"")];
-        for (method, m) in Method::ALL.into_iter().zip(&mut medians) {
-            m.sort_by(f64::total_cmp);
-            fields.push(format!("\"{}\":{:.3}", method.name(), quantile(m, 0.5)));
+        for t in &timings {
+            fields.push(format!("\"{}\":{:.3}", t.method.name(), t.median_us));
         }
         console_log!("COMPARE {{{}}}", fields.join(","));
     }

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use ldl_ik::{Method, Outcome, RefineOptions, Solver, TaskId};
+use ldl_ik::{Problem, RefineOptions, Solver, TaskId};
+use measure::{timed_turns, warm_up, Method, Timing, ROUNDS, TURN};
 
 use crate::eval::test_instances;
 
@@ -196,87 +197,38 @@ pub fn summary(all: &[(TaskId, Vec<Row>)], wasm: Option<&WasmTimes>) -> String {
     s
 }
 
-/// Instances a method solves in a row before the next method's turn (see [`compare`]).
-pub const TURN: usize = 50;
-/// Timed passes over the instances; a method's median time is the median of its passes'
-/// medians, so a burst of load during one pass does not decide the table.
-pub const ROUNDS: usize = 3;
-
-/// Every method on the same `n` fresh instances of the task, each solve timed alone: the
-/// compact model for [`Method::CompactRefined`], the main one for the others. The methods take
-/// turns of [`TURN`] instances: short enough that a burst of load on a shared machine hits
-/// them alike, long enough that each runs with its own code and weights in cache, as it would
-/// alone (one solve at a time from each would time the large network's evictions instead).
+/// Every method on the same `n` fresh instances of the task, each solve timed alone by
+/// [`timed_turns`]: the compact model for [`Method::CompactRefined`], the main one for the others.
 pub fn compare(main: &Solver, compact: &Solver, n: usize, seed: u64) -> Result<Vec<Row>> {
-    let instances = test_instances(main, n, seed);
-    let solver = |method: Method| {
-        if method.uses_compact_model() {
-            compact
-        } else {
-            main
-        }
-    };
-    // Warm caches and the allocator before timing.
-    for i in instances.iter().take(50) {
-        for method in Method::ALL {
-            method.solve(solver(method), &i.problem)?;
-        }
-    }
-    let mut rounds = Vec::with_capacity(ROUNDS);
-    let mut outcomes = vec![Vec::with_capacity(n); Method::ALL.len()];
-    for round in 0..ROUNDS {
-        let mut times = vec![Vec::with_capacity(n); Method::ALL.len()];
-        for block in instances.chunks(TURN) {
-            for (k, method) in Method::ALL.into_iter().enumerate() {
-                for i in block {
-                    let t = Instant::now();
-                    let outcome = method.solve(solver(method), &i.problem)?;
-                    times[k].push(t.elapsed().as_secs_f64() * 1e6);
-                    if round == 0 {
-                        outcomes[k].push(outcome);
-                    }
-                }
-            }
-        }
-        rounds.push(times);
-    }
-    Ok(Method::ALL
+    let problems: Vec<Problem> = test_instances(main, n, seed)
         .into_iter()
-        .enumerate()
-        .map(|(k, method)| {
-            let mut per_round: Vec<Vec<f64>> = rounds.iter().map(|r| r[k].clone()).collect();
-            let long = label(method, solver(method));
-            let short = short_label(method, solver(method));
-            row(method, long, short, &outcomes[k], &mut per_round)
-        })
-        .collect())
+        .map(|i| i.problem)
+        .collect();
+    // Warm caches and the allocator before timing.
+    warm_up(main, compact, &problems[..problems.len().min(50)])?;
+    let origin = Instant::now();
+    let timings = timed_turns(main, compact, &problems, || {
+        origin.elapsed().as_secs_f64() * 1e6
+    })?;
+    Ok(timings.into_iter().map(|t| row(t, main, compact)).collect())
 }
 
-fn row(
-    method: Method,
-    label: String,
-    short: String,
-    outcomes: &[Outcome],
-    rounds: &mut [Vec<f64>],
-) -> Row {
-    let n = outcomes.len().max(1) as f64;
-    let mut medians: Vec<f64> = rounds
-        .iter_mut()
-        .map(|times| {
-            times.sort_by(f64::total_cmp);
-            ldl_ik::quantile(times, 0.5)
-        })
-        .collect();
-    medians.sort_by(f64::total_cmp);
-    let all: Vec<f64> = rounds.iter().flatten().copied().collect();
+fn row(t: Timing, main: &Solver, compact: &Solver) -> Row {
+    let solver = t.method.solver(main, compact);
+    let n = t.outcomes.len().max(1) as f64;
     Row {
-        method,
-        label,
-        short,
-        success_1mm_pct: 100.0 * outcomes.iter().filter(|o| o.success(0.001)).count() as f64 / n,
-        error_mm_mean: outcomes.iter().map(|o| o.error_m as f64 * 1e3).sum::<f64>() / n,
-        time_us_median: ldl_ik::quantile(&medians, 0.5),
-        time_us_mean: all.iter().sum::<f64>() / all.len().max(1) as f64,
+        method: t.method,
+        label: label(t.method, solver),
+        short: short_label(t.method, solver),
+        success_1mm_pct: 100.0 * t.outcomes.iter().filter(|o| o.success(0.001)).count() as f64 / n,
+        error_mm_mean: t
+            .outcomes
+            .iter()
+            .map(|o| o.error_m as f64 * 1e3)
+            .sum::<f64>()
+            / n,
+        time_us_median: t.median_us,
+        time_us_mean: t.mean_us,
     }
 }
 
