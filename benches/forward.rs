@@ -13,16 +13,10 @@ use candle_nn::{VarBuilder, VarMap};
 use criterion::{BenchmarkId, Criterion, Throughput};
 use ldl_ik::{Architecture, Kernel, Mlp, INPUT_DIM};
 
+mod inputs;
 mod peak;
 
-const BATCHES: [usize; 4] = [1, 8, 64, 512];
-
-fn rows(n: usize) -> Vec<f32> {
-    // Deterministic values in the encoding's range; timing does not depend on them.
-    (0..n * INPUT_DIM)
-        .map(|i| ((i * 7919 % 2001) as f32 / 1000.0) - 1.0)
-        .collect()
-}
+use inputs::{rows, BATCHES};
 
 fn forward(c: &mut Criterion) {
     let map = VarMap::new();
@@ -66,6 +60,8 @@ fn forward(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("peak");
     let (_, macs) = peak::run(1000);
+    // scripts/bench.sh divides by this rather than guessing the SIMD width.
+    eprintln!("peak multiply-adds per iteration: {macs}");
     group.throughput(Throughput::Elements(macs));
     group.bench_function("multiply-add", |b| b.iter(|| peak::run(black_box(1000))));
     group.finish();

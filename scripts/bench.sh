@@ -43,7 +43,7 @@ wasm() { # $1: label; the rest: environment for the runner
     cargo test --release --target wasm32-unknown-unknown --test wasm_bench \
     -- --include-ignored --nocapture --exact "$test" >"$out/$label.log" 2>&1 || {
     cat "$out/$label.log" >&2; echo "bench.sh: wasm bench in $label failed" >&2; exit 1; }
-  grep -E "^(SIMD|BENCH|PEAK)" "$out/$label.log" >&2 || true
+  grep -E "^(SIMD|MACS|BENCH|PEAK)" "$out/$label.log" >&2 || true
 }
 wasm node
 # Headless Chromium through chromedriver; the runner adds --headless and --no-sandbox itself.
@@ -56,8 +56,6 @@ const [out, criterionDir] = process.argv.slice(2);
 const batches = [1, 8, 64, 512];
 // The paper's Table 2 (GTX 1050M GPU), ms per example -> µs per example.
 const paper = { 1: 329, 8: 38.7, 64: 4.78, 512: 0.595 };
-// Multiply-adds per example of the 8 × 100 network: 20·100 + 7·100·100 + 100·3.
-const MACS = 20 * 100 + 7 * 100 * 100 + 100 * 3;
 const targets = { native: { 1: 5, 512: 1.2 }, chromium: { 1: 12, 512: 4 } };
 
 const quantile = (xs, p) => xs[Math.round((xs.length - 1) * p)];
@@ -67,6 +65,9 @@ function criterion(id) {
   const t = s.times.map((ns, i) => ns / s.iters[i] / 1e3).sort((a, b) => a - b); // µs/iter
   return { median: quantile(t, 0.5), lo: quantile(t, 0.25), hi: quantile(t, 0.75), n: t.length };
 }
+// Multiply-adds per example of the 8 × 100 and the compact network, from Architecture
+// (the wasm bench prints them: `MACS paper compact`).
+let MACS = 0, COMPACT_MACS = 0;
 const results = {}; // env -> impl -> batch -> {median, lo, hi} (µs per call)
 const peaks = {}; // env -> {median, lo, hi} (G multiply-adds/s)
 const simd = {};
@@ -75,10 +76,12 @@ for (const impl of ["candle", "kernel"])
   for (const b of batches) results.native[impl][b] = criterion(`forward/${impl}/${b}`);
 results.native.compact[1] = criterion("forward/compact/1");
 {
-  const p = criterion("peak/multiply-add"); // 1000 rounds × 12 chains × lanes per iteration
+  const p = criterion("peak/multiply-add");
   const log = fs.readFileSync(path.join(out, "native.log"), "utf8");
-  const lanes = { avx512: 16, "avx2+fma": 8 }[(simd.native = (log.match(/kernel simd: (\S+)/) || [])[1])] || 4;
-  const macs = 1000 * 12 * lanes;
+  simd.native = (log.match(/kernel simd: (\S+)/) || [])[1];
+  // Counted by benches/peak.rs itself (rounds × chains × SIMD lanes).
+  const macs = +(log.match(/peak multiply-adds per iteration: (\d+)/) || [])[1];
+  if (!macs) throw new Error("native.log: no peak multiply-add count");
   peaks.native = { median: macs / p.median / 1e3, lo: macs / p.hi / 1e3, hi: macs / p.lo / 1e3 };
 }
 for (const env of ["node", "chromium"]) {
@@ -88,8 +91,10 @@ for (const env of ["node", "chromium"]) {
     if (f[0] === "BENCH") results[env][f[1]][+f[2]] = { median: +f[3], lo: +f[4], hi: +f[5] };
     if (f[0] === "PEAK") peaks[env] = { median: +f[1], lo: +f[2], hi: +f[3] };
     if (f[0] === "SIMD") simd[env] = f[1];
+    if (f[0] === "MACS") [MACS, COMPACT_MACS] = [+f[1], +f[2]];
   }
 }
+if (!MACS || !COMPACT_MACS) throw new Error("wasm logs: no MACS line (multiply-adds from Architecture)");
 
 const fmt = (x) => (x >= 100 ? x.toFixed(0) : x >= 10 ? x.toFixed(1) : x >= 1 ? x.toFixed(2) : x.toFixed(3));
 const label = { native: "native", node: "wasm Node", chromium: "wasm Chromium" };
@@ -111,8 +116,6 @@ console.log("\n| where | SIMD | measured peak, G multiply-adds/s median (p25–p
 console.log("|---|---|---:|");
 for (const env of ["native", "node", "chromium"])
   console.log(`| ${label[env]} | ${simd[env]} | ${fmt(peaks[env].median)} (${fmt(peaks[env].lo)}–${fmt(peaks[env].hi)}) |`);
-// The compact network (3 × 16, one head) that starts refinement: 20·16 + 2·16·16 + 16·3.
-const COMPACT_MACS = 20 * 16 + 2 * 16 * 16 + 16 * 3;
 console.log("\n| compact network (3 × 16), batch 1, kernel | µs/call median (p25–p75) | % of peak |");
 console.log("|---|---:|---:|");
 for (const env of ["native", "node", "chromium"]) {

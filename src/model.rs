@@ -65,6 +65,11 @@ impl Architecture {
         v.push((Self::OUTPUT_NAME.to_owned(), [self.outputs(), self.width]));
         v
     }
+
+    /// Multiply-adds of one example's forward pass: every layer's rows × columns.
+    pub fn multiply_adds(&self) -> usize {
+        self.layer_shapes().iter().map(|(_, [r, c])| r * c).sum()
+    }
 }
 
 /// The network, built once from a `VarBuilder`: over a `VarMap` to train, from bytes to infer.

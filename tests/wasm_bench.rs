@@ -14,10 +14,12 @@ use candle_nn::{VarBuilder, VarMap};
 use ldl_ik::{Architecture, Kernel, Mlp, INPUT_DIM};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, Instant};
 
+#[path = "../benches/inputs.rs"]
+mod inputs;
 #[path = "../benches/peak.rs"]
 mod peak;
 
-const BATCHES: [usize; 4] = [1, 8, 64, 512];
+use inputs::{rows, BATCHES};
 
 /// How long to run: warm-up, then `samples` timed runs of about `sample` each.
 #[derive(Clone, Copy)]
@@ -64,19 +66,18 @@ fn measure(plan: Plan, mut f: impl FnMut()) -> [f64; 3] {
     [q(0.5), q(0.25), q(0.75)]
 }
 
-fn rows(n: usize) -> Vec<f32> {
-    // The same deterministic rows as benches/forward.rs; timing does not depend on them.
-    (0..n * INPUT_DIM)
-        .map(|i| ((i * 7919 % 2001) as f32 / 1000.0) - 1.0)
-        .collect()
-}
-
 fn run(plan: Plan) {
     let map = VarMap::new();
     let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
     let mlp = Mlp::new(vb, Architecture::PAPER).expect("paper network builds");
     let kernel = Kernel::from_mlp(&mlp).expect("kernel packs");
     console_log!("SIMD {}", kernel.simd());
+    // The counts scripts/bench.sh divides by: multiply-adds per example of each network.
+    console_log!(
+        "MACS {} {}",
+        Architecture::PAPER.multiply_adds(),
+        Architecture::COMPACT.multiply_adds()
+    );
     let us = |s: f64| s * 1e6;
     for batch in BATCHES {
         let x = rows(batch);

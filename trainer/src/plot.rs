@@ -28,11 +28,11 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
     let names = Constraints::of(&task.task()).names();
     for r in records {
         anyhow::ensure!(
-            r.multipliers.len() == names.len() && r.violation_pct.len() == names.len(),
+            r.multipliers.len() == names.len() && r.validation.violation_pct.len() == names.len(),
             "iteration {}: {} multipliers and {} violation rates, task {task} has {} constraints",
             r.iteration,
             r.multipliers.len(),
-            r.violation_pct.len(),
+            r.validation.violation_pct.len(),
             names.len()
         );
     }
@@ -53,7 +53,10 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
             ),
             (
                 "log10 validation mean error (cm)".to_owned(),
-                records.iter().map(|r| log10(r.err_cm_mean)).collect(),
+                records
+                    .iter()
+                    .map(|r| log10(r.validation.pos_err_cm_mean))
+                    .collect(),
             ),
         ];
         panel(
@@ -80,7 +83,10 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
             .map(|j| {
                 (
                     names[j].clone(),
-                    records.iter().map(|r| r.violation_pct[j]).collect(),
+                    records
+                        .iter()
+                        .map(|r| r.validation.violation_pct[j])
+                        .collect(),
                 )
             })
             .collect();

@@ -4,7 +4,7 @@ mod adam;
 pub mod data;
 pub mod files;
 pub mod log;
-mod objective;
+pub mod objective;
 pub mod settings;
 
 use std::collections::BTreeMap;
@@ -342,11 +342,7 @@ fn train_task(
             lr,
             loss: loss_sum / settings.steps_per_iteration as f64,
             multipliers: lambda.clone(),
-            err_cm_mean: val.err_cm_mean,
-            err_cm_median: val.err_cm_median,
-            jl_pct: val.jl_pct,
-            collision_pct: val.collision_pct,
-            violation_pct: val.violation_pct.clone(),
+            validation: val,
         };
         log.append(&record)?;
         pb.set_message(message(&record));

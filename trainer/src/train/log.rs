@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use super::files::write_atomic;
+use super::objective::Validation;
 
 /// One line of the metrics log: the state after a dual iteration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,16 +25,9 @@ pub struct Record {
     pub loss: f64,
     /// Multipliers after the update, in constraint order.
     pub multipliers: Vec<f32>,
-    /// Validation mean error (cm).
-    pub err_cm_mean: f64,
-    /// Validation median error (cm).
-    pub err_cm_median: f64,
-    /// Validation joint-limit violation rate (%).
-    pub jl_pct: Option<f64>,
-    /// Validation collision rate (%).
-    pub collision_pct: Option<f64>,
-    /// Validation violation rate of each constraint (%; position: error > 1 cm).
-    pub violation_pct: Vec<f64>,
+    /// The validation pass after the iteration (its keys inline in the record).
+    #[serde(flatten)]
+    pub validation: Validation,
 }
 
 /// Reads a metrics log.
@@ -117,12 +111,12 @@ pub fn message(r: &Record) -> String {
         });
     let mut m = format!(
         "it {} loss {:.4} err {:.2}/{:.2} cm",
-        r.iteration, r.loss, r.err_cm_mean, r.err_cm_median
+        r.iteration, r.loss, r.validation.pos_err_cm_mean, r.validation.pos_err_cm_median
     );
-    if let Some(jl) = r.jl_pct {
+    if let Some(jl) = r.validation.jl_violation_pct {
         m.push_str(&format!(" jl {jl:.2}%"));
     }
-    if let Some(c) = r.collision_pct {
+    if let Some(c) = r.validation.collision_pct {
         m.push_str(&format!(" col {c:.2}%"));
     }
     m.push_str(&format!(" λ {lo:.3}..{hi:.3}"));

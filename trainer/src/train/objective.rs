@@ -4,8 +4,7 @@
 use anyhow::Result;
 use candle_core::{DType, Tensor, D};
 use ldl_ik::{
-    constraint_values_tensor, Arm, Constraint, Constraints, Mlp, Slopes, Task, DOF,
-    VIOLATION_WEIGHT,
+    constraint_values_tensor, score_of, Arm, Constraint, Constraints, Mlp, Slopes, Task, DOF,
 };
 
 use super::data::{Batch, Data};
@@ -32,15 +31,20 @@ pub struct Objective {
     margins: Vec<f32>,
 }
 
-/// What the validation pass measured (network alone, head chosen as the solver chooses it).
-#[derive(Clone, Debug, serde::Serialize)]
+/// What the validation pass measured (network alone, head chosen as the solver chooses it);
+/// flattened into each metrics-log [`Record`](super::log::Record).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validation {
-    /// Mean Euclidean end-effector error (cm).
-    pub err_cm_mean: f64,
+    /// Mean Euclidean end-effector error (cm); `err_cm_mean` in logs written before the name
+    /// was shared with `Summary`.
+    #[serde(alias = "err_cm_mean")]
+    pub pos_err_cm_mean: f64,
     /// Median error (cm).
-    pub err_cm_median: f64,
+    #[serde(alias = "err_cm_median")]
+    pub pos_err_cm_median: f64,
     /// Instances with any joint past its limit (%), if the task has limits.
-    pub jl_pct: Option<f64>,
+    #[serde(alias = "jl_pct")]
+    pub jl_violation_pct: Option<f64>,
     /// Instances with any checked point inside an obstacle (%), if the task has obstacles.
     pub collision_pct: Option<f64>,
     /// Per constraint (multiplier order, position first: error > 1 cm) the violation rate (%).
@@ -193,11 +197,10 @@ impl Objective {
         let (mut jl, mut col) = (0usize, 0usize);
         let mut signal = vec![0f64; c];
         for i in 0..n {
-            // The head the solver would pick: error plus weighted violation (selection_score).
+            // The head the solver would pick (ldl_ik::selection_score, from the raw values).
             let score = |h: usize| {
                 let row = &raw[(i * heads + h) * c..][..c];
-                (2.0 * row[0]).max(0.0).sqrt()
-                    + VIOLATION_WEIGHT * row[1..].iter().map(|v| v.max(0.0)).sum::<f32>()
+                score_of((2.0 * row[0]).max(0.0).sqrt(), row[1..].iter().copied())
             };
             let best = (0..heads)
                 .min_by(|&a, &b| score(a).total_cmp(&score(b)))
@@ -239,9 +242,9 @@ impl Objective {
         let mean = errors.iter().sum::<f64>() / n as f64;
         errors.sort_by(f64::total_cmp);
         Ok(Validation {
-            err_cm_mean: mean,
-            err_cm_median: ldl_ik::quantile(&errors, 0.5),
-            jl_pct: kinds
+            pos_err_cm_mean: mean,
+            pos_err_cm_median: ldl_ik::quantile(&errors, 0.5),
+            jl_violation_pct: kinds
                 .iter()
                 .any(Constraint::is_joint_limit)
                 .then(|| pct(jl)),

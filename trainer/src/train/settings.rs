@@ -82,57 +82,101 @@ pub enum Reduce {
     Mean,
 }
 
-/// Every setting of one training run; recorded in the model file's `training` metadata.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Settings {
-    /// The preset the run started from.
-    pub preset: Preset,
-    /// Network shape.
-    pub architecture: Architecture,
+/// Defines [`Settings`] and its command-line [`Overrides`] (one optional flag per setting,
+/// its help the setting's doc) from one list, so a setting is written once.
+macro_rules! settings {
+    ($($(#[doc = $doc:literal])* $field:ident: $ty:ty,)*) => {
+        /// Every setting of one training run; recorded in the model file's `training` metadata.
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        pub struct Settings {
+            /// The preset the run started from.
+            pub preset: Preset,
+            /// Network shape.
+            pub architecture: Architecture,
+            $($(#[doc = $doc])* pub $field: $ty,)*
+        }
+
+        /// Command-line overrides of the preset; each is a setting of [`Settings`].
+        #[derive(Debug, Default, clap::Args)]
+        pub struct Overrides {
+            /// Hidden layers.
+            #[arg(long)]
+            pub depth: Option<usize>,
+            /// Units per hidden layer.
+            #[arg(long)]
+            pub width: Option<usize>,
+            /// Hypotheses per input (trained winner-takes-all).
+            #[arg(long)]
+            pub heads: Option<usize>,
+            $($(#[doc = $doc])* #[arg(long)] pub $field: Option<$ty>,)*
+        }
+
+        impl Overrides {
+            /// The preset's settings with every given flag applied.
+            pub fn apply(&self, mut s: Settings) -> Settings {
+                $(if let Some(v) = self.$field {
+                    s.$field = v;
+                })*
+                if let Some(v) = self.depth {
+                    s.architecture.depth = v;
+                }
+                if let Some(v) = self.width {
+                    s.architecture.width = v;
+                }
+                if let Some(v) = self.heads {
+                    s.architecture.heads = v;
+                }
+                s
+            }
+        }
+    };
+}
+
+settings! {
     /// Instances per gradient step.
-    pub batch: usize,
+    batch: usize,
     /// Adam learning rate (start of the schedule).
-    pub lr: f64,
+    lr: f64,
     /// Learning rate at the last step (cosine only).
-    pub lr_final: f64,
+    lr_final: f64,
     /// Learning-rate schedule.
-    pub schedule: Schedule,
+    schedule: Schedule,
     /// Dual iterations (each `steps_per_iteration` gradient steps, then a multiplier update).
-    pub iterations: usize,
+    iterations: usize,
     /// Gradient steps per dual iteration (the paper: 500).
-    pub steps_per_iteration: usize,
+    steps_per_iteration: usize,
     /// Training instances per epoch (the paper: 40,000).
-    pub train_instances: usize,
+    train_instances: usize,
     /// Validation instances for the multiplier updates (the paper: 4,000).
-    pub validation_instances: usize,
+    validation_instances: usize,
     /// Draw a fresh set of training instances every epoch instead of reusing one.
-    pub fresh: bool,
+    fresh: bool,
     /// Constraint penalty form.
-    pub penalty: Penalty,
+    penalty: Penalty,
     /// Position term form.
-    pub position_loss: PositionLoss,
+    position_loss: PositionLoss,
     /// Whether the position term's multiplier is updated like the others (the paper: yes).
-    pub learn_position_multiplier: bool,
+    learn_position_multiplier: bool,
     /// Multiplier update rule.
-    pub dual: DualRule,
+    dual: DualRule,
     /// Multiplier step size η.
-    pub dual_step: f64,
+    dual_step: f64,
     /// Initial multipliers λ0.
-    pub lambda0: f64,
+    lambda0: f64,
     /// Joint-limit margin (radians) of the hinge penalty.
-    pub margin_joint: f32,
+    margin_joint: f32,
     /// Obstacle margin (metres) of the hinge penalty.
-    pub margin_obstacle: f32,
+    margin_obstacle: f32,
     /// Augmented-Lagrangian weight ρ of the squared hinge (0: none).
-    pub quadratic: f64,
+    quadratic: f64,
     /// Weight of the mean over all heads added to the winner-takes-all loss (keeps heads alive).
-    pub wta_others: f64,
+    wta_others: f64,
     /// Batch reduction.
-    pub reduce: Reduce,
+    reduce: Reduce,
     /// Run seed: weights, batch order and instance streams.
-    pub seed: u64,
+    seed: u64,
     /// Write a checkpoint every this many iterations.
-    pub checkpoint_every: usize,
+    checkpoint_every: usize,
 }
 
 impl Settings {
@@ -264,128 +308,5 @@ impl Settings {
             "checkpoint every >= 1 iteration"
         );
         Ok(())
-    }
-}
-
-/// Command-line overrides of the preset; each is a setting of [`Settings`].
-#[derive(Debug, Default, clap::Args)]
-pub struct Overrides {
-    /// Hidden layers.
-    #[arg(long)]
-    pub depth: Option<usize>,
-    /// Units per hidden layer.
-    #[arg(long)]
-    pub width: Option<usize>,
-    /// Hypotheses per input (trained winner-takes-all).
-    #[arg(long)]
-    pub heads: Option<usize>,
-    /// Instances per gradient step.
-    #[arg(long)]
-    pub batch: Option<usize>,
-    /// Adam learning rate.
-    #[arg(long)]
-    pub lr: Option<f64>,
-    /// Final learning rate of the cosine schedule.
-    #[arg(long)]
-    pub lr_final: Option<f64>,
-    /// Learning-rate schedule.
-    #[arg(long, value_enum)]
-    pub schedule: Option<Schedule>,
-    /// Dual iterations.
-    #[arg(long)]
-    pub iterations: Option<usize>,
-    /// Gradient steps per dual iteration.
-    #[arg(long)]
-    pub steps_per_iteration: Option<usize>,
-    /// Training instances per epoch.
-    #[arg(long)]
-    pub train_instances: Option<usize>,
-    /// Validation instances.
-    #[arg(long)]
-    pub validation_instances: Option<usize>,
-    /// Fresh training instances every epoch (true/false).
-    #[arg(long)]
-    pub fresh: Option<bool>,
-    /// Constraint penalty form.
-    #[arg(long, value_enum)]
-    pub penalty: Option<Penalty>,
-    /// Position term form.
-    #[arg(long, value_enum)]
-    pub position_loss: Option<PositionLoss>,
-    /// Update the position multiplier too (true/false).
-    #[arg(long)]
-    pub learn_position_multiplier: Option<bool>,
-    /// Multiplier update rule.
-    #[arg(long, value_enum)]
-    pub dual: Option<DualRule>,
-    /// Multiplier step size.
-    #[arg(long)]
-    pub dual_step: Option<f64>,
-    /// Initial multipliers.
-    #[arg(long)]
-    pub lambda0: Option<f64>,
-    /// Joint-limit margin (radians).
-    #[arg(long)]
-    pub margin_joint: Option<f32>,
-    /// Obstacle margin (metres).
-    #[arg(long)]
-    pub margin_obstacle: Option<f32>,
-    /// Augmented-Lagrangian weight ρ.
-    #[arg(long)]
-    pub quadratic: Option<f64>,
-    /// Weight of the all-heads mean in the winner-takes-all loss.
-    #[arg(long)]
-    pub wta_others: Option<f64>,
-    /// Batch reduction.
-    #[arg(long, value_enum)]
-    pub reduce: Option<Reduce>,
-    /// Run seed.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Checkpoint every this many iterations.
-    #[arg(long)]
-    pub checkpoint_every: Option<usize>,
-}
-
-impl Overrides {
-    /// The preset's settings with every given flag applied.
-    pub fn apply(&self, mut s: Settings) -> Settings {
-        macro_rules! set {
-            ($($field:ident),*) => { $( if let Some(v) = self.$field { s.$field = v; } )* };
-        }
-        set!(
-            batch,
-            lr,
-            lr_final,
-            schedule,
-            iterations,
-            steps_per_iteration,
-            train_instances,
-            validation_instances,
-            fresh,
-            penalty,
-            position_loss,
-            learn_position_multiplier,
-            dual,
-            dual_step,
-            lambda0,
-            margin_joint,
-            margin_obstacle,
-            quadratic,
-            wta_others,
-            reduce,
-            seed,
-            checkpoint_every
-        );
-        if let Some(v) = self.depth {
-            s.architecture.depth = v;
-        }
-        if let Some(v) = self.width {
-            s.architecture.width = v;
-        }
-        if let Some(v) = self.heads {
-            s.architecture.heads = v;
-        }
-        s
     }
 }
