@@ -587,41 +587,47 @@ mod tests {
         assert!(kernel.forward(&[]).unwrap().is_empty());
     }
 
-    /// The shipped models and, natively, the paper's checkpoints (skipped, saying so, if absent).
+    /// The shipped models and, natively, the paper's checkpoints: every file of each folder,
+    /// failing if a folder is missing or holds no model (the paper's are in CI's
+    /// `../shared/reference/paper-checkpoints`, next to the repository).
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn matches_candle_on_the_committed_models_and_paper_checkpoints() {
         use crate::checkpoint::Model;
         use crate::task::TaskId;
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let mut checked = 0;
-        for dir in ["www/models/ours", "www/models/paper-recipe"] {
-            let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
-                eprintln!("note: {dir} absent, its models not checked");
-                continue;
-            };
+        let dirs = [
+            "www/models/ours",
+            "www/models/compact",
+            "www/models/paper-recipe",
+            "../shared/reference/paper-checkpoints",
+        ];
+        for dir in dirs {
+            let entries = std::fs::read_dir(root.join(dir)).unwrap_or_else(|e| {
+                panic!("model folder {} is missing: {e}", root.join(dir).display())
+            });
+            let mut checked = 0;
             for entry in entries {
                 let path = entry.unwrap().path();
                 if path.extension().is_some_and(|e| e == "safetensors") {
-                    let model = Model::from_bytes(&std::fs::read(&path).unwrap(), None).unwrap();
+                    let bytes = std::fs::read(&path).unwrap();
+                    // The paper's checkpoints carry no task: their file names say it.
+                    let task = path
+                        .file_stem()
+                        .and_then(|s| s.to_str())
+                        .and_then(|s| s.parse::<TaskId>().ok());
+                    let model = Model::from_bytes(&bytes, task)
+                        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                     let gap = max_gap(&model.mlp, &random_rows(33, 7));
                     assert!(gap <= TOLERANCE, "{}: max gap {gap}", path.display());
                     checked += 1;
                 }
             }
+            assert_eq!(
+                checked,
+                TaskId::ALL.len(),
+                "{dir}: expected one model file per task"
+            );
         }
-        let paper = root.join("../shared/reference/paper-checkpoints");
-        for id in TaskId::ALL {
-            let path = paper.join(format!("{id}.safetensors"));
-            let Ok(bytes) = std::fs::read(&path) else {
-                eprintln!("note: {} absent, not checked", path.display());
-                continue;
-            };
-            let model = Model::from_bytes(&bytes, Some(id)).unwrap();
-            let gap = max_gap(&model.mlp, &random_rows(33, 8));
-            assert!(gap <= TOLERANCE, "{}: max gap {gap}", path.display());
-            checked += 1;
-        }
-        eprintln!("kernel parity checked on {checked} model files");
     }
 }

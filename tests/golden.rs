@@ -11,8 +11,8 @@ mod common;
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use common::fixture::{
-    self, committed, compare, generate, load, reevaluate, tensor_outputs, Comparison, Golden,
-    Quantity, REGENERATE, SECTIONS,
+    committed, compare, generate, load, reevaluate, tensor_outputs, Comparison, Golden, Quantity,
+    REGENERATE,
 };
 use common::models::{ModelFile, MODELS};
 
@@ -253,7 +253,6 @@ fn perturbed_kinematics_penalties_and_inputs_are_reported() {
             failures[0].starts_with(quantity.name()) && failures[0].contains(section),
             "{section}: {failures:#?}"
         );
-        assert!(SECTIONS.contains(&section));
     }
     // A NaN where a number was is infinitely far off.
     let mut other = golden.clone();
@@ -269,10 +268,11 @@ fn a_near_tie_may_pick_either_head_but_nothing_else() {
     use common::fixture::TIE_MARGIN;
     use ldl_ik::DOF;
     let golden = committed();
-    let Some(k) = golden.cases.iter().position(|c| c.header.heads > 1) else {
-        report!("SKIPPED: no multi-head model embedded");
-        return;
-    };
+    let k = golden
+        .cases
+        .iter()
+        .position(|c| c.header.heads > 1)
+        .expect("the committed models include multi-head ones (www/models/ours)");
     let heads = golden.cases[k].header.heads;
     let tol = Quantity::Selected.tolerance();
     // A row and a head other than the chosen one, with clearly different angles.
@@ -319,5 +319,4 @@ fn the_fixture_format_round_trips_and_rejects_damage() {
     let mut longer = bytes.clone();
     longer.push(0);
     assert!(Golden::from_bytes(&longer).is_err());
-    assert!(fixture::FIXTURE_PATH.ends_with(".bin"));
 }

@@ -202,12 +202,15 @@ fn paper_dir() -> PathBuf {
 #[test]
 fn the_papers_checkpoints_load_into_the_paper_architecture() {
     let dir = paper_dir();
-    if !dir.is_dir() {
-        eprintln!("SKIPPED: paper checkpoints not found at {}", dir.display());
-        return;
-    }
+    assert!(
+        dir.is_dir(),
+        "the paper's checkpoints folder {} is missing (CI has it; locally link the shared \
+         reference next to the repository)",
+        dir.display()
+    );
     for id in TaskId::ALL {
-        let bytes = std::fs::read(dir.join(format!("{id}.safetensors"))).unwrap();
+        let path = dir.join(format!("{id}.safetensors"));
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let m = Model::from_bytes(&bytes, Some(id)).unwrap();
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);
         assert_eq!(m.meta.multipliers.len(), Constraints::of(&id.task()).len());

@@ -20,7 +20,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use adam::Adam;
-use data::{epoch_order, train_instances, Data};
+use data::{epoch_order, train_instances, Batch, Data};
 use files::{write_atomic, Checkpoint, Progress};
 use log::{message, progress_bar, MetricsLog, Record};
 use objective::Objective;
@@ -218,32 +218,46 @@ fn vars_of(map: &VarMap) -> BTreeMap<String, Var> {
         .collect()
 }
 
-/// Trains one task; returns the summary line.
-fn train_task(
-    id: TaskId,
-    settings: &Settings,
-    args: &Args,
-    paths: &Paths,
-    pb: &ProgressBar,
-) -> Result<String> {
-    let task = Task::new(id);
-    let arm = Arm::default();
-    let arch = settings.architecture;
-    let map = VarMap::new();
-    let mlp = Mlp::new(
-        VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu),
-        arch,
-    )?;
-    let vars = vars_of(&map);
-    let objective = Objective::new(task.clone(), settings.clone());
-    let c = objective.constraints();
+/// Where a run stands: the network's variables, the optimiser, the multipliers and the
+/// iterations done (all from the checkpoint when resumed).
+struct State {
+    vars: BTreeMap<String, Var>,
+    adam: Adam,
+    lambda: Vec<f32>,
+    /// Iterations completed.
+    start: usize,
+    /// Training wall time before this process (s).
+    elapsed_before: f64,
+    resumed: bool,
+}
 
-    let mut lambda = vec![settings.lambda0 as f32; c];
-    let mut start = 0usize;
-    let mut elapsed_before = 0.0;
-    let mut adam;
-    let resumed = args.resume && paths.checkpoint.exists();
-    if resumed {
+impl State {
+    /// A fresh run from the seeded initial weights, or the checkpoint's state with `--resume`.
+    fn start_or_resume(
+        id: TaskId,
+        settings: &Settings,
+        args: &Args,
+        paths: &Paths,
+        map: &VarMap,
+        constraints: usize,
+    ) -> Result<Self> {
+        let vars = vars_of(map);
+        let resumed = args.resume && paths.checkpoint.exists();
+        if !resumed {
+            for (name, w) in initial_weights(settings.architecture, settings.seed)? {
+                vars.get(&name)
+                    .with_context(|| format!("invariant: network has {name}"))?
+                    .set(&w)?;
+            }
+            return Ok(Self {
+                adam: Adam::new(vars.clone())?,
+                vars,
+                lambda: vec![settings.lambda0 as f32; constraints],
+                start: 0,
+                elapsed_before: 0.0,
+                resumed,
+            });
+        }
         let ck = Checkpoint::load(&paths.checkpoint)?;
         anyhow::ensure!(
             ck.progress.task == id.name() && ck.progress.settings == *settings,
@@ -257,27 +271,113 @@ fn train_task(
                 .with_context(|| format!("checkpoint lacks {name}"))?;
             var.set(w)?;
         }
-        adam = Adam::new(vars.clone())?;
+        let mut adam = Adam::new(vars.clone())?;
         adam.m = ck.m;
         adam.v = ck.v;
         adam.t = ck.progress.adam_t;
         anyhow::ensure!(
-            adam.m.len() == vars.len() && adam.v.len() == vars.len() && ck.lambda.len() == c,
+            adam.m.len() == vars.len()
+                && adam.v.len() == vars.len()
+                && ck.lambda.len() == constraints,
             "checkpoint {} does not match the network",
             paths.checkpoint.display()
         );
-        lambda = ck.lambda;
-        start = ck.progress.iteration;
-        elapsed_before = ck.progress.elapsed_s;
-    } else {
-        for (name, w) in initial_weights(arch, settings.seed)? {
-            vars.get(&name)
-                .with_context(|| format!("invariant: network has {name}"))?
-                .set(&w)?;
-        }
-        adam = Adam::new(vars.clone())?;
+        Ok(Self {
+            vars,
+            adam,
+            lambda: ck.lambda,
+            start: ck.progress.iteration,
+            elapsed_before: ck.progress.elapsed_s,
+            resumed,
+        })
     }
+
+    /// Writes the checkpoint after `iteration` completed iterations.
+    fn save(
+        &self,
+        id: TaskId,
+        settings: &Settings,
+        path: &Path,
+        iteration: usize,
+        elapsed_s: f64,
+    ) -> Result<()> {
+        Checkpoint {
+            progress: Progress {
+                task: id.name().to_owned(),
+                settings: settings.clone(),
+                iteration,
+                adam_t: self.adam.t,
+                elapsed_s,
+            },
+            weights: self
+                .vars
+                .iter()
+                .map(|(k, v)| (k.clone(), v.as_tensor().clone()))
+                .collect(),
+            m: self.adam.m.clone(),
+            v: self.adam.v.clone(),
+            lambda: self.lambda.clone(),
+        }
+        .save(path)
+    }
+}
+
+/// The training instances of each epoch, drawn (or reshuffled) when the epoch starts.
+struct Epochs<'a> {
+    task: &'a Task,
+    arm: &'a Arm,
+    settings: &'a Settings,
+    order: Option<(u64, Vec<u32>)>,
+    data: Option<Data>,
+}
+
+impl Epochs<'_> {
+    /// The batch of gradient step `step` (0-based over the whole run).
+    fn batch(&mut self, step: usize) -> Result<Batch> {
+        let s = self.settings;
+        let spe = s.steps_per_epoch();
+        let epoch = (step / spe) as u64;
+        if self.order.as_ref().is_none_or(|(e, _)| *e != epoch) {
+            if s.fresh || self.data.is_none() {
+                let instances = train_instances(
+                    self.task,
+                    self.arm,
+                    s.train_instances,
+                    s.seed,
+                    epoch,
+                    s.fresh,
+                );
+                self.data = Some(Data::new(self.task, &instances)?);
+            }
+            self.order = Some((epoch, epoch_order(s.train_instances, s.seed, epoch)));
+        }
+        let (_, order) = self.order.as_ref().expect("invariant: epoch order set");
+        let data = self.data.as_ref().expect("invariant: epoch data set");
+        let pos = (step % spe) * s.batch;
+        data.batch(&order[pos..pos + s.batch])
+    }
+}
+
+/// Trains one task; returns the summary line.
+fn train_task(
+    id: TaskId,
+    settings: &Settings,
+    args: &Args,
+    paths: &Paths,
+    pb: &ProgressBar,
+) -> Result<String> {
+    let task = Task::new(id);
+    let arm = Arm::default();
+    let map = VarMap::new();
+    let mlp = Mlp::new(
+        VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu),
+        settings.architecture,
+    )?;
+    let objective = Objective::new(task.clone(), settings.clone());
+    let mut state =
+        State::start_or_resume(id, settings, args, paths, &map, objective.constraints())?;
     let clock = Instant::now();
+    let elapsed_before = state.elapsed_before;
     let elapsed = |c: &Instant| elapsed_before + c.elapsed().as_secs_f64();
 
     let validation = Data::new(
@@ -288,82 +388,49 @@ fn train_task(
             Split::Validation.seed(settings.seed),
         ),
     )?;
-    let mut log = MetricsLog::open(&paths.log, start)?;
-    let spe = settings.steps_per_epoch();
-    let mut order: Option<(u64, Vec<u32>)> = None;
-    let mut data: Option<Data> = None;
-    pb.set_position((start * settings.steps_per_iteration) as u64);
-    if resumed {
-        pb.println(format!("{id}: resumed at iteration {start}"));
+    let mut log = MetricsLog::open(&paths.log, state.start)?;
+    let mut epochs = Epochs {
+        task: &task,
+        arm: &arm,
+        settings,
+        order: None,
+        data: None,
+    };
+    pb.set_position((state.start * settings.steps_per_iteration) as u64);
+    if state.resumed {
+        pb.println(format!("{id}: resumed at iteration {}", state.start));
     }
 
-    for it in start..settings.iterations {
+    for it in state.start..settings.iterations {
         let mut loss_sum = 0.0;
         let mut lr = settings.lr;
         for s in 0..settings.steps_per_iteration {
             let step = it * settings.steps_per_iteration + s;
-            let epoch = (step / spe) as u64;
-            if order.as_ref().is_none_or(|(e, _)| *e != epoch) {
-                if settings.fresh || data.is_none() {
-                    let instances = train_instances(
-                        &task,
-                        &arm,
-                        settings.train_instances,
-                        settings.seed,
-                        epoch,
-                        settings.fresh,
-                    );
-                    data = Some(Data::new(&task, &instances)?);
-                }
-                order = Some((
-                    epoch,
-                    epoch_order(settings.train_instances, settings.seed, epoch),
-                ));
-            }
-            let (_, order) = order.as_ref().expect("invariant: epoch order set");
-            let data = data.as_ref().expect("invariant: epoch data set");
-            let pos = (step % spe) * settings.batch;
-            let batch = data.batch(&order[pos..pos + settings.batch])?;
-            let loss = objective.loss(&mlp, &batch, &lambda)?;
+            let batch = epochs.batch(step)?;
+            let loss = objective.loss(&mlp, &batch, &state.lambda)?;
             let grads = loss.backward()?;
             lr = settings.lr_at(step);
-            adam.step(&grads, lr)?;
+            state.adam.step(&grads, lr)?;
             let l = loss.to_scalar::<f32>()? as f64;
             anyhow::ensure!(l.is_finite(), "{id}: loss became {l} at step {step}");
             loss_sum += l;
             pb.inc(1);
         }
         let val = objective.validate(&mlp, &validation)?;
-        objective.update_multipliers(&mut lambda, &val);
+        objective.update_multipliers(&mut state.lambda, &val);
         let record = Record {
             iteration: it + 1,
             step: (it + 1) * settings.steps_per_iteration,
             elapsed_s: elapsed(&clock),
             lr,
             loss: loss_sum / settings.steps_per_iteration as f64,
-            multipliers: lambda.clone(),
+            multipliers: state.lambda.clone(),
             validation: val,
         };
         log.append(&record)?;
         pb.set_message(message(&record));
         if (it + 1) % settings.checkpoint_every == 0 || it + 1 == settings.iterations {
-            Checkpoint {
-                progress: Progress {
-                    task: id.name().to_owned(),
-                    settings: settings.clone(),
-                    iteration: it + 1,
-                    adam_t: adam.t,
-                    elapsed_s: elapsed(&clock),
-                },
-                weights: vars
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.as_tensor().clone()))
-                    .collect(),
-                m: adam.m.clone(),
-                v: adam.v.clone(),
-                lambda: lambda.clone(),
-            }
-            .save(&paths.checkpoint)?;
+            state.save(id, settings, &paths.checkpoint, it + 1, elapsed(&clock))?;
         }
         if args.stop_after == Some(it + 1) && it + 1 < settings.iterations {
             return Ok(format!(
@@ -373,14 +440,29 @@ fn train_task(
         }
     }
     let wall = elapsed(&clock);
+    finish(id, &task, settings, args, paths, &state, wall)
+}
 
-    // The model file: plain MLP tensors plus the final multipliers, then scored on fresh
-    // test instances through the same loading path every user of the file takes.
+/// Writes the trained model (plain MLP tensors plus the final multipliers), scored on fresh
+/// test instances through the same loading path every user of the file takes, and its plot;
+/// returns the summary line.
+fn finish(
+    id: TaskId,
+    task: &Task,
+    settings: &Settings,
+    args: &Args,
+    paths: &Paths,
+    state: &State,
+    wall: f64,
+) -> Result<String> {
+    let arch = settings.architecture;
+    let lambda = &state.lambda;
     let mut tensors: Vec<(String, Tensor)> = Vec::new();
     for (name, _) in arch.layer_shapes() {
         for part in ["weight", "bias"] {
             let key = format!("{name}.{part}");
-            let var = vars
+            let var = state
+                .vars
                 .get(&key)
                 .with_context(|| format!("invariant: network has {key}"))?;
             tensors.push((key, var.as_tensor().clone()));
@@ -388,9 +470,9 @@ fn train_task(
     }
     tensors.push((
         MULTIPLIERS.to_owned(),
-        Tensor::from_slice(&lambda, c, &Device::Cpu)?,
+        Tensor::from_slice(lambda, lambda.len(), &Device::Cpu)?,
     ));
-    let mut meta = ModelMeta::for_task(&task, arch, args.preset.origin());
+    let mut meta = ModelMeta::for_task(task, arch, args.preset.origin());
     meta.multipliers = lambda.clone();
     meta.seed = Some(settings.seed);
     meta.training = serde_json::json!({
@@ -398,7 +480,7 @@ fn train_task(
         "settings": settings,
         "steps": settings.total_steps(),
         "wall_time_s": wall,
-        "resumed": resumed,
+        "resumed": state.resumed,
         "eval_instances": args.eval_instances,
         "eval_seed": args.eval_seed,
     });
