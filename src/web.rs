@@ -214,7 +214,7 @@ impl Solver {
             .map_err(js)
     }
 
-    /// Solves a checked problem; `solve` and any refined variant share this.
+    /// Solves a checked problem with the network alone.
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
         Ok(Solution::from(self.inner.solve(problem).map_err(js)?))
     }
