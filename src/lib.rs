@@ -21,7 +21,10 @@ pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
-pub use constraint::{constraint_values, constraint_values_tensor, Constraint, Constraints, Part};
+pub use constraint::{
+    constraint_values, constraint_values_tensor, score_of, selection_score, Constraint,
+    Constraints, Part, VIOLATION_WEIGHT,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -34,6 +37,6 @@ pub use path::{
     joint_change, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
-pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
+pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
+pub use solver::{Solution, Solver};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};
