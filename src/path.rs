@@ -17,12 +17,13 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{Arm, DOF};
+use crate::constraint::selection_score;
 use crate::encoding::{encode, INPUT_DIM};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::Circle;
 use crate::refine::{mirrored, refine, RefineOptions, Start};
-use crate::solver::{selection_score, Solution, Solver};
+use crate::solver::{Solution, Solver};
 use crate::task::{Instance, Problem, Task};
 
 /// A change of any joint above this (radians) between two waypoints counts as a jump.
