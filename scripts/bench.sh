@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The speed benchmark, one command: the forward pass natively (criterion, candle reference and
-# the packed kernel) and in wasm (release, simd128) in Node and in headless Chromium, at batch
+# the packed kernel) and in wasm (release, simd128) in Node, Chromium, Firefox and WebKit, at batch
 # 1, 8, 64 and 512, printed as a markdown table beside the paper's Table 2 with the ratio and
 # the fraction of the machine's measured multiply-add peak.
 #
@@ -23,8 +23,8 @@ rm -rf "$target/criterion/forward" "$target/criterion/peak"
 need() { command -v "$1" >/dev/null || { echo "bench.sh: $1 not found ($2)" >&2; exit 1; }; }
 need node "Node.js runs the wasm bench and prints the table"
 need wasm-bindgen-test-runner "cargo install wasm-bindgen-cli --version 0.2.130 (scripts/setup.sh)"
-export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
-[ -x "$CHROMEDRIVER" ] || { echo "bench.sh: chromedriver not at $CHROMEDRIVER (apt-get install chromium-driver)" >&2; exit 1; }
+source scripts/engines.sh
+[ -x "${CHROMEDRIVER_BIN:-/usr/bin/chromedriver}" ] || { echo "bench.sh: chromedriver missing (scripts/setup.sh installs it)" >&2; exit 1; }
 
 echo "== native (criterion)" >&2
 if [ $quick = 1 ]; then
@@ -34,20 +34,18 @@ else
 fi
 cargo bench --bench forward -- "${crit[@]}" 2>&1 | tee "$out/native.log" | grep -E "^(forward|peak)/|time:" >&2
 
-wasm() { # $1: label; the rest: environment for the runner
-  local label=$1; shift
-  local test=bench_forward_full
-  [ $quick = 1 ] && test=bench_forward_quick
-  echo "== wasm ($label)" >&2
-  env "$@" WASM_BINDGEN_TEST_TIMEOUT=600 \
-    cargo test --release --target wasm32-unknown-unknown --test wasm_bench \
-    -- --include-ignored --nocapture --exact "$test" >"$out/$label.log" 2>&1 || {
-    cat "$out/$label.log" >&2; echo "bench.sh: wasm bench in $label failed" >&2; exit 1; }
-  grep -E "^(SIMD|MACS|BENCH|PEAK)" "$out/$label.log" >&2 || true
-}
-wasm node
-# Headless Chromium through chromedriver; the runner adds --headless and --no-sandbox itself.
-wasm chromium WASM_BINDGEN_USE_BROWSER=1
+# The wasm bench in every engine of scripts/engines.sh: Node, then Chromium, Firefox ESR and
+# WebKitGTK through their WebDriver servers.
+test=bench_forward_full
+[ $quick = 1 ] && test=bench_forward_quick
+export WASM_BINDGEN_TEST_TIMEOUT=600
+for engine in "${ENGINES[@]}"; do
+  echo "== wasm ($engine)" >&2
+  run_wasm_tests "$engine" "$out" --test wasm_bench -- --include-ignored --nocapture --exact "$test" \
+    >"$out/$engine.log" 2>&1 || {
+    cat "$out/$engine.log" >&2; echo "bench.sh: wasm bench in $engine failed" >&2; exit 1; }
+  grep -E "^(SIMD|MACS|BENCH|PEAK)" "$out/$engine.log" >&2 || true
+done
 
 node - "$out" "$target/criterion" <<'EOF'
 // Reads criterion's samples and the wasm logs; prints the markdown table.
@@ -84,7 +82,9 @@ results.native.compact[1] = criterion("forward/compact/1");
   if (!macs) throw new Error("native.log: no peak multiply-add count");
   peaks.native = { median: macs / p.median / 1e3, lo: macs / p.hi / 1e3, hi: macs / p.lo / 1e3 };
 }
-for (const env of ["node", "chromium"]) {
+const wasmEnvs = ["node", "chromium", "firefox", "webkit"];
+const envs = ["native", ...wasmEnvs];
+for (const env of wasmEnvs) {
   results[env] = { candle: {}, kernel: {}, compact: {} };
   for (const line of fs.readFileSync(path.join(out, `${env}.log`), "utf8").split("\n")) {
     const f = line.trim().split(/\s+/);
@@ -97,12 +97,12 @@ for (const env of ["node", "chromium"]) {
 if (!MACS || !COMPACT_MACS) throw new Error("wasm logs: no MACS line (multiply-adds from Architecture)");
 
 const fmt = (x) => (x >= 100 ? x.toFixed(0) : x >= 10 ? x.toFixed(1) : x >= 1 ? x.toFixed(2) : x.toFixed(3));
-const label = { native: "native", node: "wasm Node", chromium: "wasm Chromium" };
+const label = { native: "native", node: "wasm Node", chromium: "wasm Chromium", firefox: "wasm Firefox", webkit: "wasm WebKit" };
 const rows = [];
 rows.push("| batch | paper GPU µs/ex | where | forward | µs/call median (p25–p75) | µs/ex | paper ÷ ours | % of peak |");
 rows.push("|---:|---:|---|---|---:|---:|---:|---:|");
 for (const b of batches)
-  for (const env of ["native", "node", "chromium"])
+  for (const env of envs)
     for (const impl of ["candle", "kernel"]) {
       const r = results[env][impl][b];
       if (!r) throw new Error(`missing result: ${env} ${impl} batch ${b}`);
@@ -114,11 +114,11 @@ for (const b of batches)
 console.log(rows.join("\n"));
 console.log("\n| where | SIMD | measured peak, G multiply-adds/s median (p25–p75) |");
 console.log("|---|---|---:|");
-for (const env of ["native", "node", "chromium"])
+for (const env of envs)
   console.log(`| ${label[env]} | ${simd[env]} | ${fmt(peaks[env].median)} (${fmt(peaks[env].lo)}–${fmt(peaks[env].hi)}) |`);
 console.log("\n| compact network (3 × 16), batch 1, kernel | µs/call median (p25–p75) | % of peak |");
 console.log("|---|---:|---:|");
-for (const env of ["native", "node", "chromium"]) {
+for (const env of envs) {
   const r = results[env].compact[1];
   if (!r) throw new Error(`missing result: ${env} compact batch 1`);
   console.log(`| ${label[env]} | ${fmt(r.median)} (${fmt(r.lo)}–${fmt(r.hi)}) | ` +
