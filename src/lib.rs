@@ -9,6 +9,7 @@ mod kernel;
 mod metrics;
 mod model;
 mod obstacle;
+mod path;
 mod penalty;
 mod refine;
 mod solver;
@@ -23,7 +24,10 @@ pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, CHECKSUM_KEY, ENCODING, FORMAT,
     LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
 };
-pub use constraint::{constraint_values, constraint_values_tensor, Constraint, Constraints, Part};
+pub use constraint::{
+    constraint_values, constraint_values_tensor, score_of, selection_score, Constraint,
+    Constraints, Part, VIOLATION_WEIGHT,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
@@ -32,7 +36,10 @@ pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
+pub use path::{
+    joint_change, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+};
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, Start, HOME_POSE};
-pub use solver::{selection_score, Solution, Solver, MAX_OUTPUT_ANGLE, VIOLATION_WEIGHT};
+pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
+pub use solver::{Solution, Solver, MAX_OUTPUT_ANGLE};
 pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};
