@@ -217,7 +217,11 @@ fn the_js_path_api_is_the_core_path() {
         .iter()
         .find(|m| m.path == "www/models/ours/p-jl-4d.safetensors")
         .unwrap();
-    let js = JsSolver::from_bytes(file.bytes, None).unwrap();
+    let js = JsSolver::from_bytes(
+        &js_sys::Uint8Array::from(file.bytes).into(),
+        &wasm_bindgen::JsValue::UNDEFINED,
+    )
+    .unwrap();
     let solver = ours(id);
     let path = problems(&solver, 3);
     let goals: Vec<f32> = path.iter().flat_map(|p| [p.goal.x, p.goal.y]).collect();
