@@ -1,14 +1,21 @@
 // The heat map's worker: batched inference over a grid of goals, off the main thread, so the
-// page keeps drawing at full rate while a grid is computed. Its client is ik/heatmap.js.
+// page keeps drawing at full rate while a grid is computed. Its client is ik/heatmap.js, whose
+// first message is the page's compiled wasm module, so the worker fetches nothing itself.
 import init, { Solver } from './pkg/ldl_ik.js';
 
-const ready = init();
+let started;
+const ready = new Promise((resolve) => (started = resolve));
 let solver = null;
 let modelKey = null;
 
 self.onmessage = async (event) => {
   const msg = event.data;
   try {
+    if (msg.type === 'wasm') {
+      await init({ module_or_path: msg.module });
+      started();
+      return;
+    }
     await ready;
     if (msg.type === 'model') {
       solver?.free();

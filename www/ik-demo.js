@@ -9,18 +9,22 @@
 // on), refine (present = network + numerical refinement, with the network-only arm drawn too),
 // controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
 // origins (the model origins offered, space-separated), models (base URL of the model folders,
-// set by the embedding page; default ./models/ next to this file). Unknown values are rejected
-// with a text notice (ik/params.js).
+// set by the embedding page; default ./models/ next to this file), wasm (URL of ldl_ik_bg.wasm;
+// default next to this file; the first element on a page decides for all). Unknown values are
+// rejected with a text notice (ik/params.js). Importing this file without a DOM (Node, a
+// static-site build) defines nothing and throws nothing.
 //
 // Test hooks on the element: data-state (loading | ready | error), data-model ("ours/p"),
 // data-ee-x / data-ee-y (the drawn end effector, metres), data-goal-x / data-goal-y,
 // data-error (metres), data-feasible, data-collision, data-obstacle-hits, data-theta,
 // data-obstacles, data-heads, data-head, data-start (when refined), data-heatmap-count,
-// data-notice; methods toClient(x, y) (metres to client pixels) and frameTimes() (ms of work per
-// frame).
+// data-notice, data-solve-us (µs per solve, from a timed batch), data-heat-mode (worker | main),
+// data-load-error; methods toClient(x, y) (metres to client pixels) and frameTimes() (ms of work
+// per frame).
 import { drawFrame } from './ik/draw.js';
 import { HeatMap } from './ik/heatmap.js';
-import { loadModel, solveFrame } from './ik/models.js';
+import { PACKED } from './ik/build.js';
+import { ensureWasm, loadModel, solveFrame, timeSolves } from './ik/models.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
@@ -33,11 +37,14 @@ export { ORIGINS, TASKS, applyUrlParams };
 
 const HIT_PX = 12; // pointer hit tolerance (CSS px); touch: HIT_PX_TOUCH
 const HIT_PX_TOUCH = 24;
-const SOLVE_TIMES = 30; // solve times averaged in the readout
+const TIME_IDLE_MS = 250; // the solve time is measured once the scene has rested this long
 const WORK_KEPT = 2000; // frame times kept for frameTimes()
 
-export class IkDemo extends HTMLElement {
-  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'goal', 'obstacles', 'origins'];
+// Without a DOM (Node, server-side rendering) the class extends a stand-in and is not defined.
+const Base = globalThis.HTMLElement ?? class {};
+
+export class IkDemo extends Base {
+  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'wasm', 'goal', 'obstacles', 'origins'];
 
   constructor() {
     super();
@@ -50,7 +57,9 @@ export class IkDemo extends HTMLElement {
     this.primary = null; // { solver, bytes, key }
     this.ghost = null; // { solver, key, label }
     this.sol = this.netSol = this.ghostSol = null;
-    this.solveTimes = [];
+    this.timed = null; // { us, n, ms } of the last timed batch
+    this.timer = 0;
+    this.said = '';
     this.work = [];
     this.notices = {}; // source ('attributes', 'url', 'heat') -> text
     this.heatImage = null;
@@ -78,6 +87,7 @@ export class IkDemo extends HTMLElement {
   disconnectedCallback() {
     this.resizeObserver?.disconnect();
     this.heat.stop();
+    clearTimeout(this.timer);
     cancelAnimationFrame(this.raf);
     this.raf = 0;
   }
@@ -87,7 +97,8 @@ export class IkDemo extends HTMLElement {
     if (name === 'heatmap') this.setHeatmap(newValue !== null);
     else if (name === 'refine') {
       this.ui.refine.checked = newValue !== null;
-      this.schedule();
+      this.timed = null; // the last batch timed the other kind of solve
+      this.changed(false);
     } else if (name === 'goal' || name === 'obstacles') {
       this.readSettings(true);
       this.changed(true);
@@ -134,6 +145,12 @@ export class IkDemo extends HTMLElement {
     return modelUrl(this.getAttribute('models'), new URL('./models/', import.meta.url).href, origin, this.task, document.baseURI);
   }
 
+  /** How model files load: dist/'s packed twins for its own models, else a fetch (ik/build.js). */
+  loadOptions() {
+    const wasm = this.getAttribute('wasm');
+    return { packed: PACKED && !this.getAttribute('models'), wasmUrl: wasm ? new URL(wasm, document.baseURI).href : undefined };
+  }
+
   wire() {
     const { ui, scene } = this;
     ui.task.addEventListener('change', () => this.setAttribute('task', ui.task.value));
@@ -146,6 +163,9 @@ export class IkDemo extends HTMLElement {
     ui.radius.addEventListener('input', () => scene.setRadius(Number(ui.radius.value)) && this.changed(true));
     const c = ui.canvas;
     c.addEventListener('pointerdown', (e) => this.pointerDown(e));
+    // A finger on a handle drags it; anywhere else it scrolls the page (the canvas's touch-action
+    // allows panning, and only a touch that starts on a handle cancels it).
+    c.addEventListener('touchstart', (e) => this.touchStart(e), { passive: false });
     c.addEventListener('pointermove', (e) => this.pointerMove(e));
     c.addEventListener('pointerup', (e) => scene.release(e.pointerId));
     c.addEventListener('pointercancel', (e) => scene.release(e.pointerId));
@@ -171,24 +191,29 @@ export class IkDemo extends HTMLElement {
   async reload() {
     const token = ++this.loadToken;
     const { task, origin, compare } = this.settings;
+    const hadModel = !!this.primary;
     this.dataset.state = 'loading';
-    this.showStatus(`Loading the ${originLabel(origin)} model for ${task}…`);
+    if (!hadModel) this.showStatus(`Loading the ${originLabel(origin)} model for ${task}…`);
+    const opts = this.loadOptions();
     try {
-      const [p, g] = await Promise.all([
-        loadModel(this.modelUrl(origin), task),
-        compare ? loadModel(this.modelUrl(compare), task) : null,
+      const [p, g, w] = await Promise.all([
+        loadModel(this.modelUrl(origin), task, opts),
+        compare ? loadModel(this.modelUrl(compare), task, opts) : null,
+        ensureWasm(opts.wasmUrl),
       ]);
       if (token !== this.loadToken) return;
       const previousTask = this.primary?.solver.task;
       const { solver } = p;
       // The model's fixed facts, read once rather than through wasm getters every frame.
       const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
-      this.primary = { ...p, facts, key: `${origin}/${task}` };
+      this.primary = { ...p, facts, origin, module: w.module, key: `${origin}/${task}` };
       this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
       if (previousTask !== task) this.scene.resetFor(p.solver.maxDynamicObstacles);
-      this.solveTimes = [];
+      this.timed = null;
       this.warmUp(p.solver);
       this.showStatus(null);
+      this.setNotice('load', '');
+      delete this.dataset.loadError;
       Object.assign(this.dataset, { model: this.primary.key, task, heads: String(p.solver.heads) });
       renderModel(this.ui, p.solver, this.ghost);
       this.heatImage = null;
@@ -197,8 +222,18 @@ export class IkDemo extends HTMLElement {
       this.changed(true);
     } catch (err) {
       if (token !== this.loadToken) return;
-      this.dataset.state = 'error';
-      this.showStatus(`${err?.message ?? err}`, true);
+      const text = `${err?.message ?? err}`;
+      this.dataset.loadError = text;
+      if (hadModel) {
+        // The model shown before stays loaded and usable; the selects show it again.
+        this.setNotice('load', `${text}; still showing ${this.primary.key}`);
+        this.ui.task.value = this.primary.solver.task;
+        this.ui.model.value = this.primary.origin;
+        this.dataset.state = 'ready';
+      } else {
+        this.dataset.state = 'error';
+        this.showStatus(text, true);
+      }
     }
   }
 
@@ -223,15 +258,37 @@ export class IkDemo extends HTMLElement {
       this.heatImage = null;
       this.schedule();
     } else if (this.primary) {
-      const { key, bytes } = this.primary;
-      this.heat.setModel(key, this.task, bytes, () => this.scene.obstacles());
+      const { key, bytes, solver, module } = this.primary;
+      this.heat.setModel({ key, task: solver.task, bytes, solver, module }, () => this.scene.obstacles());
+      this.dataset.heatMode = this.heat.mode;
     }
   }
 
   /** Something moved: redraw next frame; obstacles moved: the heat map is stale too. */
   changed(obstaclesMoved) {
     if (obstaclesMoved && this.hasAttribute('heatmap')) this.heat.request();
+    this.scheduleTiming();
     this.schedule();
+  }
+
+  /**
+   * Times a batch of solves of the current scene once it has rested (models.js timeSolves): one
+   * solve is ~10–70 µs, below what performance.now() resolves on a page that is not cross-origin
+   * isolated, so a per-frame figure would be mostly timer noise.
+   */
+  scheduleTiming() {
+    clearTimeout(this.timer);
+    this.timer = setTimeout(() => {
+      this.timer = 0;
+      if (!this.primary || !this.isConnected) return;
+      const { scene } = this;
+      try {
+        this.timed = timeSolves(this.primary.solver, scene.goal, scene.obstacles(), this.refining);
+      } catch {
+        this.timed = null;
+      }
+      this.schedule();
+    }, TIME_IDLE_MS);
   }
 
   schedule() {
@@ -245,8 +302,21 @@ export class IkDemo extends HTMLElement {
     return this.vp.set(this.ui.canvas.getBoundingClientRect());
   }
 
+  /** The handle under a client point, for a touch (wider tolerance), or null. */
+  touchHit(clientX, clientY) {
+    const vp = this.viewport();
+    return this.scene.hit(vp.toWorld(clientX, clientY), HIT_PX_TOUCH / vp.scale);
+  }
+
+  touchStart(e) {
+    const t = e.changedTouches[0];
+    if (this.primary && e.touches.length === 1 && t && this.touchHit(t.clientX, t.clientY)) e.preventDefault();
+  }
+
   pointerDown(e) {
     if (!this.primary || e.button > 0) return;
+    // A finger away from every handle is the page's (it scrolls): it does not move the target.
+    if (e.pointerType === 'touch' && !this.touchHit(e.clientX, e.clientY)) return;
     const vp = this.viewport();
     const tol = (e.pointerType === 'mouse' ? HIT_PX : HIT_PX_TOUCH) / vp.scale;
     const moved = this.scene.press(vp.toWorld(e.clientX, e.clientY), tol, e.pointerId);
@@ -310,8 +380,6 @@ export class IkDemo extends HTMLElement {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
     }
-    this.solveTimes.push(this.sol.us);
-    if (this.solveTimes.length > SOLVE_TIMES) this.solveTimes.shift();
     const { facts } = primary;
     const vp = this.viewport();
     drawFrame(this.ctx, vp, this.ui.canvas.width / vp.size, {
@@ -323,17 +391,21 @@ export class IkDemo extends HTMLElement {
       heatImage: this.hasAttribute('heatmap') ? this.heatImage : null,
       focused: this.shadowRoot.activeElement === this.ui.canvas,
     });
-    const meanUs = renderFrame(this.ui, {
+    const said = renderFrame(this.ui, {
       sol: this.sol,
       netSol: this.netSol,
       ghostSol: this.ghostSol,
       ghostLabel: ghost?.label,
       heads: facts.heads,
-      times: this.solveTimes,
+      timed: this.timed,
       scene,
+      reach: facts.reach,
+      nStatic: facts.statics.length / 3,
+      compactAlone: primary.origin === 'compact' && !this.refining,
       radiusFocused: this.shadowRoot.activeElement === this.ui.radius,
     });
-    writeHooks(this.dataset, { sol: this.sol, netSol: this.netSol, ghostSol: this.ghostSol, scene, meanUs });
+    if (said !== this.said) this.ui.live.textContent = this.said = said; // polite, and only on a change
+    writeHooks(this.dataset, { sol: this.sol, netSol: this.netSol, ghostSol: this.ghostSol, scene, timed: this.timed });
     if (this.readyPending) {
       this.readyPending = false;
       this.dataset.state = 'ready';
@@ -343,4 +415,4 @@ export class IkDemo extends HTMLElement {
   }
 }
 
-if (!customElements.get('ik-demo')) customElements.define('ik-demo', IkDemo);
+if (globalThis.customElements && !customElements.get('ik-demo')) customElements.define('ik-demo', IkDemo);

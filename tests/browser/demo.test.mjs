@@ -101,7 +101,7 @@ async function timedDrag(page, EL, label) {
   console.log(`frames (${label}): interval between animation frames: ${stats(intervals)}`);
   console.log(`frames (${label}): ${work.filter((t) => t > 16).length} of ${work.length} frames took more than 16 ms of work; ` +
     `${intervals.filter((t) => t > 17.5).length} of ${intervals.length} intervals exceeded one 60 Hz frame`);
-  console.log(`frames (${label}): solve-time readout ${after.solveUs} µs (mean of last 30)`);
+  console.log(`frames (${label}): solve-time readout ${after.solveUs} µs per solve (a timed batch)`);
   return { work, intervals, grids };
 }
 

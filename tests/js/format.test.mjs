@@ -1,7 +1,7 @@
 // The readout's text, and the heat map's colours.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, violationText } from '../../www/ik/format.js';
+import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from '../../www/ik/format.js';
 import { heatColour, heatPixels } from '../../www/ik/heatmap.js';
 
 test('lengths in mm, cm or m; non-finite as a dash', () => {
@@ -25,8 +25,9 @@ test('hypothesis: the chosen head of the heads, the refinement start named apart
 });
 
 test('time, other arms and the model line', () => {
-  assert.deepEqual(timeText([10, 20, 30], false), { mean: 20, text: '20 µs (mean of last 3)' });
-  assert.equal(timeText([5], true).text, '5 µs (mean of last 1), network + refinement');
+  assert.equal(timeText(null, false), 'measuring…');
+  assert.equal(timeText({ us: 12.94, n: 640, ms: 8.28 }, false), '12.9 µs per solve: 640 solves timed in 8 ms');
+  assert.equal(timeText({ us: 140.2, n: 64, ms: 8.97 }, true), '140 µs per solve (network + refinement): 64 solves timed in 9 ms');
   assert.equal(otherText({ error: 0.0942, feasible: false }), '9.4 cm, breaks a constraint');
   assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
   assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');
@@ -53,4 +54,14 @@ test('heat colours: a log ramp from 1 mm to 10 cm, red where violated, blank out
   const px = heatPixels({ nx: 2, ny: 2, errors: [0.1, 0.1, 0.001, 0.1], violated: [0, 1, 0, 0], reachable: [1, 1, 1, 0] });
   // Grid row 0 (bottom) becomes image row 1; the unreachable cell stays transparent.
   assert.deepEqual(Array.from(px), [43, 122, 142, 70, 0, 0, 0, 0, 253, 231, 37, 180, 220, 38, 38, 95]);
+});
+
+test('verdict: out of reach from the solver\'s reach, no pose from the refined solution\'s flags', () => {
+  const ok = { feasible: true, obstacleHits: [0, 0] };
+  assert.equal(verdictText([3.5, 0], 3, ok, false), 'out of reach: the target is 3.50 m from the base, the arm reaches 3.00 m');
+  assert.equal(verdictText([3, 0], 3, ok, true), null);
+  assert.equal(verdictText([1, 1], 3, { feasible: false, obstacleHits: [0, 1] }, false), null, 'the network alone may fail where a pose exists');
+  assert.match(verdictText([1, 1], 3, { feasible: false, obstacleHits: [0, 1] }, true), /^no pose avoids obstacle 2 here/);
+  assert.match(verdictText([1, 1], 3, { feasible: false, obstacleHits: [1, 0] }, true, 1), /^no pose avoids fixed obstacle 1 here/);
+  assert.equal(verdictText([1, 1], 3, { feasible: false, obstacleHits: [] }, true), 'no pose within the joint limits reaches the target here');
 });

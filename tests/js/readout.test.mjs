@@ -22,10 +22,10 @@ const sol = (extra = {}) => ({
 
 test('hooks: what is drawn, in metres, and the wasm flags', () => {
   const d = {};
-  writeHooks(d, { sol: sol(), netSol: null, ghostSol: null, scene: new Scene(), meanUs: 12.34 });
+  writeHooks(d, { sol: sol(), netSol: null, ghostSol: null, scene: new Scene(), timed: { us: 12.34, n: 640, ms: 7.9 } });
   assert.deepEqual(
     { eeX: d.eeX, eeY: d.eeY, error: d.error, feasible: d.feasible, theta: d.theta, collision: d.collision, obstacleHits: d.obstacleHits, head: d.head, refined: d.refined, solveUs: d.solveUs, selected: d.selected },
-    { eeX: '0.5000', eeY: '1.2500', error: '0.01235', feasible: 'false', theta: '0.0000,1.5708,2.0000', collision: '0,1,0', obstacleHits: '0,1,0,0', head: '1', refined: 'false', solveUs: '12.3', selected: '0' },
+    { eeX: '0.5000', eeY: '1.2500', error: '0.01235', feasible: 'false', theta: '0.0000,1.5708,2.0000', collision: '0,1,0', obstacleHits: '0,1,0,0', head: '1', refined: 'false', solveUs: '12.34', selected: '0' },
   );
   assert.equal(d.obstacles, '1.350,-0.250,0.400;-0.600,1.450,0.400;-1.250,-0.700,0.400;0.350,-1.450,0.400');
   assert.ok(!('start' in d) && !('networkEeX' in d) && !('compareEeX' in d));
@@ -34,9 +34,9 @@ test('hooks: what is drawn, in metres, and the wasm flags', () => {
 test('hooks: refined and compared arms appear, and go again when switched off', () => {
   const d = {};
   const scene = new Scene();
-  writeHooks(d, { sol: sol({ start: 'mirror of hypothesis 2' }), netSol: sol({ error: 0.5 }), ghostSol: sol({ points: [0, 0, 0, 0, -1, 2] }), scene, meanUs: 1 });
+  writeHooks(d, { sol: sol({ start: 'mirror of hypothesis 2' }), netSol: sol({ error: 0.5 }), ghostSol: sol({ points: [0, 0, 0, 0, -1, 2] }), scene, timed: null });
   assert.deepEqual([d.refined, d.start, d.networkEeX, d.networkError, d.compareEeX, d.compareEeY], ['true', 'mirror of hypothesis 2', '0.5000', '0.50000', '-1.0000', '2.0000']);
-  writeHooks(d, { sol: sol(), netSol: null, ghostSol: null, scene, meanUs: 1 });
+  writeHooks(d, { sol: sol(), netSol: null, ghostSol: null, scene, timed: null });
   assert.ok(!('start' in d) && !('networkEeX' in d) && !('networkError' in d) && !('compareEeX' in d));
 });
 
@@ -54,4 +54,16 @@ test('no page module or page parses markup or carries inline styles or scripts',
     const inline = [/\bstyle="/, /<style[\s>]/, /<script(?![^>]*\bsrc=)[^>]*>/, /\son[a-z]+=/];
     for (const bad of f.endsWith('.html') ? [...markup, ...inline] : markup) assert.doesNotMatch(code, bad, `${f} contains ${bad}`);
   }
+});
+
+test('the live announcement changes with feasibility and the error band only', async () => {
+  const { announcement } = await import('../../www/ik/readout.js');
+  const ok = { text: 'all satisfied', ok: true };
+  assert.equal(announcement({ error: 0.0004 }, ok, null), 'All constraints satisfied; hand under 1 mm from the target.');
+  assert.equal(announcement({ error: 0.0004 }, ok, null), announcement({ error: 0.0009 }, ok, null), 'a move within a band says nothing new');
+  assert.notEqual(announcement({ error: 0.0004 }, ok, null), announcement({ error: 0.02 }, ok, null));
+  assert.equal(
+    announcement({ error: 0.5 }, { text: 'the hand inside an obstacle', ok: false }, 'out of reach: x'),
+    'Constraint broken: the hand inside an obstacle; hand over 10 cm from the target; out of reach: x.',
+  );
 });

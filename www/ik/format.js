@@ -31,10 +31,32 @@ export function hypothesisText(head, heads, start) {
   return start === undefined ? chosen : `${chosen}; refined from ${start}`;
 }
 
-/** Mean solve time (µs) over recent frames. */
-export function timeText(times, refined) {
-  const mean = times.reduce((a, b) => a + b, 0) / times.length;
-  return { mean, text: `${mean.toFixed(0)} µs (mean of last ${times.length})${refined ? ', network + refinement' : ''}` };
+/**
+ * The solve time: `timed` is `{ us, n, ms }` from a batch of repeated solves (models.js
+ * timeSolves), or null before the first batch (then no number is shown).
+ */
+export function timeText(timed, refined) {
+  const what = refined ? ' (network + refinement)' : '';
+  if (!timed) return `measuring…${what}`;
+  const us = timed.us >= 100 ? timed.us.toFixed(0) : timed.us.toFixed(1);
+  return `${us} µs per solve${what}: ${timed.n} solves timed in ${timed.ms.toFixed(0)} ms`;
+}
+
+/**
+ * Why no valid pose is shown, or null: the goal is beyond the arm's reach (`goal`, `reach` in
+ * metres, from wasm `Solver.reach`), or, after refinement, the best pose still hits an obstacle
+ * (`sol.obstacleHits`, one 0/1 per obstacle, static ones first) or breaks a joint limit.
+ */
+export function verdictText(goal, reach, sol, refined, nStatic = 0) {
+  const d = Math.hypot(goal[0], goal[1]);
+  if (d > reach + 1e-4) return `out of reach: the target is ${d.toFixed(2)} m from the base, the arm reaches ${reach.toFixed(2)} m`;
+  if (!refined || sol.feasible) return null;
+  const hit = Array.from(sol.obstacleHits).findIndex((b) => b);
+  if (hit >= 0) {
+    const name = hit < nStatic ? `fixed obstacle ${hit + 1}` : `obstacle ${hit - nStatic + 1}`;
+    return `no pose avoids ${name} here: refinement found none that reaches the target`;
+  }
+  return 'no pose within the joint limits reaches the target here';
 }
 
 /** One line about a second solution (network alone, or the compared model). */

@@ -33,6 +33,18 @@ export function heatPixels({ nx, ny, errors, violated, reachable }) {
   return data;
 }
 
+/**
+ * Where grids are computed. A worker must be same-origin with the page, so when this file is
+ * served from another origin (a CDN) it cannot start one from its URL, and a blob: worker needs
+ * `worker-src blob:`, which a strict CSP does not grant: there the grid is solved on the main
+ * thread instead, a band of rows per task, so frames keep their turn.
+ */
+export function heatMode(workerUrl, pageOrigin) {
+  return new URL(workerUrl).origin === pageOrigin ? 'worker' : 'main';
+}
+
+const BAND_ROWS = 6; // main-thread mode: rows solved per task
+
 export class HeatMap {
   /** `onImage(canvas, count)` after each grid; `onError(text)` when the worker fails. */
   constructor(view, onImage, onError) {
@@ -40,6 +52,8 @@ export class HeatMap {
     this.onImage = onImage;
     this.onError = onError;
     this.worker = null;
+    this.local = null; // main-thread mode: the page's solver
+    this.mode = null;
     this.key = null;
     this.busy = false;
     this.pending = false;
@@ -50,25 +64,39 @@ export class HeatMap {
     this.obstacles = () => new Float32Array();
   }
 
-  /** Loads a model into the worker (once per key); `obstacles()` gives the current triples. */
-  setModel(key, task, bytes, obstacles) {
+  /**
+   * Loads a model (once per key): `bytes` go to the worker, which starts from the page's compiled
+   * wasm `module` (so it fetches nothing); in main-thread mode `solver` (the page's) is used.
+   * `obstacles()` gives the current triples.
+   */
+  setModel({ key, task, bytes, solver, module }, obstacles) {
     this.obstacles = obstacles;
-    if (!this.worker) {
-      this.worker = new Worker(new URL('../heatmap-worker.js', import.meta.url), { type: 'module' });
-      this.worker.onmessage = (e) => this.message(e.data);
-      this.worker.onerror = (e) => this.onError(`heat-map worker failed: ${e.message}`);
+    const url = new URL('../heatmap-worker.js', import.meta.url).href;
+    this.mode ??= heatMode(url, globalThis.location?.origin);
+    if (this.mode === 'worker' && !this.worker) {
+      try {
+        this.worker = new Worker(url, { type: 'module' });
+      } catch {
+        this.mode = 'main'; // e.g. a sandboxed page: same-origin by URL, but no workers
+      }
+      if (this.worker) {
+        this.worker.onmessage = (e) => this.message(e.data);
+        this.worker.onerror = (e) => this.onError(`heat-map worker failed: ${e.message}`);
+        this.worker.postMessage({ type: 'wasm', module });
+      }
     }
     if (this.key !== key) {
       this.key = key;
       this.busy = false;
-      this.worker.postMessage({ type: 'model', key, task, bytes: bytes.slice().buffer });
+      if (this.worker) this.worker.postMessage({ type: 'model', key, task, bytes: bytes.slice().buffer });
+      else this.local = solver;
     }
     this.request();
   }
 
   /** Asks for a grid with the current obstacles, now or once the worker is free. */
   request() {
-    if (!this.worker || this.key === null) return;
+    if ((!this.worker && !this.local) || this.key === null) return;
     if (this.busy || this.timer) {
       this.pending = true;
       return;
@@ -84,7 +112,7 @@ export class HeatMap {
     this.busy = true;
     this.pending = false;
     const v = this.view;
-    this.worker.postMessage({
+    const msg = {
       type: 'grid',
       key: this.key,
       version: ++this.version,
@@ -92,7 +120,35 @@ export class HeatMap {
       bounds: [-v, v, -v, v],
       nx: HEAT_SIDE,
       ny: HEAT_SIDE,
-    });
+    };
+    if (this.worker) this.worker.postMessage(msg);
+    else this.solveLocally(msg);
+  }
+
+  /** Main-thread mode: the same grid as the worker's, one band of rows per task. */
+  solveLocally({ key, version, obstacles, bounds, nx, ny }) {
+    const n = nx * ny;
+    const out = { type: 'grid', key, version, nx, ny, errors: new Float32Array(n), violated: new Uint8Array(n), reachable: new Uint8Array(n), ms: 0 };
+    const dy = (bounds[3] - bounds[2]) / ny;
+    const band = (j0) => {
+      if (this.key !== key) return;
+      const rows = Math.min(BAND_ROWS, ny - j0);
+      const t0 = performance.now();
+      try {
+        const g = this.local.solveGrid(obstacles, bounds[0], bounds[1], bounds[2] + j0 * dy, bounds[2] + (j0 + rows) * dy, nx, rows);
+        out.errors.set(g.errors, j0 * nx);
+        out.violated.set(g.violated, j0 * nx);
+        out.reachable.set(g.reachable, j0 * nx);
+        g.free();
+      } catch (err) {
+        this.message({ type: 'error', key, version, message: String(err?.message ?? err) });
+        return;
+      }
+      out.ms += performance.now() - t0;
+      if (j0 + rows < ny) setTimeout(() => band(j0 + rows), 0);
+      else this.message(out);
+    };
+    band(0);
   }
 
   message(msg) {
@@ -114,6 +170,6 @@ export class HeatMap {
   stop() {
     this.worker?.terminate();
     clearTimeout(this.timer);
-    Object.assign(this, { worker: null, key: null, busy: false, pending: false, timer: 0 });
+    Object.assign(this, { worker: null, local: null, key: null, busy: false, pending: false, timer: 0 });
   }
 }

@@ -1,34 +1,86 @@
-// Model loading: one wasm instance per page, one fetch and parse per model file, shared by every
-// <ik-demo> on the page. Where a file lives is decided by params.js (modelUrl), never here.
-import init, { Solver } from '../pkg/ldl_ik.js';
+// Model loading: one wasm instance per page, one load and parse per model file, shared by every
+// <ik-demo> on the page. Where a file lives is decided by params.js (modelUrl), never here. The
+// wasm glue is imported on first use, so importing the element (in Node, or in a static-site
+// build) loads no wasm and touches no DOM.
+import { PACKED } from './build.js';
+import { unpack } from './packed.js';
 
-let wasm = null;
+const GLUE = new URL('../pkg/ldl_ik.js', import.meta.url).href;
+const PACKED_WASM = new URL('../pkg/ldl_ik_bg.wasm.js', import.meta.url).href;
+const RAW_WASM = new URL('../pkg/ldl_ik_bg.wasm', import.meta.url).href;
+
+let wasm = null; // Promise<{ glue, module }>
 const cache = new Map(); // url -> Promise<{ solver, bytes }>
 
-/** The wasm module, initialised once (its URL is relative to the glue, pkg/ldl_ik.js). */
-export const ensureWasm = () => (wasm ??= init());
-
-/** The solver for the model file at `url` (a paper checkpoint needs `task`). A failure is not cached. */
-export function loadModel(url, task) {
-  if (!cache.has(url)) {
-    const p = (async () => {
-      await ensureWasm();
-      const res = await fetch(url);
-      if (!res.ok) throw new Error(`could not load ${url} (HTTP ${res.status})`);
-      const bytes = new Uint8Array(await res.arrayBuffer());
-      return { solver: Solver.fromBytes(bytes, task), bytes };
-    })();
-    p.catch(() => cache.delete(url));
-    cache.set(url, p);
-  }
-  return cache.get(url);
+/** The bytes of a packed twin (`<url>.js`, written by scripts/dist.sh). */
+async function importPacked(url) {
+  return unpack((await import(url)).default);
 }
 
-/** One solve as plain values (`us`: its wall time in µs); the wasm Solution is freed at once. */
+/**
+ * The wasm module, compiled and initialised once per page: from `wasmUrl` (the `wasm` attribute,
+ * fetched), else from the copy next to this file. `{ glue, module }`: `module` (a compiled
+ * WebAssembly.Module) is what the heat-map worker is started with, so it fetches nothing.
+ */
+export function ensureWasm(wasmUrl) {
+  wasm ??= (async () => {
+    const glue = await import(GLUE);
+    let module;
+    if (wasmUrl) module = await WebAssembly.compile(await fetchBytes(wasmUrl, 'the wasm module'));
+    else if (PACKED) module = await WebAssembly.compile(await importPacked(PACKED_WASM));
+    else module = await WebAssembly.compile(await fetchBytes(RAW_WASM, 'the wasm module'));
+    await glue.default({ module_or_path: module });
+    return { glue, module };
+  })();
+  wasm.catch(() => (wasm = null));
+  return wasm;
+}
+
+async function fetchBytes(url, what) {
+  let res;
+  try {
+    res = await fetch(url);
+  } catch (err) {
+    throw new Error(`could not load ${what} from ${url}: ${err?.message ?? err}`);
+  }
+  if (res.status === 404) throw new Error(`${what} is not there (HTTP 404): ${url}`);
+  if (!res.ok) throw new Error(`could not load ${what} (HTTP ${res.status}): ${url}`);
+  return new Uint8Array(await res.arrayBuffer());
+}
+
+/**
+ * The solver for the model file at `url` (a paper checkpoint needs `task`); `packed`: load the
+ * file's `.js` twin instead of fetching it. A failure is not cached; its message says whether
+ * the file is missing or is not a model.
+ */
+export function loadModel(url, task, { packed = false, wasmUrl } = {}) {
+  const key = `${packed ? 'packed:' : ''}${url}`;
+  if (!cache.has(key)) {
+    const p = (async () => {
+      const { glue } = await ensureWasm(wasmUrl);
+      let bytes;
+      if (packed) {
+        try {
+          bytes = await importPacked(`${url}.js`);
+        } catch (err) {
+          throw new Error(`could not load the model ${url}.js: ${err?.message ?? err}`);
+        }
+      } else bytes = await fetchBytes(url, 'the model file');
+      try {
+        return { solver: glue.Solver.fromBytes(bytes, task), bytes };
+      } catch (err) {
+        throw new Error(`${url} is not a usable model file: ${err?.message ?? err}`);
+      }
+    })();
+    p.catch(() => cache.delete(key));
+    cache.set(key, p);
+  }
+  return cache.get(key);
+}
+
+/** One solve as plain values; the wasm Solution is freed at once. */
 export function solveWith(solver, goal, obstacles, refined) {
-  const t0 = performance.now();
   const s = refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
-  const us = (performance.now() - t0) * 1000;
   const out = {
     theta: s.theta,
     points: s.points,
@@ -39,7 +91,6 @@ export function solveWith(solver, goal, obstacles, refined) {
     feasible: s.feasible,
     head: s.head,
     start: s.start,
-    us,
   };
   s.free();
   return out;
@@ -55,4 +106,24 @@ export function solveFrame(solver, ghost, goal, obstacles, refining) {
   const netSol = refining ? solveWith(solver, goal, obstacles, false) : null;
   const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false) : null;
   return { sol, netSol, ghostSol };
+}
+
+/**
+ * The time of one solve (µs), measured truly: the same solve repeated until at least `minMs` of
+ * wall time has passed, so a coarse `performance.now()` (pages that are not cross-origin
+ * isolated get 0.1–1 ms steps) still gives a per-solve figure within a few per cent.
+ * `{ us, n, ms }`.
+ */
+export function timeSolves(solver, goal, obstacles, refined, minMs = 8, maxN = 4000) {
+  const call = refined ? () => solver.solveRefined(goal[0], goal[1], obstacles).free() : () => solver.solve(goal[0], goal[1], obstacles).free();
+  call();
+  let n = 0;
+  const t0 = performance.now();
+  let ms = 0;
+  while (ms < minMs && n < maxN) {
+    for (let k = 0; k < 16; k++) call();
+    n += 16;
+    ms = performance.now() - t0;
+  }
+  return { us: (1000 * ms) / n, n, ms };
 }

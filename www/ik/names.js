@@ -19,7 +19,7 @@ export const ORIGINS = [
 
 export const DEFAULT_TASK = 'p-jl-4d';
 export const DEFAULT_ORIGIN = 'ours';
-export const DEFAULT_ORIGINS = ['ours', 'compact', 'paper-recipe'];
+export { DEFAULT_ORIGINS } from './build.js';
 
 export const taskById = (id) => TASKS.find((t) => t.id === id) ?? null;
 export const originById = (id) => ORIGINS.find((o) => o.id === id) ?? null;

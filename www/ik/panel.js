@@ -28,6 +28,10 @@ export function buildPanel(root) {
   });
   ui.status = h('div', { className: 'status', attrs: { role: 'status' } });
   ui.notice = h('p', { className: 'notice', hidden: true, attrs: { role: 'alert' } });
+  ui.verdict = h('p', { className: 'verdict', hidden: true });
+  // What a screen reader hears: one polite sentence, rewritten only when feasibility, the error's
+  // band or the verdict changes (the element compares before writing), never every frame.
+  ui.live = h('p', { className: 'sr-only', attrs: { 'aria-live': 'polite', 'aria-atomic': 'true' } });
   ui.ghostName = h('b');
   ui.ghostKey = h('span', { hidden: true }, h('i', { className: 'sw ghost' }), ui.ghostName);
   ui.netKey = swatch('network', 'network alone (before refinement)');
@@ -46,7 +50,7 @@ export function buildPanel(root) {
     ui.netKey,
     ui.heatKey,
   );
-  const stage = h('div', { className: 'stage' }, ui.canvas, ui.status, legend, ui.notice);
+  const stage = h('div', { className: 'stage' }, ui.canvas, ui.status, ui.verdict, legend, ui.notice, ui.live);
 
   const select = (name) => h('select', { name });
   ui.task = select('task');
@@ -94,6 +98,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h('h3', {}, 'Live readout'),
     readouts,
+    (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
     h('h3', {}, 'Multipliers λ of this model'),
     ui.mult,
     h(

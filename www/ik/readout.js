@@ -1,6 +1,6 @@
 // The live readout (panel text) and the test hooks (data-* attributes on the element, in metres):
 // both written from one frame's solutions, every value as text.
-import { fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, violationText } from './format.js';
+import { fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from './format.js';
 import { h } from './panel.js';
 
 /** The panel's per-model facts: the model line, which rows show, the multipliers. */
@@ -26,8 +26,10 @@ export function renderModel(ui, solver, ghost) {
 }
 
 /**
- * One frame's readout. `f`: `{ sol, netSol, ghostSol, ghostLabel, heads, times, scene, radiusFocused }`;
- * `sol.head` is the network's hypothesis and `sol.start` the refinement's start (when refined).
+ * One frame's readout. `f`: `{ sol, netSol, ghostSol, ghostLabel, heads, timed, scene, reach,
+ * nStatic, radiusFocused, compactAlone }`; `sol.head` is the network's hypothesis and `sol.start`
+ * the refinement's start (when refined). Returns the announcement for the live region: what a
+ * screen reader should hear when it changes (feasible or not, the error's band, a verdict).
  */
 export function renderFrame(ui, f) {
   const { sol, netSol, ghostSol, scene } = f;
@@ -36,14 +38,18 @@ export function renderFrame(ui, f) {
   const v = violationText(sol.jointLimit, sol.collision);
   ui.r.violations.textContent = v.text;
   ui.r.violations.className = v.ok ? 'ok' : 'bad';
-  const t = timeText(f.times, !!netSol);
-  ui.r.time.textContent = t.text;
-  // One head has nothing to choose; with refinement the row says where it started.
+  const verdict = verdictText(scene.goal, f.reach, sol, !!netSol, f.nStatic);
+  ui.verdict.textContent = verdict ?? '';
+  ui.verdict.hidden = !verdict;
+  ui.hint.hidden = !f.compactAlone;
+  ui.r.time.textContent = timeText(f.timed, !!netSol);
+  // One head has nothing to choose; with refinement the row says where it started. The
+  // hypothesis is the network's (netSol), not the refinement's start index.
   ui.headRows.forEach((e) => (e.hidden = f.heads < 2 && !netSol));
-  ui.r.head.textContent = hypothesisText(sol.head, f.heads, sol.start);
+  ui.r.head.textContent = hypothesisText((netSol ?? sol).head, f.heads, sol.start);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
-  if (netSol) ui.r.net.textContent = `${otherText(netSol)}, ${netSol.us.toFixed(0)} µs`;
+  if (netSol) ui.r.net.textContent = otherText(netSol);
   if (ghostSol) ui.r.ghost.textContent = `${f.ghostLabel}: ${otherText(ghostSol)}`;
   const sel = scene.selectedObstacle;
   ui.add.disabled = scene.dynamic.length >= scene.maxDynamic;
@@ -52,7 +58,13 @@ export function renderFrame(ui, f) {
   ui.radius.disabled = !sel;
   if (sel && !f.radiusFocused) ui.radius.value = String(sel[2]);
   ui.radiusOut.textContent = sel ? `${sel[2].toFixed(2)} m` : '(select a movable obstacle)';
-  return t.mean;
+  return announcement(sol, v, verdict);
+}
+
+/** The live region's text: changes only with feasibility, the error band or the verdict, not every frame. */
+export function announcement(sol, v, verdict) {
+  const band = sol.error < 0.001 ? 'under 1 mm' : sol.error < 0.01 ? 'under 1 cm' : sol.error < 0.1 ? 'under 10 cm' : 'over 10 cm';
+  return `${v.ok ? 'All constraints satisfied' : `Constraint broken: ${v.text}`}; hand ${band} from the target${verdict ? `; ${verdict}` : ''}.`;
 }
 
 const pair = (d, prefix, s) => {
@@ -66,7 +78,7 @@ const pair = (d, prefix, s) => {
 };
 
 /** Test hooks: what is drawn, in metres (data-ee-x, data-error, data-theta, …), and the flags from wasm. */
-export function writeHooks(d, { sol, netSol, ghostSol, scene, meanUs }) {
+export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   d.eeX = sol.points[4].toFixed(4);
   d.eeY = sol.points[5].toFixed(4);
   d.goalX = scene.goal[0].toFixed(4);
@@ -77,7 +89,8 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, meanUs }) {
   d.obstacleHits = Array.from(sol.obstacleHits).join(',');
   d.theta = Array.from(sol.theta, (t) => t.toFixed(4)).join(',');
   d.obstacles = scene.dynamic.map((o) => o.map((v) => v.toFixed(3)).join(',')).join(';');
-  d.solveUs = meanUs.toFixed(1);
+  if (timed) d.solveUs = timed.us.toFixed(2);
+  else delete d.solveUs;
   d.selected = String(scene.selected);
   d.refined = String(!!netSol);
   d.head = String(sol.head);

@@ -3,14 +3,16 @@
 // no 'unsafe-inline') shows it as designed, and no extra request or bundler is needed.
 const CSS = `
 [hidden] { display: none !important; }
-:host { display: block; font: 14px/1.4 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; color: #1e293b;
+:host { display: block; font: 14px/1.4 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; color: inherit;
   --accent: #ea580c; --ok: #15803d; --bad: #dc2626; --arm: #1e293b; --ghost: #7c3aed; --panel: #f8fafc; }
 * { box-sizing: border-box; }
 .wrap { container-type: inline-size; }
 .grid { display: grid; grid-template-columns: 1fr; gap: 12px; }
 @container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } }
 .stage { position: relative; min-width: 0; }
-canvas { display: block; width: min(100%, 78vh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: none;
+/* touch-action: one finger pans the page; a touch that starts on a handle is taken by the
+   element (its touchstart cancels the pan), so a swipe elsewhere scrolls and does not drag. */
+canvas { display: block; width: min(100%, 78vh, 78svh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: pan-x pan-y pinch-zoom;
   border-radius: 10px; background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
 canvas[data-cursor=grab] { cursor: grab; }
 canvas[data-cursor=resize] { cursor: nwse-resize; }
@@ -19,6 +21,9 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
   background: rgba(255,255,255,.85); border-radius: 10px; font-weight: 600; }
 .status.show { display: grid; }
 .status.error { color: var(--bad); }
+.verdict { margin: 6px 0 0; font-size: 13px; font-weight: 600; color: var(--bad); text-align: center; }
+.hint { margin: 0; font-size: 12px; color: #92400e; background: #fffbeb; border: 1px solid #fde68a; border-radius: 6px; padding: 4px 8px; }
+.sr-only { position: absolute; width: 1px; height: 1px; padding: 0; margin: -1px; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; border: 0; }
 .notice { margin: 6px 0 0; font-size: 12px; color: #92400e; background: #fffbeb; border: 1px solid #fde68a;
   border-radius: 6px; padding: 4px 8px; overflow-wrap: anywhere; }
 .panel { background: var(--panel); border: 1px solid #e2e8f0; border-radius: 10px; padding: 12px; display: flex;
@@ -27,7 +32,7 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
 :host([controls="none"]) .grid { grid-template-columns: 1fr; }
 label { display: flex; flex-direction: column; gap: 2px; font-size: 12px; font-weight: 600; color: #475569; }
 select { width: 100%; min-width: 0; }
-select, button { font: inherit; font-size: 13px; padding: 5px 8px; border-radius: 6px; border: 1px solid #cbd5e1;
+select, button { font: inherit; font-size: 13px; padding: 5px 8px; min-height: 36px; border-radius: 6px; border: 1px solid #cbd5e1;
   background: #fff; color: #0f172a; }
 button { cursor: pointer; font-weight: 600; }
 button:disabled, select:disabled { opacity: .45; cursor: not-allowed; }
@@ -35,7 +40,8 @@ button:focus-visible, select:focus-visible, input:focus-visible { outline: 2px s
 .row { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; }
 .row > label { flex: 1 1 120px; }
 .check { flex-direction: row; align-items: center; gap: 6px; font-size: 13px; color: #0f172a; }
-input[type=range] { width: 100%; }
+input[type=range] { width: 100%; min-height: 28px; }
+input[type=checkbox] { width: 20px; height: 20px; margin: 0; }
 .readouts { display: grid; grid-template-columns: auto 1fr; gap: 3px 10px; margin: 0; font-size: 13px; }
 .readouts dt { color: #64748b; }
 .readouts dd { margin: 0; font-variant-numeric: tabular-nums; font-weight: 600; }
@@ -48,7 +54,7 @@ h3 { margin: 0; font-size: 12px; text-transform: uppercase; letter-spacing: .04e
 .help { margin: 0; font-size: 12px; color: #64748b; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
   padding: 0 3px; background: #fff; }
-.legend { display: flex; flex-wrap: wrap; gap: 4px 14px; font-size: 12px; color: #475569; margin-top: 6px; justify-content: center; }
+.legend { display: flex; flex-wrap: wrap; gap: 4px 14px; font-size: 12px; color: inherit; margin-top: 6px; justify-content: center; }
 .legend span { display: inline-flex; align-items: center; gap: 5px; }
 .sw { width: 14px; height: 10px; border-radius: 3px; display: inline-block; }
 .sw.target { background: #ea580c; }
@@ -59,6 +65,21 @@ kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bott
 .sw.ghost { background: #7c3aed; }
 .sw.network { background: #94a3b8; }
 .sw.ramp { width: 70px; background: linear-gradient(90deg, #2b7a8e, #6cc56a, #fde725); }
+/* The panel keeps its own light card in a light scheme and turns dark in a dark one; the canvas
+   stays a light sheet (its drawing colours are chosen for white). Text outside the panel (the
+   legend) inherits the host page's colour, so it reads on the host's background either way. */
+.panel { color: #1e293b; }
+@media (prefers-color-scheme: dark) {
+  :host { --ok: #4ade80; --bad: #f87171; --panel: #0f172a; }
+  .panel { color: #e2e8f0; border-color: #334155; }
+  label, .check { color: #cbd5e1; }
+  .readouts dt, h3, .help, .mult .none { color: #94a3b8; }
+  select, button, kbd { background: #1e293b; color: #e2e8f0; border-color: #475569; }
+  .mult .bar { background: #334155; }
+  .status { background: rgba(15,23,42,.85); color: #e2e8f0; }
+  .hint, .notice { background: #422006; color: #fde68a; border-color: #92400e; }
+  .verdict { color: #f87171; }
+}
 `;
 
 let sheet = null;
