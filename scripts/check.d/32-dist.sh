@@ -20,7 +20,7 @@ for f in ik-demo.js heatmap-worker.js ik/models.js pkg/ldl_ik.js pkg/ldl_ik_bg.w
 done
 (cd "$work/host" && node --input-type=module -e \
   "const m = await import('ldl-ik'); if (typeof m.IkDemo !== 'function') process.exit(1); const w = await import('ldl-ik/wasm'); if (typeof w.default !== 'function') process.exit(1); console.log('dist: npm install ./' + process.argv[1] + ' then import \"ldl-ik\" and \"ldl-ik/wasm\" in Node: ok')" "$(basename "$tgz")")
-if [ ! -d tests/browser/node_modules/playwright-core ]; then
+if [ ! -d tests/browser/node_modules/playwright-core ] || [ ! -d tests/browser/node_modules/axe-core ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/embed.test.mjs

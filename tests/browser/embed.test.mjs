@@ -16,6 +16,9 @@ import { createRequire } from 'node:module';
 import { ROOT, checker, launch, serve, waitReady, watch } from './common.mjs';
 
 const { check, failures } = checker();
+const require = createRequire(import.meta.url);
+const AXE = require.resolve('axe-core/axe.min.js');
+const AXE_VERSION = require('axe-core/package.json').version;
 const DIST = path.join(ROOT, 'dist');
 const TYPES = { '.js': 'text/javascript', '.json': 'application/json', '.html': 'text/html', '.css': 'text/css', '.wasm': 'application/wasm', '.safetensors': 'application/octet-stream', '.md': 'text/markdown' };
 const HOST_CSS = 'body { font: 16px system-ui; margin: 0 auto; max-width: 900px; }\nik-demo { display: block; }\nik-demo:not(:defined) { aspect-ratio: 1 / 1; }\n';
@@ -165,6 +168,52 @@ async function main() {
         check(other.length === 0, `no other errors after the bad models (${other.length})`);
       }
       await context.close();
+    }
+
+    // axe-core on the project's own pages (www/, served by scripts/serve.py), with every rule
+    // axe enables by default (WCAG 2.x A and AA and best practices), inside the shadow root too.
+    const { child, url } = await serve();
+    try {
+      for (const [p, scheme] of [['index.html', 'light'], ['embed.html?heatmap=1&refine=1', 'light'], ['index.html?model=compact', 'dark'], ['embed.html', 'dark']]) {
+        const context = await browser.newContext({ viewport: { width: 1280, height: 1000 }, colorScheme: scheme });
+        const page = await context.newPage();
+        await page.goto(`${url}${p}`);
+        await waitReady(page, 'ik-demo');
+        await page.waitForTimeout(400);
+        await page.addScriptTag({ path: AXE });
+        const result = await page.evaluate(async () => {
+          const r = await window.axe.run(document, { resultTypes: ['violations'] });
+          return r.violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.length} node(s), e.g. ${v.nodes[0]?.target.join(' ')} — ${v.nodes[0]?.failureSummary?.split('\n').slice(0, 2).join(' ')}`);
+        });
+        check(result.length === 0, `axe-core ${AXE_VERSION} on ${p} (${scheme} scheme): ${result.length} violation(s)${result.length ? '\n    ' + result.join('\n    ') : ''}`);
+        const live = await page.evaluate(() => {
+          const r = document.querySelector('ik-demo').shadowRoot.querySelector('[aria-live=polite]');
+          return r && r.textContent;
+        });
+        check(!!live, `${p}: the polite live region says "${live}"`);
+        await context.close();
+      }
+
+      // The iframe page tells its host its height (page.js: postMessage + ResizeObserver).
+      const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+      const page = await context.newPage();
+      await page.addInitScript(() => {
+        window.__heights = [];
+        window.addEventListener('message', (e) => {
+          if (e.data?.type === 'ldl-ik:height') window.__heights.push([e.source === document.querySelector('iframe')?.contentWindow, e.data.height]);
+        });
+      });
+      await page.goto(`${url}embed-test.html`);
+      const frame = page.frames().find((f) => f.url().includes('embed.html'));
+      await waitReady(frame, 'ik-demo');
+      await page.waitForTimeout(300);
+      const heights = await page.evaluate(() => window.__heights);
+      const inner = await frame.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
+      const lastH = heights.at(-1);
+      check(heights.length > 0 && lastH[0] && lastH[1] === inner, `the iframe page posts its height to the host: ${heights.map((x) => x[1]).join(' → ')} px (its document: ${inner} px)`);
+      await context.close();
+    } finally {
+      child.kill();
     }
   } finally {
     await browser.close();

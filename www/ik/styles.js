@@ -46,7 +46,8 @@ input[type=checkbox] { width: 20px; height: 20px; margin: 0; }
 .readouts dt { color: #64748b; }
 .readouts dd { margin: 0; font-variant-numeric: tabular-nums; font-weight: 600; }
 .ok { color: var(--ok); } .bad { color: var(--bad); }
-h3 { margin: 0; font-size: 12px; text-transform: uppercase; letter-spacing: .04em; color: #64748b; }
+/* Group titles are not headings: the element must not break the host page's outline. */
+.sub { margin: 0; font-size: 12px; font-weight: 700; text-transform: uppercase; letter-spacing: .04em; color: #64748b; }
 .mult { display: grid; grid-template-columns: auto 1fr auto; gap: 2px 6px; font-size: 12px; align-items: center; }
 .mult .bar { height: 8px; border-radius: 4px; background: #e2e8f0; overflow: hidden; }
 .mult .bar i { display: block; height: 100%; background: #6366f1; }
@@ -73,7 +74,7 @@ kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bott
   :host { --ok: #4ade80; --bad: #f87171; --panel: #0f172a; }
   .panel { color: #e2e8f0; border-color: #334155; }
   label, .check { color: #cbd5e1; }
-  .readouts dt, h3, .help, .mult .none { color: #94a3b8; }
+  .readouts dt, .sub, .help, .mult .none { color: #94a3b8; }
   select, button, kbd { background: #1e293b; color: #e2e8f0; border-color: #475569; }
   .mult .bar { background: #334155; }
   .status { background: rgba(15,23,42,.85); color: #e2e8f0; }
