@@ -191,6 +191,7 @@ async function main() {
           return r && r.textContent;
         });
         check(!!live, `${p}: the polite live region says "${live}"`);
+        if (p.includes('refine=1')) check((await data(page)).refined === 'true', `${p}: the refine URL parameter is applied`);
         await context.close();
       }
 

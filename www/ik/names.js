@@ -12,7 +12,7 @@ export const TASKS = [
 /** Model folders under `models/`; `optional` ones are offered only when asked for (`origins`). */
 export const ORIGINS = [
   { id: 'ours', label: 'ours' },
-  { id: 'compact', label: 'ours, compact (3×16: a fast start for refinement)' },
+  { id: 'compact', label: 'compact 3×16 (refine it)' },
   { id: 'paper-recipe', label: "paper's recipe" },
   { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
 ];
@@ -23,7 +23,7 @@ export { DEFAULT_ORIGINS } from './build.js';
 
 export const taskById = (id) => TASKS.find((t) => t.id === id) ?? null;
 export const originById = (id) => ORIGINS.find((o) => o.id === id) ?? null;
-/** An origin's label without its parenthesised note ("ours, compact"). */
+/** An origin's label without its parenthesised note ("compact 3×16"). */
 export const originLabel = (id) => (originById(id)?.label ?? '').replace(/ \(.*\)$/, '');
 
 export const VIEW = 3.3; // half-width of the drawn workspace (m)

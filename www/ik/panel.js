@@ -96,9 +96,13 @@ export function buildPanel(root) {
     row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow),
     row(ui.add, ui.remove),
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
-    h('p', { className: 'sub' }, 'Live readout'),
-    readouts,
-    (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
+    h(
+      'div',
+      { className: 'readout-box' },
+      h('p', { className: 'sub' }, 'Live readout'),
+      readouts,
+      (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
+    ),
     h('p', { className: 'sub' }, 'Multipliers λ of this model'),
     ui.mult,
     h(

@@ -8,11 +8,14 @@ const CSS = `
 * { box-sizing: border-box; }
 .wrap { container-type: inline-size; }
 .grid { display: grid; grid-template-columns: 1fr; gap: 12px; }
-@container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } }
+/* Narrow (a phone, a book's column): the panel goes under the canvas with the readout first, so
+   what the arm does is read right below it; wide: the panel beside the canvas. */
+.readout-box { order: -1; display: flex; flex-direction: column; gap: 6px; }
+@container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } .readout-box { order: 0; } }
 .stage { position: relative; min-width: 0; }
 /* touch-action: one finger pans the page; a touch that starts on a handle is taken by the
    element (its touchstart cancels the pan), so a swipe elsewhere scrolls and does not drag. */
-canvas { display: block; width: min(100%, 78vh, 78svh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: pan-x pan-y pinch-zoom;
+canvas { display: block; width: min(100%, 70vh, 70svh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: pan-x pan-y pinch-zoom;
   border-radius: 10px; background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
 canvas[data-cursor=grab] { cursor: grab; }
 canvas[data-cursor=resize] { cursor: nwse-resize; }
