@@ -3,7 +3,8 @@
 # without a DOM; packed with `npm pack` and installed from the tgz into an empty project, whose
 # `import 'ldl-ik'` resolves through package.json "exports"; then served from one origin with
 # CORS headers to host pages on another origin and on the same one, each under a strict CSP
-# (tests/browser/embed.test.mjs: ready, heat map, 0 CSP violations, keys, bad models).
+# (tests/browser/embed.test.mjs in Chromium: ready, heat map, 0 CSP violations, keys, bad models,
+# axe-core, the iframe height; embed-engines.test.mjs: the two hosts in all three engines).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/dist.sh
@@ -24,3 +25,5 @@ if [ ! -d tests/browser/node_modules/playwright-core ] || [ ! -d tests/browser/n
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/embed.test.mjs
+# The same two hosts in Chromium, Firefox ESR and WebKitGTK through WebDriver (no touch needed).
+node tests/browser/embed-engines.test.mjs chromium firefox webkit

@@ -9,60 +9,16 @@
 // (served from www/ by scripts/serve.py); the iframe page reports its height to its host.
 //
 //   bash scripts/dist.sh && node tests/browser/embed.test.mjs
-import { readFileSync, existsSync, statSync } from 'node:fs';
-import http from 'node:http';
-import path from 'node:path';
+
+
 import { createRequire } from 'node:module';
-import { ROOT, checker, launch, serve, waitReady, watch } from './common.mjs';
+import { checker, launch, serve, waitReady, watch } from './common.mjs';
+import { startHosts } from './hosts.mjs';
 
 const { check, failures } = checker();
 const require = createRequire(import.meta.url);
 const AXE = require.resolve('axe-core/axe.min.js');
 const AXE_VERSION = require('axe-core/package.json').version;
-const DIST = path.join(ROOT, 'dist');
-const TYPES = { '.js': 'text/javascript', '.json': 'application/json', '.html': 'text/html', '.css': 'text/css', '.wasm': 'application/wasm', '.safetensors': 'application/octet-stream', '.md': 'text/markdown' };
-const HOST_CSS = 'body { font: 16px system-ui; margin: 0 auto; max-width: 900px; }\nik-demo { display: block; }\nik-demo:not(:defined) { aspect-ratio: 1 / 1; }\n';
-
-const csp = (distOrigin) => `default-src 'self'; script-src 'self' ${distOrigin} 'wasm-unsafe-eval'; style-src 'self'`;
-const hostPage = (src, body) => `<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>host page</title>
-<link rel="stylesheet" href="/host.css">
-<script type="module" src="${src}"></script></head>
-<body><main><h1>A host page</h1>${body}<p id="after">text after the element</p></main></body></html>`;
-
-/**
- * A tiny static server: `files(pathname)` → `{ body, type }` or null; every response carries
- * `headers`. `{ server, origin }`.
- */
-function start(files, headers) {
-  const server = http.createServer((req, res) => {
-    const { pathname } = new URL(req.url, 'http://x');
-    if (pathname === '/favicon.ico') {
-      res.writeHead(204, headers);
-      res.end();
-      return;
-    }
-    const f = files(decodeURIComponent(pathname));
-    if (!f) {
-      res.writeHead(404, { 'content-type': 'text/plain', ...headers });
-      res.end('not found');
-      return;
-    }
-    res.writeHead(200, { 'content-type': f.type, 'cache-control': 'no-store', ...headers });
-    res.end(f.body);
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({ server, origin: `http://127.0.0.1:${server.address().port}` })));
-}
-
-function fromDir(dir, prefix = '/') {
-  return (p) => {
-    if (!p.startsWith(prefix)) return null;
-    const file = path.join(dir, p.slice(prefix.length));
-    if (!file.startsWith(dir) || !existsSync(file) || !statSync(file).isFile()) return null;
-    return { body: readFileSync(file), type: TYPES[path.extname(file)] ?? 'application/octet-stream' };
-  };
-}
-
 async function violationsOf(page) {
   const seen = [];
   await page.exposeFunction('__cspViolation', (v) => seen.push(v));
@@ -76,32 +32,19 @@ const data = (page, sel = 'ik-demo') => page.evaluate((sel) => ({ ...document.qu
 const waitFor = (page, fn, arg) => page.waitForFunction(fn, arg, { timeout: 30000 });
 
 async function main() {
-  if (!existsSync(path.join(DIST, 'ik-demo.js'))) throw new Error('dist/ is not built: run bash scripts/dist.sh');
-  let hostPages = {};
-  // The dist origin: dist/ at /, with CORS headers (as a CDN sends), and same-origin host pages.
-  const distSrv = await start(
-    (p) => (p === '/host.css' ? { body: HOST_CSS, type: 'text/css' } : hostPages[p] ? { body: hostPages[p], type: 'text/html' } : p === '/bad/ours/p-jl.safetensors' ? { body: Buffer.from('<html>not a model</html>'), type: 'application/octet-stream' } : fromDir(DIST)(p)),
-    { 'access-control-allow-origin': '*' },
-  );
-  const D = distSrv.origin;
-  // The host origin: host pages only.
-  const hostSrv = await start((p) => (p === '/host.css' ? { body: HOST_CSS, type: 'text/css' } : hostPages[p] ? { body: hostPages[p], type: 'text/html' } : null), {});
-  const H = hostSrv.origin;
-  const policy = csp(D);
-  hostPages = {
-    '/cross.html': hostPage(`${D}/ik-demo.js`, '<ik-demo heatmap task="p-jl-4d"></ik-demo>'),
-    '/same.html': hostPage('/ik-demo.js', '<ik-demo heatmap task="p-jl-4d"></ik-demo>'),
-  };
-  // Host pages are served with the CSP header by both servers (set per response here).
-  for (const s of [distSrv.server, hostSrv.server]) {
-    s.prependListener('request', (req, res) => {
-      if (req.url.endsWith('.html')) res.setHeader('content-security-policy', policy);
-    });
-  }
+  const { D, H, policy, close } = await startHosts();
   console.log(`dist origin ${D}, host origin ${H}; CSP: ${policy}`);
 
   const browser = await launch();
   try {
+    {
+      const page = await browser.newPage();
+      const seen = await violationsOf(page);
+      await page.goto(`${H}/control.html`);
+      await waitFor(page, () => window.__violations?.length > 0);
+      check(seen.length > 0, `negative control: an inline style on a host page is reported (${seen[0]})`);
+      await page.close();
+    }
     for (const [name, url, mode] of [
       ['another origin', `${H}/cross.html`, 'main'],
       ['the same origin', `${D}/same.html`, 'worker'],
@@ -127,6 +70,8 @@ async function main() {
       const d2 = await data(page);
       check(Number(d2.solveUs) > 0, `host on ${name}: solve time from a timed batch, ${d2.solveUs} µs per solve`);
       check(seen.length === 0, `host on ${name}: ${seen.length} CSP violation(s)${seen.length ? ': ' + seen.slice(0, 4).join('; ') : ''}`);
+      const own = await page.evaluate(() => window.__violations);
+      check(Array.isArray(own) && own.length === 0, `host on ${name}: the host page's own securitypolicyviolation listener saw ${own?.length} event(s)`);
       check(problems.length === 0, `host on ${name}: ${problems.length} console error(s) or failed request(s)${problems.length ? ': ' + problems.slice(0, 4).join('; ') : ''}`);
 
       if (mode === 'worker') {
@@ -218,8 +163,7 @@ async function main() {
     }
   } finally {
     await browser.close();
-    distSrv.server.close();
-    hostSrv.server.close();
+    close();
   }
 }
 

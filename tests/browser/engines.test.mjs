@@ -12,26 +12,10 @@ import { spawn } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { KEYS, Session, settled, waitFor } from './webdriver.mjs';
+import { ENGINES, KEYS, Session, settled, waitFor } from './webdriver.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const OUT = path.join(ROOT, 'target', 'browser');
-const CHROME_ARGS = ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
-
-const ENGINES = {
-  chromium: {
-    command: [process.env.CHROMEDRIVER ?? '/usr/bin/chromedriver'],
-    capabilities: { 'goog:chromeOptions': { binary: process.env.CHROMIUM ?? '/usr/bin/chromium', args: CHROME_ARGS } },
-  },
-  firefox: {
-    command: [process.env.GECKODRIVER ?? 'geckodriver'],
-    capabilities: { 'moz:firefoxOptions': { binary: process.env.FIREFOX ?? '/usr/bin/firefox-esr', args: ['-headless'] } },
-  },
-  // With no capabilities WebKitWebDriver starts MiniBrowser in automation mode; it needs a display.
-  webkit: { command: ['xvfb-run', '-a', 'WebKitWebDriver'], capabilities: {} },
-};
-
 const HAND_TOLERANCE_M = 0.05;
 const PARITY = 1e-5;
 

@@ -164,3 +164,20 @@ export async function waitFor(session, body, ms, what) {
 }
 
 export const KEYS = { ArrowRight: '\uE014', ArrowLeft: '\uE012', ArrowUp: '\uE013', ArrowDown: '\uE015', Tab: '\uE004' };
+
+const CHROME_ARGS = ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
+
+/** How each engine's WebDriver server is started, and the capabilities of its session. */
+export const ENGINES = {
+  chromium: {
+    command: [process.env.CHROMEDRIVER ?? '/usr/bin/chromedriver'],
+    capabilities: { 'goog:chromeOptions': { binary: process.env.CHROMIUM ?? '/usr/bin/chromium', args: CHROME_ARGS } },
+  },
+  firefox: {
+    command: [process.env.GECKODRIVER ?? 'geckodriver'],
+    capabilities: { 'moz:firefoxOptions': { binary: process.env.FIREFOX ?? '/usr/bin/firefox-esr', args: ['-headless'] } },
+  },
+  // With no capabilities WebKitWebDriver starts MiniBrowser in automation mode; it needs a display.
+  webkit: { command: ['xvfb-run', '-a', 'WebKitWebDriver'], capabilities: {} },
+};
