@@ -140,6 +140,72 @@ async function main() {
         await context.close();
       }
 
+      // The verdicts: a goal out of reach, and one inside an obstacle with refinement on; the
+      // compact model alone says it needs refinement.
+      {
+        const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+        const page = await context.newPage();
+        const verdict = () => page.evaluate(() => {
+          const r = document.querySelector('ik-demo').shadowRoot;
+          const v = r.querySelector('.verdict');
+          return { verdict: v.hidden ? '' : v.textContent, hint: !r.querySelector('.hint').hidden, live: r.querySelector('[aria-live=polite]').textContent };
+        });
+        await page.goto(`${url}embed.html?goal=3.3,0`);
+        await waitReady(page, 'ik-demo');
+        let v = await verdict();
+        check(/^out of reach: the target is 3\.30 m from the base, the arm reaches 3\.00 m/.test(v.verdict) && v.live.includes('out of reach'), `goal (3.3, 0): "${v.verdict}"; announced: "${v.live}"`);
+        await page.goto(`${url}embed.html?goal=1.5,1&obstacles=1.5,1,0.3&refine=1`);
+        await waitReady(page, 'ik-demo');
+        v = await verdict();
+        check(/^no pose avoids obstacle 1 here/.test(v.verdict), `goal inside obstacle 1, refined: "${v.verdict}"`);
+        await page.goto(`${url}embed.html?goal=1.5,1&obstacles=1.5,1,0.3`);
+        await waitReady(page, 'ik-demo');
+        v = await verdict();
+        check(v.verdict === '', `the same without refinement claims nothing ("${v.verdict}"): the network alone may miss a pose that exists`);
+        await page.goto(`${url}embed.html?model=compact`);
+        await waitReady(page, 'ik-demo', 'compact/p-jl-4d');
+        v = await verdict();
+        check(v.hint, 'the compact model alone shows that it needs refinement');
+        await page.goto(`${url}embed.html?model=compact&refine=1`);
+        await waitReady(page, 'ik-demo', 'compact/p-jl-4d');
+        v = await verdict();
+        check(!v.hint, 'with refinement on, the hint is gone');
+        await context.close();
+      }
+
+      // Touch on a phone: a swipe that starts off every handle scrolls the page and moves
+      // nothing; one that starts on the target drags it.
+      {
+        const phone = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true });
+        const page = await phone.newPage();
+        await page.goto(`${url}index.html?task=p-jl`);
+        await waitReady(page, 'ik-demo', 'ours/p-jl');
+        const cdp = await phone.newCDPSession(page);
+        const swipe = async (a, b) => {
+          const t = (type, p) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: p ? [{ x: p.x, y: p.y }] : [] });
+          await t('touchStart', a);
+          for (let k = 1; k <= 10; k++) await t('touchMove', { x: a.x + ((b.x - a.x) * k) / 10, y: a.y + ((b.y - a.y) * k) / 10 });
+          await t('touchEnd');
+          await page.waitForTimeout(300);
+        };
+        await page.evaluate(() => window.scrollTo(0, 300));
+        const p0 = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset, sy: scrollY }));
+        const empty = await page.evaluate(() => document.querySelector('ik-demo').toClient(-2.5, -2.5));
+        await swipe(empty, { x: empty.x, y: empty.y - 200 });
+        const p1 = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset, sy: scrollY }));
+        check(p1.sy > p0.sy + 50 && p1.goalX === p0.goalX && p1.goalY === p0.goalY && p1.obstacles === p0.obstacles,
+          `a swipe off the handles scrolls the page (${p0.sy} → ${p1.sy} px) and moves nothing (goal ${p1.goalX}, ${p1.goalY})`);
+        await page.waitForTimeout(1200); // the swipe's fling comes to rest first
+        await page.evaluate(() => window.scrollTo(0, 200)); // the target back on screen
+        await page.waitForTimeout(200);
+        const p1b = await page.evaluate(() => scrollY);
+        const g = await page.evaluate(() => { const d = document.querySelector('ik-demo').dataset; return document.querySelector('ik-demo').toClient(Number(d.goalX), Number(d.goalY)); });
+        await swipe(g, { x: g.x - 60, y: g.y });
+        const p2 = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset, sy: scrollY }));
+        check(Number(p2.goalX) < Number(p1.goalX) - 0.2 && Math.abs(p2.sy - p1b) < 2, `a swipe that starts on the target drags it (x ${p1.goalX} → ${p2.goalX}) and does not scroll (${p1b} → ${p2.sy} px)`);
+        await phone.close();
+      }
+
       // The iframe page tells its host its height (page.js: postMessage + ResizeObserver).
       const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
       const page = await context.newPage();

@@ -12,7 +12,7 @@ import { fileURLToPath } from 'node:url';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const DIST = path.join(ROOT, 'dist');
-const TYPES = { '.js': 'text/javascript', '.json': 'application/json', '.html': 'text/html', '.css': 'text/css', '.wasm': 'application/wasm', '.safetensors': 'application/octet-stream', '.md': 'text/markdown' };
+const TYPES = { '.svg': 'image/svg+xml', '.woff2': 'font/woff2', '.woff': 'font/woff', '.ttf': 'font/ttf', '.png': 'image/png', '.js': 'text/javascript', '.json': 'application/json', '.html': 'text/html', '.css': 'text/css', '.wasm': 'application/wasm', '.safetensors': 'application/octet-stream', '.md': 'text/markdown' };
 const HOST_CSS = 'body { font: 16px system-ui; margin: 0 auto; max-width: 900px; }\nik-demo { display: block; }\nik-demo:not(:defined) { aspect-ratio: 1 / 1; }\n';
 const HOST_WATCH = `window.__violations = [];
 document.addEventListener('securitypolicyviolation', (e) => window.__violations.push(e.violatedDirective + ' ' + e.blockedURI + ' ' + e.sourceFile + ':' + e.lineNumber));
@@ -48,10 +48,19 @@ function start(files, headers) {
   return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({ server, origin: `http://127.0.0.1:${server.address().port}` })));
 }
 
-function fromDist(p) {
-  const file = path.join(DIST, p);
-  if (!file.startsWith(DIST + path.sep) || !existsSync(file) || !statSync(file).isFile()) return null;
+/** The file under `dir` at URL path `p` (a folder gives its index.html), or null. */
+function fromDir(dir, p) {
+  let file = path.join(dir, p);
+  if (existsSync(file) && statSync(file).isDirectory()) file = path.join(file, 'index.html');
+  if (!file.startsWith(dir + path.sep) || !existsSync(file) || !statSync(file).isFile()) return null;
   return { body: readFileSync(file), type: TYPES[path.extname(file)] ?? 'application/octet-stream' };
+}
+const fromDist = (p) => fromDir(DIST, p);
+
+/** Serves the folder `dir` on a loopback port: `{ origin, close }`. */
+export async function serveDir(dir) {
+  const { server, origin } = await start((p) => fromDir(path.resolve(dir), p), () => ({}));
+  return { origin, close: () => server.close() };
 }
 
 /**
