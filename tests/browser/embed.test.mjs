@@ -206,6 +206,24 @@ async function main() {
         await phone.close();
       }
 
+      // The wasm attribute: the module comes from that URL (fetched), and a wrong one is a clear error.
+      {
+        const context = await browser.newContext();
+        const page = await context.newPage();
+        for (const [name, wasm] of [['ok', 'pkg/ldl_ik_bg.wasm?from=attribute'], ['missing', 'nowhere/ldl_ik_bg.wasm']]) {
+          await page.route(`${url}wasm-${name}.html`, (r) => r.fulfill({ contentType: 'text/html', body: `<!doctype html><title>wasm attribute</title><script type="module" src="ik-demo.js"></script><ik-demo wasm="${wasm}" controls="none"></ik-demo>` }));
+          await page.goto(`${url}wasm-${name}.html`);
+          await waitFor(page, () => ['ready', 'error'].includes(document.querySelector('ik-demo').dataset.state));
+          const r = await page.evaluate(() => {
+            const e = document.querySelector('ik-demo');
+            return { state: e.dataset.state, status: e.shadowRoot.querySelector('.status').textContent, fetched: performance.getEntriesByType('resource').map((x) => x.name).filter((n) => n.includes('.wasm')) };
+          });
+          if (name === 'ok') check(r.state === 'ready' && r.fetched.length === 1 && r.fetched[0].endsWith(wasm), `wasm="${wasm}": ready, the module fetched from ${r.fetched.join(', ')}`);
+          else check(r.state === 'error' && /the wasm module is not there \(HTTP 404\)/.test(r.status), `wasm="${wasm}": a clear error: ${r.status}`);
+        }
+        await context.close();
+      }
+
       // The iframe page tells its host its height (page.js: postMessage + ResizeObserver).
       const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
       const page = await context.newPage();
