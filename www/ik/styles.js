@@ -24,7 +24,9 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
   background: rgba(255,255,255,.85); border-radius: 10px; font-weight: 600; }
 .status.show { display: grid; }
 .status.error { color: var(--bad); }
-.verdict { margin: 6px 0 0; font-size: 13px; font-weight: 600; color: var(--bad); text-align: center; }
+/* On its own background: it sits outside the panel, on whatever the host page's colour is. */
+.verdict { margin: 6px 0 0; font-size: 13px; font-weight: 600; color: #b91c1c; background: #fef2f2; border: 1px solid #fecaca;
+  border-radius: 6px; padding: 4px 8px; text-align: center; }
 .hint { margin: 0; font-size: 12px; color: #92400e; background: #fffbeb; border: 1px solid #fde68a; border-radius: 6px; padding: 4px 8px; }
 .sr-only { position: absolute; width: 1px; height: 1px; padding: 0; margin: -1px; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; border: 0; }
 .notice { margin: 6px 0 0; font-size: 12px; color: #92400e; background: #fffbeb; border: 1px solid #fde68a;
@@ -82,7 +84,7 @@ kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bott
   .mult .bar { background: #334155; }
   .status { background: rgba(15,23,42,.85); color: #e2e8f0; }
   .hint, .notice { background: #422006; color: #fde68a; border-color: #92400e; }
-  .verdict { color: #f87171; }
+  .verdict { color: #fecaca; background: #450a0a; border-color: #7f1d1d; }
 }
 `;
 

@@ -1,0 +1,76 @@
+// The mdBook example (docs/book/, built by scripts/check.d/38-book.sh into target/book with
+// dist/ copied in as ldl-ik/) in Chromium: the chapter's element becomes ready; arrow keys on
+// its canvas move the target and do not turn the book's page (mdBook turns pages on ArrowLeft /
+// ArrowRight at the document); the element fits the book's text column (no horizontal overflow);
+// in the light and the navy theme axe-core finds no violation in the element (colour contrast
+// included). Prints the element's size in the column.
+//
+//   node tests/browser/book.test.mjs target/book
+import { createRequire } from 'node:module';
+import path from 'node:path';
+import { checker, launch, waitReady, watch } from './common.mjs';
+import { serveDir } from './hosts.mjs';
+
+const { check, failures } = checker();
+const require = createRequire(import.meta.url);
+const AXE = require.resolve('axe-core/axe.min.js');
+
+async function main() {
+  const dir = path.resolve(process.argv[2] ?? 'target/book');
+  const { origin, close } = await serveDir(dir);
+  const browser = await launch();
+  try {
+    for (const theme of ['light', 'navy']) {
+      const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+      await context.addInitScript((t) => localStorage.setItem('mdbook-theme', t), theme);
+      const page = await context.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${origin}/arm.html`);
+      await waitReady(page, 'ik-demo', 'ours/p-jl-4d');
+      const layout = await page.evaluate(() => {
+        const e = document.querySelector('ik-demo').getBoundingClientRect();
+        const col = document.querySelector('main').getBoundingClientRect();
+        return { w: e.width, h: e.height, left: e.left, right: e.right, colLeft: col.left, colRight: col.right, colW: col.width, scrollW: document.documentElement.scrollWidth, innerW: innerWidth, parent: document.querySelector('ik-demo').parentElement.tagName };
+      });
+      check(layout.left >= layout.colLeft - 0.5 && layout.right <= layout.colRight + 0.5 && layout.scrollW <= layout.innerW,
+        `${theme}: the element fits the ${layout.colW.toFixed(0)} px column: ${layout.w.toFixed(0)} × ${layout.h.toFixed(0)} px (in a <${layout.parent.toLowerCase()}>), page ${layout.scrollW} px wide in a ${layout.innerW} px window`);
+      check(layout.parent !== 'P', `${theme}: mdBook did not wrap the element in a paragraph (its parent is a <${layout.parent.toLowerCase()}>)`);
+      const canvas = page.locator('ik-demo canvas');
+      await canvas.click({ position: { x: 20, y: 20 } }); // focuses the canvas (and moves the target there)
+      await page.waitForTimeout(300);
+      const before = await page.evaluate(() => document.querySelector('ik-demo').dataset.goalX);
+      for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowRight');
+      await page.waitForTimeout(300);
+      const after = await page.evaluate(() => ({ url: location.pathname, goalX: document.querySelector('ik-demo')?.dataset.goalX }));
+      check(after.url === '/arm.html' && Number(after.goalX) > Number(before),
+        `${theme}: ArrowRight ×3 on the canvas moves the target (x ${before} → ${after.goalX}) and the book stays on ${after.url}`);
+      await page.addScriptTag({ path: AXE });
+      const v = await page.evaluate(async () => (await window.axe.run({ include: [['ik-demo']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${theme}: axe-core in the element: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      // The control: outside the canvas, the book's own arrow-key navigation still works.
+      await page.locator('main h1').click();
+      await page.keyboard.press('ArrowRight');
+      await page.waitForURL('**/next.html', { timeout: 5000 }).catch(() => {});
+      check(new URL(page.url()).pathname === '/next.html', `${theme}: outside the canvas ArrowRight turns the page (now ${new URL(page.url()).pathname})`);
+      // The book's favicon may still be loading when ArrowRight turns the page: that abort is the navigation's.
+      const real = problems.filter((p) => !/favicon[^ ]*\.png net::ERR_ABORTED$/.test(p));
+      check(real.length === 0, `${theme}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
+      await context.close();
+    }
+  } finally {
+    await browser.close();
+    close();
+  }
+}
+
+main()
+  .then(() => {
+    const n = failures();
+    console.log(n ? `book test: ${n} check(s) FAILED` : 'book test: all checks passed');
+    process.exit(n ? 1 : 0);
+  })
+  .catch((e) => {
+    console.error(`book test: ${e.stack ?? e}`);
+    process.exit(1);
+  });
