@@ -8,7 +8,7 @@
 //   node tests/browser/book.test.mjs target/book
 import { createRequire } from 'node:module';
 import path from 'node:path';
-import { checker, launch, waitReady, watch } from './common.mjs';
+import { checker, finish, launch, waitReady, watch } from './common.mjs';
 import { serveDir } from './hosts.mjs';
 
 const { check, failures } = checker();
@@ -64,13 +64,4 @@ async function main() {
   }
 }
 
-main()
-  .then(() => {
-    const n = failures();
-    console.log(n ? `book test: ${n} check(s) FAILED` : 'book test: all checks passed');
-    process.exit(n ? 1 : 0);
-  })
-  .catch((e) => {
-    console.error(`book test: ${e.stack ?? e}`);
-    process.exit(1);
-  });
+finish('book test', main(), failures);

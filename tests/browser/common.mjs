@@ -44,7 +44,7 @@ export const launch = () => chromium.launch({ executablePath: CHROMIUM, args: AR
 
 /** Runs `body(browser, url)` with a server and a browser, and exits 1 on failed checks or a throw. */
 export function run(name, body, failures) {
-  (async () => {
+  finish(name, (async () => {
     const { child, url } = await serve(process.env.IK_MODELS_DIR ? ['--models', process.env.IK_MODELS_DIR] : []);
     const browser = await launch();
     try {
@@ -53,7 +53,12 @@ export function run(name, body, failures) {
       await browser.close();
       child.kill();
     }
-  })()
+  })(), failures);
+}
+
+/** Prints the verdict once `work` settles and exits: 1 on failed checks or a throw, else 0. */
+export function finish(name, work, failures) {
+  work
     .then(() => {
       const n = failures();
       console.log(n ? `${name}: ${n} check(s) FAILED` : `${name}: all checks passed`);

@@ -12,7 +12,7 @@
 
 
 import { createRequire } from 'node:module';
-import { checker, launch, serve, waitReady, watch } from './common.mjs';
+import { checker, finish, launch, serve, waitReady, watch } from './common.mjs';
 import { startHosts } from './hosts.mjs';
 
 const { check, failures } = checker();
@@ -251,13 +251,4 @@ async function main() {
   }
 }
 
-main()
-  .then(() => {
-    const n = failures();
-    console.log(n ? `embed test: ${n} check(s) FAILED` : 'embed test: all checks passed');
-    process.exit(n ? 1 : 0);
-  })
-  .catch((e) => {
-    console.error(`embed test: ${e.stack ?? e}`);
-    process.exit(1);
-  });
+finish('embed test', main(), failures);
