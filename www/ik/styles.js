@@ -12,6 +12,12 @@ const CSS = `
    what the arm does is read right below it; wide: the panel beside the canvas. */
 .readout-box { order: -1; display: flex; flex-direction: column; gap: 6px; }
 @container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } .readout-box { order: 0; } }
+/* Medium (a book's 750 px column): the panel under the canvas, its controls in two columns. */
+@container (min-width: 540px) and (max-width: 759.98px) {
+  .wrap .panel { display: grid; grid-template-columns: 1fr 1fr; column-gap: 14px; align-content: start; }
+  .wrap .panel > .readout-box, .wrap .panel > .sub, .wrap .panel > .mult, .wrap .panel > .help { grid-column: 1 / -1; }
+  .wrap .mult { grid-template-columns: repeat(2, auto 1fr auto); column-gap: 10px; }
+}
 .stage { position: relative; min-width: 0; }
 /* touch-action: one finger pans the page; a touch that starts on a handle is taken by the
    element (its touchstart cancels the pan), so a swipe elsewhere scrolls and does not drag. */
