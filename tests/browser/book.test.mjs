@@ -54,7 +54,7 @@ async function main() {
       await page.waitForURL('**/next.html', { timeout: 5000 }).catch(() => {});
       check(new URL(page.url()).pathname === '/next.html', `${theme}: outside the canvas ArrowRight turns the page (now ${new URL(page.url()).pathname})`);
       // The book's favicon may still be loading when ArrowRight turns the page: that abort is the navigation's.
-      const real = problems.filter((p) => !/favicon[^ ]*\.png net::ERR_ABORTED$/.test(p));
+      const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
       check(real.length === 0, `${theme}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
       await context.close();
     }
