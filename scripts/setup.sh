@@ -43,7 +43,15 @@ if [ "$(geckodriver --version 2>/dev/null | awk 'NR == 1 { print $2 }')" != "$ge
   cargo install geckodriver --version "$geckodriver_version"
 fi
 
-if [ -f tests/browser/package.json ] && [ ! -d tests/browser/node_modules/playwright-core ]; then
+# mdBook builds the docs-site example (docs/book/) that CI checks in a browser.
+mdbook_version=0.5.4
+if [ "$(mdbook --version 2>/dev/null)" != "mdbook v$mdbook_version" ]; then
+  log "mdbook $mdbook_version (takes a few minutes)"
+  cargo install mdbook --version "$mdbook_version" --locked
+fi
+
+if [ -f tests/browser/package.json ] && { [ ! -d tests/browser/node_modules/playwright-core ] ||
+     [ ! -d tests/browser/node_modules/axe-core ]; }; then
   log "npm packages for the browser tests"
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi

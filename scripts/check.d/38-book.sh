@@ -5,11 +5,7 @@
 # in the light and navy themes).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-MDBOOK_VERSION=0.5.4
-if ! command -v mdbook >/dev/null || [ "$(mdbook --version)" != "mdbook v$MDBOOK_VERSION" ]; then
-  echo "book: installing mdbook $MDBOOK_VERSION (cargo install, a few minutes)"
-  cargo install mdbook --version "$MDBOOK_VERSION" --locked
-fi
+command -v mdbook >/dev/null || { echo "book: mdbook not found (scripts/setup.sh installs it)" >&2; exit 1; }
 bash scripts/dist.sh
 rm -rf target/book
 mdbook build docs/book -d "$PWD/target/book"
