@@ -125,7 +125,7 @@ pub fn solve_near(
             let arm = solver.arm();
             let r = refine(task, arm, problem, &[*previous], &quick)?;
             let warm = Solution {
-                start: Some(Start::Given(0)),
+                start: Some(Start::Previous),
                 ..solver.solution(r.theta, problem, 0)
             };
             // The common case of a drag: the last pose refines to a feasible one a small step
@@ -295,7 +295,7 @@ fn bridge_jumps(
         let r = refine(solver.task(), solver.arm(), &waypoints[k], &[from], &quick)?;
         Ok(
             (r.success && joint_change(&from, &r.theta) <= JUMP_RAD).then(|| Solution {
-                start: Some(Start::Given(0)),
+                start: Some(Start::Previous),
                 ..solver.solution(r.theta, &waypoints[k], head)
             }),
         )
@@ -378,7 +378,7 @@ fn refine_step(
     let arm = solver.arm();
     let quick = options.without_restarts();
     let mut best: Option<(f32, Solution)> = None;
-    let tries = [Some((theta, start)), previous.map(|p| (p, Start::Given(0)))];
+    let tries = [Some((theta, start)), previous.map(|p| (p, Start::Previous))];
     for (from, start) in tries.into_iter().flatten() {
         let r = refine(task, arm, problem, &[from], &quick)?;
         if r.success {

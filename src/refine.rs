@@ -144,6 +144,9 @@ pub enum Start {
     Mirror(usize),
     /// Random restart `k` (0-based), tried after every other start failed.
     Restart(usize),
+    /// The previous pose of a drag or a path (`solve_near`, `solve_path`), or its neighbour's
+    /// pose where a path's jump was bridged.
+    Previous,
 }
 
 impl Start {
@@ -154,6 +157,7 @@ impl Start {
             Start::Hypothesis(_) => "hypothesis",
             Start::Mirror(_) => "mirror",
             Start::Restart(_) => "restart",
+            Start::Previous => "previous",
         }
     }
 
@@ -161,11 +165,13 @@ impl Start {
     pub fn index(self) -> usize {
         match self {
             Start::Given(k) | Start::Hypothesis(k) | Start::Mirror(k) | Start::Restart(k) => k,
+            Start::Previous => 0,
         }
     }
 }
 
-/// 1-based and readable: `start 1`, `hypothesis 2`, `mirror of hypothesis 2`, `restart 3`.
+/// 1-based and readable: `start 1`, `hypothesis 2`, `mirror of hypothesis 2`, `restart 3`,
+/// `the previous pose`.
 impl fmt::Display for Start {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -173,6 +179,7 @@ impl fmt::Display for Start {
             Start::Hypothesis(h) => write!(f, "hypothesis {}", h + 1),
             Start::Mirror(h) => write!(f, "mirror of hypothesis {}", h + 1),
             Start::Restart(k) => write!(f, "restart {}", k + 1),
+            Start::Previous => write!(f, "the previous pose"),
         }
     }
 }

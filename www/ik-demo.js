@@ -375,7 +375,11 @@ export class IkDemo extends Base {
     const t0 = performance.now();
     const { scene, primary, ghost } = this;
     try {
-      Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining));
+      // The last frame's poses carry over while the models and the refine setting stay.
+      const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
+      const last = this.lastModels === models ? this : {};
+      Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
+      this.lastModels = models;
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;

@@ -60,6 +60,13 @@ async function drag(page, from, to, steps = 25) {
   await frames(page);
 }
 
+async function setRefine(page, on) {
+  const box = page.locator('ik-demo input[name=refine]');
+  if (on) await box.check();
+  else await box.uncheck();
+  await page.waitForFunction((on) => document.querySelector('ik-demo').dataset.refined === String(on), on);
+}
+
 async function select(page, name, value) {
   await page.locator(`ik-demo select[name=${name}]`).first().selectOption(value);
 }
@@ -174,6 +181,40 @@ async function demo(browser, url) {
     check(Math.abs(o[1] - ny - 0.1) < 1e-3 && Math.abs(o[2] - 0.42) < 1e-3, `Shift+↑ moves obstacle 1 by 10 cm, + grows it by 2 cm: ${keyed.obstacles.split(';')[0]}`);
   }
 
+  // 3b. Continuity: drag the target around a 2 m circle in 60 steps; the arm must not flip
+  // between solution branches (a joint moving more than 0.5 rad in one step), refine off and on.
+  for (const refine of [false, true]) {
+    await setRefine(page, refine);
+    const centre = [0.9, 0.9];
+    const at = (k) => [centre[0] + Math.cos((2 * Math.PI * k) / 60), centre[1] + Math.sin((2 * Math.PI * k) / 60)];
+    const here = await data(page, EL);
+    await drag(page, await client(page, EL, Number(here.goalX), Number(here.goalY)), await client(page, EL, ...at(0)));
+    const start = await client(page, EL, ...at(0));
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    let prev = (await data(page, EL)).theta.split(',').map(Number);
+    let flips = 0;
+    let largest = 0;
+    for (let k = 1; k <= 60; k += 1) {
+      const c = await client(page, EL, ...at(k));
+      await page.mouse.move(c.x, c.y);
+      await frames(page);
+      const theta = (await data(page, EL)).theta.split(',').map(Number);
+      const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
+      largest = Math.max(largest, change);
+      flips += change > 0.5 ? 1 : 0;
+      prev = theta;
+    }
+    await page.mouse.up();
+    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad`);
+    // Refined, a continuous feasible answer exists at every step: no flip at all. The network
+    // alone flips only where none of its feasible hypotheses continues the branch (the issue
+    // measured 35 of 60 before continuity); a regression toward that fails here.
+    if (refine) check(flips === 0, `refined, the arm follows the circle without flipping branch: ${flips} flips`);
+    else check(flips <= 5, `network alone, the arm flips only where no feasible hypothesis continues: ${flips} flips (35 without continuity)`);
+  }
+  await setRefine(page, false);
+
   // 4. Switch models, then overlay the other one.
   {
     const ours = await data(page, EL);
@@ -185,7 +226,20 @@ async function demo(browser, url) {
     await select(page, 'compare', ORIGIN);
     await page.waitForFunction(() => document.querySelector('ik-demo').dataset.compareEeX !== undefined);
     const both = await data(page, EL);
-    check(Math.abs(both.compareEeX - ours.eeX) < 1e-3, `compare overlay draws the ${ORIGIN} arm: its end effector ${both.compareEeX} = ${ours.eeX}`);
+    // The overlay's first frame is a fresh solve (its own last pose starts it from then on); the
+    // primary arm got where it is by continuity, so compare with the model solved afresh.
+    const fresh = await page.evaluate(async ({ origin, d }) => {
+      const { Solver } = await import('./pkg/ldl_ik.js');
+      const bytes = new Uint8Array(await (await fetch(`models/${origin}/p-jl-4d.safetensors`)).arrayBuffer());
+      const s = Solver.fromBytes(bytes, 'p-jl-4d');
+      const obstacles = new Float32Array(d.obstacles.split(';').flatMap((o) => o.split(',').map(Number)));
+      const sol = s.solve(Number(d.goalX), Number(d.goalY), obstacles);
+      const x = sol.points[4];
+      sol.free();
+      s.free();
+      return x;
+    }, { origin: ORIGIN, d: both });
+    check(Math.abs(both.compareEeX - fresh) < 1e-3, `compare overlay draws the ${ORIGIN} arm: its end effector ${both.compareEeX} = ${fresh.toFixed(4)} (solved afresh)`);
     await select(page, 'model', ORIGIN);
     await select(page, 'compare', COMPARE);
     await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
@@ -207,7 +261,7 @@ async function demo(browser, url) {
     const hyp = await hypothesis(page);
     check(hyp && hyp[1] === Number(r.heads) && hyp[0] >= 1 && hyp[0] <= hyp[1] && Number(r.head) === hyp[0] - 1,
       `hypothesis readout ${hyp?.join(' of ')} (data-head ${r.head}, ${r.heads} heads)`);
-    const START = /^(hypothesis|mirror of hypothesis|restart) \d+$/;
+    const START = /^((hypothesis|mirror of hypothesis|restart) \d+|the previous pose)$/;
     const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
     check(START.test(r.start) && headText.endsWith(`refined from ${r.start}`), `the refinement start is named apart: "${headText}"`);
     // The compact model (the fast refinement start): a cruder network answer, refined the same way.

@@ -79,8 +79,12 @@ export function loadModel(url, task, { packed = false, wasmUrl } = {}) {
 }
 
 /** One solve as plain values; the wasm Solution is freed at once. */
-export function solveWith(solver, goal, obstacles, refined) {
-  const s = refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
+export function solveWith(solver, goal, obstacles, refined, previous = null) {
+  // With a previous pose (the last frame's, same model), the core takes the feasible answer
+  // nearest to it, so a drag does not flip between solution branches (elbow up / down).
+  const s = previous
+    ? solver.solveNear(goal[0], goal[1], obstacles, previous, refined)
+    : refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
   const out = {
     theta: s.theta,
     points: s.points,
@@ -99,12 +103,14 @@ export function solveWith(solver, goal, obstacles, refined) {
 /**
  * One frame's solutions: `sol` (refined when `refining`), `netSol` (the network alone, when
  * refining) and `ghostSol` (the compared model's network, if any). `sol.head` is the network's
- * hypothesis, `sol.start` (refined only) the refinement's start in the core's words.
+ * hypothesis, `sol.start` (refined only) the refinement's start in the core's words. `last` is
+ * the previous frame's `{ sol, netSol, ghostSol }` for the same models (or `{}`): each arm then
+ * moves to the feasible pose nearest to where it was.
  */
-export function solveFrame(solver, ghost, goal, obstacles, refining) {
-  const sol = solveWith(solver, goal, obstacles, refining);
-  const netSol = refining ? solveWith(solver, goal, obstacles, false) : null;
-  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false) : null;
+export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}) {
+  const sol = solveWith(solver, goal, obstacles, refining, last.sol?.theta);
+  const netSol = refining ? solveWith(solver, goal, obstacles, false, last.netSol?.theta) : null;
+  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta) : null;
   return { sol, netSol, ghostSol };
 }
 
