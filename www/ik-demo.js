@@ -23,6 +23,7 @@
 // per frame).
 import { drawFrame } from './ik/draw.js';
 import { HeatMap } from './ik/heatmap.js';
+import { wireCanvas } from './ik/input.js';
 import { PACKED } from './ik/build.js';
 import { ensureWasm, loadModel, solveFrame, timeSolves } from './ik/models.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
@@ -35,8 +36,6 @@ import { Viewport } from './ik/viewport.js';
 
 export { ORIGINS, TASKS, applyUrlParams };
 
-const HIT_PX = 12; // pointer hit tolerance (CSS px); touch: HIT_PX_TOUCH
-const HIT_PX_TOUCH = 24;
 const TIME_IDLE_MS = 250; // the solve time is measured once the scene has rested this long
 const WORK_KEPT = 2000; // frame times kept for frameTimes()
 
@@ -161,17 +160,7 @@ export class IkDemo extends Base {
     ui.add.addEventListener('click', () => scene.add() && this.changed(true));
     ui.remove.addEventListener('click', () => scene.removeSelected() && this.changed(true));
     ui.radius.addEventListener('input', () => scene.setRadius(Number(ui.radius.value)) && this.changed(true));
-    const c = ui.canvas;
-    c.addEventListener('pointerdown', (e) => this.pointerDown(e));
-    // A finger on a handle drags it; anywhere else it scrolls the page (the canvas's touch-action
-    // allows panning, and only a touch that starts on a handle cancels it).
-    c.addEventListener('touchstart', (e) => this.touchStart(e), { passive: false });
-    c.addEventListener('pointermove', (e) => this.pointerMove(e));
-    c.addEventListener('pointerup', (e) => scene.release(e.pointerId));
-    c.addEventListener('pointercancel', (e) => scene.release(e.pointerId));
-    c.addEventListener('keydown', (e) => this.keyDown(e));
-    c.addEventListener('focus', () => this.schedule());
-    c.addEventListener('blur', () => this.schedule());
+    wireCanvas(this);
   }
 
   fillSelects() {
@@ -295,54 +284,11 @@ export class IkDemo extends Base {
     if (!this.raf && this.isConnected) this.raf = requestAnimationFrame(() => this.frame());
   }
 
-  // ---- pointer and keys: the scene decides, the viewport converts -----------------------------
+  // ---- the viewport (pointer and keys are wired in ik/input.js) ---------------------------------
 
   /** The viewport for the canvas's current client rectangle. */
   viewport() {
     return this.vp.set(this.ui.canvas.getBoundingClientRect());
-  }
-
-  /** The handle under a client point, for a touch (wider tolerance), or null. */
-  touchHit(clientX, clientY) {
-    const vp = this.viewport();
-    return this.scene.hit(vp.toWorld(clientX, clientY), HIT_PX_TOUCH / vp.scale);
-  }
-
-  touchStart(e) {
-    const t = e.changedTouches[0];
-    if (this.primary && e.touches.length === 1 && t && this.touchHit(t.clientX, t.clientY)) e.preventDefault();
-  }
-
-  pointerDown(e) {
-    if (!this.primary || e.button > 0) return;
-    // A finger away from every handle is the page's (it scrolls): it does not move the target.
-    if (e.pointerType === 'touch' && !this.touchHit(e.clientX, e.clientY)) return;
-    const vp = this.viewport();
-    const tol = (e.pointerType === 'mouse' ? HIT_PX : HIT_PX_TOUCH) / vp.scale;
-    const moved = this.scene.press(vp.toWorld(e.clientX, e.clientY), tol, e.pointerId);
-    this.ui.canvas.setPointerCapture(e.pointerId);
-    if (e.pointerType === 'mouse') this.ui.canvas.focus({ preventScroll: true });
-    e.preventDefault();
-    this.changed(moved);
-  }
-
-  pointerMove(e) {
-    const vp = this.viewport();
-    const w = vp.toWorld(e.clientX, e.clientY);
-    const what = this.scene.dragTo(w, e.pointerId);
-    if (what) this.changed(what === 'obstacles');
-    else if (e.pointerType === 'mouse') {
-      const h = this.scene.hit(w, HIT_PX / vp.scale);
-      this.ui.canvas.dataset.cursor = !h ? '' : h.mode === 'radius' ? 'resize' : 'grab';
-    }
-  }
-
-  keyDown(e) {
-    const what = this.scene.key(e);
-    if (!what) return;
-    e.preventDefault();
-    e.stopPropagation(); // a used key is the canvas's: a host page (e.g. a book) must not act on it too
-    this.changed(what === 'obstacles');
   }
 
   /** Client pixel coordinates of a workspace point (metres); a test hook. */
