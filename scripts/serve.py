@@ -21,7 +21,9 @@ Prints "serving http://127.0.0.1:PORT/" once it accepts connections.
 
 import argparse
 import functools
+import gzip
 import http.server
+import io
 import os
 import sys
 import urllib.parse
@@ -37,6 +39,11 @@ IDLE_TIMEOUT_S = 10
 
 class HeadTooLarge(Exception):
     """The request line and headers together passed MAX_REQUEST_HEAD bytes."""
+
+
+# Served gzipped when the client accepts it; compressed once per file version.
+COMPRESSED = {".html", ".js", ".mjs", ".css", ".json", ".svg", ".wasm"}
+GZIP_CACHE = {}
 
 
 class LimitedReader:
@@ -112,7 +119,32 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         if not self.allowed(path):
             self.send_error(404, "File not found")
             return None
+        if self.wants_gzip(path):
+            return self.send_gzipped(path)
         return super().send_head()
+
+    def wants_gzip(self, path):
+        """Text and wasm files go gzipped to a client that accepts it (weights barely shrink)."""
+        accepted = self.headers.get("Accept-Encoding", "")
+        gz = any(part.split(";")[0].strip() == "gzip" for part in accepted.split(","))
+        return gz and os.path.isfile(path) and os.path.splitext(path)[1] in COMPRESSED
+
+    def send_gzipped(self, path):
+        st = os.stat(path)
+        key = (path, st.st_mtime_ns, st.st_size)
+        body = GZIP_CACHE.get(key)
+        if body is None:
+            with open(path, "rb") as f:
+                body = gzip.compress(f.read(), compresslevel=9, mtime=0)
+            GZIP_CACHE[key] = body
+        self.send_response(200)
+        self.send_header("Content-Type", self.guess_type(path))
+        self.send_header("Content-Encoding", "gzip")
+        self.send_header("Vary", "Accept-Encoding")
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Last-Modified", self.date_time_string(int(st.st_mtime)))
+        self.end_headers()
+        return io.BytesIO(body)
 
     def list_directory(self, path):
         self.send_error(404, "File not found")

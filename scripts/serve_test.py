@@ -4,10 +4,12 @@
 Serves a temporary folder (--www) holding a page, a folder without an index, a symlink that
 stays inside and one that leads out; then: NUL bytes and relative paths are 400, the outward
 symlink and traversal are 404, folders are never listed, oversized request lines and heads
-and request bodies are refused, idle connections are closed after the idle timeout, and the
+and request bodies are refused, idle connections are closed after the idle timeout, text and wasm go gzipped to a
+client that accepts gzip, and the
 server still answers afterwards. Exits non-zero on the first failed check.
 """
 
+import gzip
 import os
 import socket
 import subprocess
@@ -72,6 +74,14 @@ def main():
             line = server.stdout.readline()
             port = int(line.strip().rsplit(":", 1)[1].rstrip("/"))
             check("page", get(port, "/")[0], 200)
+            status, reply = request(port, b"GET /index.html HTTP/1.0\r\nAccept-Encoding: br, gzip\r\n\r\n")
+            head, _, body = reply.partition(b"\r\n\r\n")
+            check("gzip when accepted", (status, b"Content-Encoding: gzip" in head), (200, True))
+            check("gzip body is the file", gzip.decompress(body), b"<!doctype html><title>t</title>")
+            _, reply = get(port, "/index.html")
+            check("plain when gzip is not accepted", b"Content-Encoding" in reply.partition(b"\r\n\r\n")[0], False)
+            _, reply = request(port, b"GET /models/ours/m.safetensors HTTP/1.0\r\nAccept-Encoding: gzip\r\n\r\n")
+            check("weights stay plain", b"Content-Encoding" in reply.partition(b"\r\n\r\n")[0], False)
             check("file in a folder", get(port, "/models/ours/m.safetensors")[0], 200)
             check("symlink inside www", get(port, "/in-link.html")[0], 200)
             check("NUL byte in the path", get(port, "/index.html%00")[0], 400)
