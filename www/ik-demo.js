@@ -25,7 +25,8 @@ import { drawFrame } from './ik/draw.js';
 import { HeatMap } from './ik/heatmap.js';
 import { wireCanvas } from './ik/input.js';
 import { PACKED } from './ik/build.js';
-import { ensureWasm, loadModel, solveFrame, timeSolves } from './ik/models.js';
+import { ensureWasm, loadModel, solveFrame } from './ik/models.js';
+import { timeWhenRested } from './ik/timing.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
@@ -36,7 +37,6 @@ import { Viewport } from './ik/viewport.js';
 
 export { ORIGINS, TASKS, applyUrlParams };
 
-const TIME_IDLE_MS = 250; // the solve time is measured once the scene has rested this long
 const WORK_KEPT = 2000; // frame times kept for frameTimes()
 
 // Without a DOM (Node, server-side rendering) the class extends a stand-in and is not defined.
@@ -256,28 +256,8 @@ export class IkDemo extends Base {
   /** Something moved: redraw next frame; obstacles moved: the heat map is stale too. */
   changed(obstaclesMoved) {
     if (obstaclesMoved && this.hasAttribute('heatmap')) this.heat.request();
-    this.scheduleTiming();
+    timeWhenRested(this);
     this.schedule();
-  }
-
-  /**
-   * Times a batch of solves of the current scene once it has rested (models.js timeSolves): one
-   * solve is ~10–70 µs, below what performance.now() resolves on a page that is not cross-origin
-   * isolated, so a per-frame figure would be mostly timer noise.
-   */
-  scheduleTiming() {
-    clearTimeout(this.timer);
-    this.timer = setTimeout(() => {
-      this.timer = 0;
-      if (!this.primary || !this.isConnected) return;
-      const { scene } = this;
-      try {
-        this.timed = timeSolves(this.primary.solver, scene.goal, scene.obstacles(), this.refining);
-      } catch {
-        this.timed = null;
-      }
-      this.schedule();
-    }, TIME_IDLE_MS);
   }
 
   schedule() {

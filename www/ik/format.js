@@ -33,7 +33,7 @@ export function hypothesisText(head, heads, start) {
 
 /**
  * The solve time: `timed` is `{ us, n, ms }` from a batch of repeated solves (models.js
- * timeSolves), or null before the first batch (then no number is shown).
+ * timing.js timeSolves), or null before the first batch (then no number is shown).
  */
 export function timeText(timed, refined) {
   const what = refined ? ' (network + refinement)' : '';

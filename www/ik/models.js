@@ -113,23 +113,3 @@ export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}) 
   const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta) : null;
   return { sol, netSol, ghostSol };
 }
-
-/**
- * The time of one solve (µs), measured truly: the same solve repeated until at least `minMs` of
- * wall time has passed, so a coarse `performance.now()` (pages that are not cross-origin
- * isolated get 0.1–1 ms steps) still gives a per-solve figure within a few per cent.
- * `{ us, n, ms }`.
- */
-export function timeSolves(solver, goal, obstacles, refined, minMs = 8, maxN = 4000) {
-  const call = refined ? () => solver.solveRefined(goal[0], goal[1], obstacles).free() : () => solver.solve(goal[0], goal[1], obstacles).free();
-  call();
-  let n = 0;
-  const t0 = performance.now();
-  let ms = 0;
-  while (ms < minMs && n < maxN) {
-    for (let k = 0; k < 16; k++) call();
-    n += 16;
-    ms = performance.now() - t0;
-  }
-  return { us: (1000 * ms) / n, n, ms };
-}
