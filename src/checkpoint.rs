@@ -8,6 +8,7 @@ use safetensors::tensor::{Dtype, SafeTensors, View};
 use serde::{Deserialize, Serialize};
 
 use crate::arm::Arm;
+use crate::collision::CollisionModel;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
@@ -41,6 +42,16 @@ pub struct ModelMeta {
     pub joint_limit: Option<f32>,
     /// The task's static obstacles.
     pub static_obstacles: Vec<Circle>,
+    /// The task's fixed scene outside the encoding (absent before the whole-arm tasks: none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scene: Vec<Circle>,
+    /// Which parts of the arm it was trained to keep out of the obstacles (`"joints"`, the
+    /// paper's check, when absent).
+    #[serde(default)]
+    pub collision: CollisionModel,
+    /// Capsule radius of the links (metres) under the whole-arm model (0 when absent).
+    #[serde(default)]
+    pub link_radius: f32,
     /// The final Lagrange multipliers, in constraint order.
     pub multipliers: Vec<f32>,
     /// Where it came from: `ours`, `paper-recipe`, or `paper-checkpoint`.
@@ -67,6 +78,9 @@ impl ModelMeta {
             arm: Arm::default(),
             joint_limit: task.joint_limit(),
             static_obstacles: task.static_obstacles.clone(),
+            scene: task.scene.clone(),
+            collision: task.collision,
+            link_radius: task.link_radius,
             multipliers: Vec::new(),
             origin: origin.to_owned(),
             training: serde_json::Value::Null,
@@ -86,11 +100,19 @@ impl ModelMeta {
                 self.encoding
             ));
         }
-        if self.joint_limit != task.joint_limit() || self.static_obstacles != task.static_obstacles
+        if self.joint_limit != task.joint_limit()
+            || self.static_obstacles != task.static_obstacles
+            || self.scene != task.scene
         {
             return bad(format!(
                 "joint limit or static obstacles differ from task {}",
                 task.id
+            ));
+        }
+        if self.collision != task.collision {
+            return bad(format!(
+                "collision model {}, task {} uses {}",
+                self.collision, task.id, task.collision
             ));
         }
         if !self.multipliers.is_empty() && self.multipliers.len() != task.constraint_count() {
@@ -138,11 +160,7 @@ impl Model {
             .metadata()
             .as_ref()
             .and_then(|m| m.get(META_KEY))
-            .map(|json| {
-                serde_json::from_str::<ModelMeta>(json).map_err(|e| Error::BadMetadata {
-                    reason: format!("{META_KEY}: {e}"),
-                })
-            })
+            .map(|json| parse_meta(json))
             .transpose()?;
         let task_id = match (&ours, task) {
             (Some(m), Some(t)) if m.task != t => {
@@ -154,7 +172,11 @@ impl Model {
             (None, Some(t)) => t,
             (None, None) => return Err(Error::TaskRequired),
         };
-        let task_def = task_id.task();
+        let task_def = match &ours {
+            // The link radius is the model's (checked), the rest the task's own.
+            Some(m) => task_id.task().with_link_radius(m.link_radius)?,
+            None => task_id.task(),
+        };
 
         let mut tensors = HashMap::new();
         for (name, view) in st.tensors() {
@@ -255,10 +277,34 @@ impl Model {
         })
     }
 
-    /// The task definition this model solves.
+    /// The task definition this model solves (with the link radius it was trained for).
     pub fn task(&self) -> Task {
-        self.meta.task.task()
+        let task = self.meta.task.task();
+        Task {
+            link_radius: self.meta.link_radius,
+            ..task
+        }
     }
+}
+
+/// Parses our metadata, with a typed error for an unknown collision model.
+fn parse_meta(json: &str) -> Result<ModelMeta> {
+    let bad = |e: serde_json::Error| Error::BadMetadata {
+        reason: format!("{META_KEY}: {e}"),
+    };
+    let value: serde_json::Value = serde_json::from_str(json).map_err(bad)?;
+    match value.get("collision") {
+        None => {}
+        Some(serde_json::Value::String(name)) => {
+            name.parse::<CollisionModel>()?;
+        }
+        Some(other) => {
+            return Err(Error::UnknownCollisionModel {
+                found: other.to_string(),
+            })
+        }
+    }
+    serde_json::from_value(value).map_err(bad)
 }
 
 fn expect_shape(tensor: &str, found: Vec<usize>, expected: &[usize]) -> Result<()> {

@@ -611,7 +611,7 @@ mod tests {
             }
         }
         let paper = root.join("../shared/reference/paper-checkpoints");
-        for id in TaskId::ALL {
+        for id in TaskId::PAPER {
             let path = paper.join(format!("{id}.safetensors"));
             let Ok(bytes) = std::fs::read(&path) else {
                 eprintln!("note: {} absent, not checked", path.display());

@@ -2,6 +2,7 @@
 
 mod arm;
 mod checkpoint;
+mod collision;
 mod encoding;
 mod error;
 mod kernel;
@@ -19,12 +20,16 @@ pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{Model, ModelMeta, ENCODING, FORMAT, META_KEY, MULTIPLIERS};
+pub use collision::{
+    closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,
+    CollisionModel,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
 pub use error::{Error, Result};
 pub use kernel::Kernel;
-pub use metrics::{quantile, Outcome, Summary, Violations};
+pub use metrics::{link_crossings, quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use penalty::{
@@ -33,4 +38,4 @@ pub use penalty::{
 };
 pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
 pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
-pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};
+pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -10,6 +10,7 @@ use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
+use crate::collision::{segment_distance_tensor, CollisionModel};
 use crate::obstacle::Circle;
 use crate::task::{Problem, Task};
 use crate::Result;
@@ -57,7 +58,9 @@ pub fn position_term(ee: Vec2, goal: Vec2) -> f32 {
 }
 
 /// Constraint values g for one instance, in multiplier order: position term, then each
-/// limited joint, then each obstacle's checked points (obstacle-major).
+/// limited joint, then for each circle of [`Task::circles`] its checked parts (circle-major):
+/// the points p1, p2, end effector, or under the whole-arm model the links 1, 2, 3, with
+/// `v = −clearance`.
 pub fn constraint_values(
     task: &Task,
     arm: &Arm,
@@ -75,11 +78,11 @@ pub fn constraint_values(
                 .map(|&t| joint.apply(joint_limit_violation(t, max))),
         );
     }
-    for o in &problem.obstacles {
+    for circle in task.circles(problem) {
         g.extend(
-            points
-                .iter()
-                .map(|&p| obstacle.apply(obstacle_violation(p, &o.circle))),
+            task.collision
+                .clearances(&points, task.link_radius, circle)
+                .map(|c| obstacle.apply(-c)),
         );
     }
     g
@@ -87,8 +90,9 @@ pub fn constraint_values(
 
 /// The same values as [`constraint_values`] for a batch, differentiable in `theta`.
 ///
-/// `theta` `[N, DOF]`, `goal` `[N, 2]`, `obstacles` `[N, K, 3]` (x, y, r; K may be 0);
-/// returns `[N, task.constraint_count()]`.
+/// `theta` `[N, DOF]`, `goal` `[N, 2]`, `obstacles` `[N, K, 3]` (x, y, r; K may be 0) the
+/// problems' obstacles (the task's scene is appended here); returns
+/// `[N, task.constraint_count()]`.
 pub fn constraint_values_tensor(
     task: &Task,
     arm: &Arm,
@@ -108,20 +112,52 @@ pub fn constraint_values_tensor(
         let v = (theta.abs()? - max as f64)?;
         columns.push(joint.apply_tensor(&v)?);
     }
+    let obstacles = with_scene(task, obstacles)?;
     let k = obstacles.dim(1)?;
     if k > 0 {
-        // [N, K, 1] centre and radius against [N, 1, DOF] points -> [N, K, DOF].
+        // [N, K, 1] centre and radius against [N, 1, DOF] points or links -> [N, K, DOF].
         let cx = obstacles.narrow(2, 0, 1)?;
         let cy = obstacles.narrow(2, 1, 1)?;
         let r = obstacles.narrow(2, 2, 1)?;
         let px = x.unsqueeze(1)?;
         let py = y.unsqueeze(1)?;
-        let ddx = px.broadcast_sub(&cx)?;
-        let ddy = py.broadcast_sub(&cy)?;
-        // A tiny epsilon keeps the gradient of the norm finite when a point sits on a centre.
-        let dist = ((ddx.sqr()? + ddy.sqr()?)? + 1e-12)?.sqrt()?;
+        let dist = match task.collision {
+            CollisionModel::Joints => {
+                let ddx = px.broadcast_sub(&cx)?;
+                let ddy = py.broadcast_sub(&cy)?;
+                // A tiny epsilon keeps the gradient of the norm finite when a point sits on a centre.
+                ((ddx.sqr()? + ddy.sqr()?)? + 1e-12)?.sqrt()?
+            }
+            CollisionModel::Arm => {
+                // Link j runs from point j − 1 (the base for j = 0) to point j.
+                let start = |p: &Tensor| -> Result<Tensor> {
+                    let base = p.narrow(2, 0, 1)?.zeros_like()?;
+                    Ok(Tensor::cat(&[&base, &p.narrow(2, 0, DOF - 1)?], 2)?)
+                };
+                let (ax, ay) = (start(&px)?, start(&py)?);
+                let d = segment_distance_tensor((&ax, &ay), (&px, &py), (&cx, &cy))?;
+                (d - f64::from(task.link_radius))?
+            }
+        };
         let v = r.broadcast_sub(&dist)?;
         columns.push(obstacle.apply_tensor(&v)?.flatten_from(1)?);
     }
     Ok(Tensor::cat(&columns, D::Minus1)?)
+}
+
+/// `obstacles` `[N, K, 3]` with the task's scene appended: `[N, K + S, 3]`.
+fn with_scene(task: &Task, obstacles: &Tensor) -> Result<Tensor> {
+    if task.scene.is_empty() {
+        return Ok(obstacles.clone());
+    }
+    let n = obstacles.dim(0)?;
+    let values: Vec<f32> = task
+        .scene
+        .iter()
+        .flat_map(|c| [c.center.x, c.center.y, c.radius])
+        .collect();
+    let scene = Tensor::from_vec(values, (1, task.scene.len(), 3), obstacles.device())?
+        .broadcast_as((n, task.scene.len(), 3))?
+        .contiguous()?;
+    Ok(Tensor::cat(&[obstacles, &scene], 1)?)
 }

@@ -8,7 +8,7 @@ use crate::encoding::{decode, encode, INPUT_DIM};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
 use crate::metrics::Outcome;
-use crate::penalty::{joint_limit_violation, obstacle_violation};
+use crate::penalty::joint_limit_violation;
 use crate::task::{Problem, Task, TaskId};
 
 /// A solved problem: the angles, where they put the arm, and how well they do.
@@ -162,10 +162,12 @@ pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Pro
             .map(|&t| joint_limit_violation(t, max).max(0.0))
             .sum::<f32>();
     }
-    for o in &problem.obstacles {
-        violation += points
+    for circle in task.circles(problem) {
+        violation += task
+            .collision
+            .clearances(&points, task.link_radius, circle)
             .iter()
-            .map(|&p| obstacle_violation(p, &o.circle).max(0.0))
+            .map(|&c| (-c).max(0.0))
             .sum::<f32>();
     }
     (points[DOF - 1] - problem.goal).length() + VIOLATION_WEIGHT * violation

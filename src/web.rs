@@ -8,8 +8,10 @@ use glam::Vec2;
 use wasm_bindgen::prelude::*;
 
 use crate::arm::DOF;
+use crate::collision::segment_clearance;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
-use crate::error::Error;
+use crate::error::{finite, Error};
+use crate::metrics::link_crossings;
 use crate::obstacle::Circle;
 use crate::refine::RefineOptions;
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
@@ -72,9 +74,7 @@ impl Solver {
             .inner
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
-        Ok(Solution::from(
-            self.inner.solution(r.theta, &problem, r.start),
-        ))
+        Ok(self.wrap(self.inner.solution(r.theta, &problem, r.start), &problem))
     }
 
     /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
@@ -167,6 +167,27 @@ impl Solver {
         triples(&self.inner.task().static_obstacles)
     }
 
+    /// The task's fixed scene outside the encoding as `x, y, r` triples (metres): the circles
+    /// the non-convex shelf of `p-jl-shelf-arm` is made of (their union is the obstacle);
+    /// empty for other tasks. Checked after the static and dynamic obstacles.
+    #[wasm_bindgen(getter)]
+    pub fn scene(&self) -> Vec<f32> {
+        triples(&self.inner.task().scene)
+    }
+
+    /// What the model was trained to keep out of the obstacles: `"joints"` (the paper's
+    /// check of p1, p2 and the end effector) or `"arm"` (every link).
+    #[wasm_bindgen(getter, js_name = collisionModel)]
+    pub fn collision_model(&self) -> String {
+        self.inner.task().collision.name().to_owned()
+    }
+
+    /// Capsule radius of the links (metres) used by the whole-arm check.
+    #[wasm_bindgen(getter, js_name = linkRadius)]
+    pub fn link_radius(&self) -> f32 {
+        self.inner.task().link_radius
+    }
+
     /// How many dynamic obstacles `solve` accepts (4 for `p-jl-4d`, 0 otherwise).
     #[wasm_bindgen(getter, js_name = maxDynamicObstacles)]
     pub fn max_dynamic_obstacles(&self) -> usize {
@@ -210,7 +231,16 @@ impl Solver {
 
     /// Solves a checked problem; `solve` and any refined variant share this.
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
-        Ok(Solution::from(self.inner.solve(problem).map_err(js)?))
+        Ok(self.wrap(self.inner.solve(problem).map_err(js)?, problem))
+    }
+
+    /// A core solution of `problem` with its link crossings for JS.
+    fn wrap(&self, inner: CoreSolution, problem: &Problem) -> Solution {
+        let crossings = link_crossings(self.inner.task(), self.inner.arm(), &inner.theta, problem);
+        Solution {
+            inner,
+            crossings: crossings.iter().flatten().map(|&c| u8::from(c)).collect(),
+        }
     }
 
     /// Solutions for the goals at the cell centres of a grid over `[xmin, xmax, ymin, ymax]`.
@@ -293,15 +323,11 @@ impl Solver {
 
 /// A solved goal: angles, joint points, error and violated constraints.
 #[wasm_bindgen]
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Solution {
     inner: CoreSolution,
-}
-
-impl From<CoreSolution> for Solution {
-    fn from(inner: CoreSolution) -> Self {
-        Self { inner }
-    }
+    /// Per circle (static, dynamic, scene) one flag per link: 1 where the link overlaps it.
+    crossings: Vec<u8>,
 }
 
 #[wasm_bindgen]
@@ -335,7 +361,8 @@ impl Solution {
             .to_vec()
     }
 
-    /// 1 where checked point `j` (p1, p2, end effector) is inside an obstacle, else 0.
+    /// 1 where part `j` checked by the task's collision model (point p1, p2, end effector
+    /// under `"joints"`; link j + 1 under `"arm"`) overlaps an obstacle, else 0.
     #[wasm_bindgen(getter)]
     pub fn collision(&self) -> Vec<u8> {
         self.inner
@@ -346,10 +373,50 @@ impl Solution {
             .to_vec()
     }
 
-    /// Whether no constraint is violated.
+    /// 1 where checked point `j` (p1, p2, end effector) is inside an obstacle, else 0 (the
+    /// paper's check, whatever the model).
+    #[wasm_bindgen(getter, js_name = pointCollision)]
+    pub fn point_collision(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .point_collision
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// 1 where link `j` (0: base→p1, 1: p1→p2, 2: p2→end effector) overlaps an obstacle,
+    /// else 0 (the whole-arm check, whatever the model).
+    #[wasm_bindgen(getter, js_name = linkCollision)]
+    pub fn link_collision(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .link_collision
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// Which link crosses which obstacle: `circles × 3` flags, row `k` for circle `k` in the
+    /// order static obstacles, dynamic obstacles (as passed), then the task's `scene`; column
+    /// `j` for link `j`. 1 where the link (with the task's link radius) overlaps the circle.
+    #[wasm_bindgen(getter)]
+    pub fn crossings(&self) -> Vec<u8> {
+        self.crossings.clone()
+    }
+
+    /// Whether no constraint of the task's own model is violated (limits, and collisions as
+    /// its model checks them: a joints-only model can be "feasible" with a link through an
+    /// obstacle, see `wholeArmFree`).
     #[wasm_bindgen(getter)]
     pub fn feasible(&self) -> bool {
         self.inner.outcome.violations.none()
+    }
+
+    /// Whether no link overlaps any obstacle.
+    #[wasm_bindgen(getter, js_name = wholeArmFree)]
+    pub fn whole_arm_free(&self) -> bool {
+        !self.inner.outcome.violations.any_link_collision()
     }
 
     /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
@@ -400,4 +467,32 @@ pub fn input_dim() -> usize {
 #[wasm_bindgen]
 pub fn dof() -> usize {
     DOF
+}
+
+/// Signed clearance (metres) between the capsule of radius `link_radius` around the segment
+/// `(ax, ay)`–`(bx, by)` and the circle at `(cx, cy)` of radius `r`: negative where they
+/// overlap, zero where they touch (the core's whole-arm check, for drawing and tests).
+#[wasm_bindgen(js_name = segmentClearance)]
+#[allow(clippy::too_many_arguments)]
+pub fn segment_clearance_js(
+    ax: f32,
+    ay: f32,
+    bx: f32,
+    by: f32,
+    link_radius: f32,
+    cx: f32,
+    cy: f32,
+    r: f32,
+) -> Result<f32, JsError> {
+    for (what, v) in [("ax", ax), ("ay", ay), ("bx", bx), ("by", by)] {
+        finite(what, v).map_err(js)?;
+    }
+    let link_radius = crate::task::check_link_radius(link_radius).map_err(js)?;
+    let circle = Circle::try_new(Vec2::new(cx, cy), r).map_err(js)?;
+    Ok(segment_clearance(
+        Vec2::new(ax, ay),
+        Vec2::new(bx, by),
+        link_radius,
+        &circle,
+    ))
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
-use ldl_ik::{Architecture, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
+use ldl_ik::{Architecture, CollisionModel, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
 
 type Named = Vec<(String, Tensor)>;
 
@@ -162,6 +162,79 @@ fn bad_metadata_is_named() {
     assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
 }
 
+#[test]
+fn whole_arm_metadata_round_trips_and_bad_collision_or_link_radius_is_refused() {
+    let (meta, tensors) = fresh(TaskId::PJlShelfArm);
+    assert_eq!(meta.collision, CollisionModel::Arm);
+    let bytes = bytes_of(&meta, &tensors);
+    let model = Model::from_bytes(&bytes, None).unwrap();
+    assert_eq!(model.meta, meta);
+    assert_eq!(model.task(), TaskId::PJlShelfArm.task());
+    let json: serde_json::Value = serde_json::to_value(&meta).unwrap();
+    assert_eq!(json["collision"], "arm");
+
+    let edit = |key: &str, value: serde_json::Value| {
+        let mut j = json.clone();
+        j[key] = value;
+        Model::from_bytes(&with_meta_json(&bytes, &j.to_string()), None).unwrap_err()
+    };
+    let err = edit("collision", "capsules".into());
+    assert!(
+        matches!(&err, Error::UnknownCollisionModel { found } if found == "capsules"),
+        "{err}"
+    );
+    let err = edit("collision", 3.into());
+    assert!(matches!(err, Error::UnknownCollisionModel { .. }), "{err}");
+    // The task's own model, not the other one.
+    let err = edit("collision", "joints".into());
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+    let err = edit("link_radius", (-0.01).into());
+    assert!(
+        matches!(
+            err,
+            Error::OutOfRange {
+                what: "link radius",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    // serde_json writes a non-finite float as null, which is no radius at all.
+    let err = edit("link_radius", serde_json::Value::Null);
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+    // A paper task's file without the key is the paper's check.
+    let (meta, tensors) = fresh(TaskId::PJl4d);
+    let mut j = serde_json::to_value(&meta).unwrap();
+    j.as_object_mut().unwrap().remove("collision");
+    let m = Model::from_bytes(
+        &with_meta_json(&bytes_of(&meta, &tensors), &j.to_string()),
+        None,
+    )
+    .unwrap();
+    assert_eq!(m.meta.collision, CollisionModel::Joints);
+}
+
+#[test]
+fn link_radius_and_task_names_are_checked() {
+    let task = TaskId::PJl4dArm.task();
+    for bad in [-1e-3, f32::NAN, f32::INFINITY, 11.0] {
+        assert!(task.clone().with_link_radius(bad).is_err(), "{bad}");
+    }
+    assert!(matches!(
+        task.clone().with_link_radius(f32::NAN),
+        Err(Error::NonFinite { .. })
+    ));
+    assert_eq!(task.clone().with_link_radius(0.1).unwrap().link_radius, 0.1);
+    let err = "p-jl-4d-links".parse::<TaskId>().unwrap_err();
+    assert!(matches!(err, Error::UnknownTask { .. }), "{err}");
+    assert!(err.to_string().contains("p-jl-shelf-arm"), "{err}");
+    for id in TaskId::ALL {
+        assert_eq!(id.name().parse::<TaskId>().unwrap(), id);
+    }
+    let err = "capsule".parse::<CollisionModel>().unwrap_err();
+    assert!(matches!(err, Error::UnknownCollisionModel { .. }), "{err}");
+}
+
 /// Rewrites the `ldl_ik` metadata string of a safetensors file.
 fn with_meta_json(bytes: &[u8], json: &str) -> Vec<u8> {
     let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
@@ -206,7 +279,7 @@ fn the_papers_checkpoints_load_into_the_paper_architecture() {
         eprintln!("SKIPPED: paper checkpoints not found at {}", dir.display());
         return;
     }
-    for id in TaskId::ALL {
+    for id in TaskId::PAPER {
         let bytes = std::fs::read(dir.join(format!("{id}.safetensors"))).unwrap();
         let m = Model::from_bytes(&bytes, Some(id)).unwrap();
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);

@@ -21,13 +21,16 @@ fn series_color(i: usize) -> RGBColor {
 pub fn constraint_name(task: TaskId, j: usize) -> String {
     let t = task.task();
     let joints = if t.limits_enforced { 3 } else { 0 };
-    const POINTS: [&str; 3] = ["p1", "p2", "ee"];
+    let parts: [&str; 3] = match t.collision {
+        ldl_ik::CollisionModel::Joints => ["p1", "p2", "ee"],
+        ldl_ik::CollisionModel::Arm => ["link1", "link2", "link3"],
+    };
     match j {
         0 => "position".to_owned(),
         j if j <= joints => format!("θ{} limit", j - 1),
         j => {
             let k = j - 1 - joints;
-            format!("obst{} {}", k / 3 + 1, POINTS[k % 3])
+            format!("obst{} {}", k / 3 + 1, parts[k % 3])
         }
     }
 }

@@ -36,7 +36,7 @@ pub struct Validation {
     pub err_cm_median: f64,
     /// Instances with any joint past its limit (%), if the task has limits.
     pub jl_pct: Option<f64>,
-    /// Instances with any checked point inside an obstacle (%), if the task has obstacles.
+    /// Instances colliding under the task's model (%), if the task has obstacles.
     pub collision_pct: Option<f64>,
     /// Per constraint (multiplier order, position first: error > 1 cm) the violation rate (%).
     pub violation_pct: Vec<f64>,
@@ -52,7 +52,7 @@ impl Objective {
         if task.limits_enforced {
             margins.extend([settings.margin_joint; DOF]);
         }
-        margins.extend(vec![settings.margin_obstacle; DOF * task.obstacle_count()]);
+        margins.extend(vec![settings.margin_obstacle; DOF * task.circle_count()]);
         Self {
             task,
             arm: Arm::default(),
@@ -229,7 +229,7 @@ impl Objective {
             err_cm_mean: mean,
             err_cm_median: ldl_ik::quantile(&errors, 0.5),
             jl_pct: (joints > 0).then(|| pct(jl)),
-            collision_pct: (self.task.obstacle_count() > 0).then(|| pct(col)),
+            collision_pct: (self.task.circle_count() > 0).then(|| pct(col)),
             violation_pct: violated.into_iter().map(pct).collect(),
             dual_signal: signal,
         })
