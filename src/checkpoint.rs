@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::arm::Arm;
 use crate::collision::CollisionModel;
+use crate::constraint::Constraints;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
@@ -115,12 +116,12 @@ impl ModelMeta {
                 self.collision, task.id, task.collision
             ));
         }
-        if !self.multipliers.is_empty() && self.multipliers.len() != task.constraint_count() {
+        let constraints = Constraints::of(task).len();
+        if !self.multipliers.is_empty() && self.multipliers.len() != constraints {
             return bad(format!(
-                "{} multipliers, task {} has {} constraints",
+                "{} multipliers, task {} has {constraints} constraints",
                 self.multipliers.len(),
                 task.id,
-                task.constraint_count()
             ));
         }
         if self
@@ -223,7 +224,11 @@ impl Model {
         }
         let multipliers = match tensors.get(MULTIPLIERS) {
             Some((shape, values)) => {
-                expect_shape(MULTIPLIERS, shape.clone(), &[task_def.constraint_count()])?;
+                expect_shape(
+                    MULTIPLIERS,
+                    shape.clone(),
+                    &[Constraints::of(&task_def).len()],
+                )?;
                 values.clone()
             }
             None => Vec::new(),

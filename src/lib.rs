@@ -3,6 +3,7 @@
 mod arm;
 mod checkpoint;
 mod collision;
+mod constraint;
 mod encoding;
 mod error;
 mod kernel;
@@ -24,18 +25,19 @@ pub use collision::{
     closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,
     CollisionModel,
 };
+pub use constraint::{
+    constraint_values, constraint_values_tensor, score_of, selection_score, Constraint,
+    Constraints, Part, VIOLATION_WEIGHT,
+};
 pub use encoding::{
     decode, encode, encode_batch, INPUT_DIM, MAX_OBSTACLES, OBSTACLE_WIDTH, STATIC_PAD,
 };
 pub use error::{Error, Result};
 pub use kernel::Kernel;
-pub use metrics::{link_crossings, quantile, Outcome, Summary, Violations};
+pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
-pub use penalty::{
-    constraint_values, constraint_values_tensor, joint_limit_violation, obstacle_violation,
-    position_term, Slopes,
-};
-pub use refine::{mirrored, refine, Method, RefineOptions, Refined, HOME_POSE};
-pub use solver::{selection_score, Solution, Solver, VIOLATION_WEIGHT};
+pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
+pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
+pub use solver::{Solution, Solver};
 pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -94,25 +94,6 @@ impl Outcome {
     }
 }
 
-/// Which link overlaps which circle: per circle of [`Task::circles`] (problem's obstacles,
-/// then the task's scene), one flag per link (with the task's link radius), whatever the
-/// task's collision model, so a joints-only model's answer is judged as a whole arm too.
-pub fn link_crossings(
-    task: &Task,
-    arm: &Arm,
-    theta: &[f32; DOF],
-    problem: &Problem,
-) -> Vec<[bool; DOF]> {
-    let points = arm.joint_positions(theta);
-    task.circles(problem)
-        .map(|circle| {
-            CollisionModel::Arm
-                .clearances(&points, task.link_radius, circle)
-                .map(|c| c < 0.0)
-        })
-        .collect()
-}
-
 /// The evaluation summary; field names are the `eval --json` keys.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {

@@ -10,6 +10,7 @@
 //! [`Outcome`], so "converged" here means "succeeds" there; only the 3 × 3 solve is f64.
 
 use std::f32::consts::PI;
+use std::fmt;
 
 use glam::Vec2;
 use rand::{Rng, SeedableRng};
@@ -18,11 +19,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
 use crate::collision::{closest_fraction, link_segments, CollisionModel};
-use crate::encoding::{encode, INPUT_DIM};
+use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::Circle;
-use crate::solver::{selection_score, Solver};
 use crate::task::{Problem, Task};
 
 /// The fixed start of the numerical baseline (radians): bent, away from the straight-arm
@@ -128,10 +128,55 @@ pub struct Refined {
     pub success: bool,
     /// Iterations used over all starts.
     pub iterations: usize,
-    /// The start it came from: an index into the given starts, or beyond them the random
-    /// restarts. For [`Solver::solve_refined`], `h < heads` is head `h`, `heads + h` its
-    /// [`mirrored`] pose, `2·heads` and more the random restarts.
-    pub start: usize,
+    /// The start the answer came from.
+    pub start: Start,
+    /// For [`Solver::solve_refined`](crate::Solver::solve_refined), the hypothesis the network alone would have chosen
+    /// (the one [`Solver::solve`](crate::Solver::solve) returns); `None` for [`refine`].
+    pub head: Option<usize>,
+}
+
+/// Where a refined answer started from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Start {
+    /// `starts[k]` of [`refine`].
+    Given(usize),
+    /// The network's hypothesis (head) `h` ([`Solver::solve_refined`](crate::Solver::solve_refined)).
+    Hypothesis(usize),
+    /// The [`mirrored`] pose of hypothesis `h`.
+    Mirror(usize),
+    /// Random restart `k` (0-based), tried after every other start failed.
+    Restart(usize),
+}
+
+impl Start {
+    /// The kind of start as one word: `given`, `hypothesis`, `mirror` or `restart`.
+    pub fn kind(self) -> &'static str {
+        match self {
+            Start::Given(_) => "given",
+            Start::Hypothesis(_) => "hypothesis",
+            Start::Mirror(_) => "mirror",
+            Start::Restart(_) => "restart",
+        }
+    }
+
+    /// The 0-based index within its kind.
+    pub fn index(self) -> usize {
+        match self {
+            Start::Given(k) | Start::Hypothesis(k) | Start::Mirror(k) | Start::Restart(k) => k,
+        }
+    }
+}
+
+/// 1-based and readable: `start 1`, `hypothesis 2`, `mirror of hypothesis 2`, `restart 3`.
+impl fmt::Display for Start {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Start::Given(k) => write!(f, "start {}", k + 1),
+            Start::Hypothesis(h) => write!(f, "hypothesis {}", h + 1),
+            Start::Mirror(h) => write!(f, "mirror of hypothesis {}", h + 1),
+            Start::Restart(k) => write!(f, "restart {}", k + 1),
+        }
+    }
 }
 
 /// Refines `starts` in order (then random restarts) until one succeeds; otherwise returns
@@ -159,7 +204,7 @@ pub fn refine(
 
 /// [`refine`] over `count` starts made on demand by `start(k)` (finite, checked by the
 /// caller), so that starts never needed are never made.
-fn refine_starts(
+pub(crate) fn refine_starts(
     task: &Task,
     arm: &Arm,
     problem: &Problem,
@@ -183,7 +228,7 @@ fn refine_starts(
     };
     let mut rng: Option<ChaCha8Rng> = None;
     let mut used = 0;
-    let mut best: Option<(f32, [f32; DOF], usize)> = None;
+    let mut best: Option<(f32, [f32; DOF], Start)> = None;
     for k in 0..count + options.restarts {
         let (theta, budget) = if k < count {
             (start(k), options.iterations)
@@ -195,163 +240,21 @@ fn refine_starts(
         };
         let (theta, iterations, converged) = lm.run(theta, budget);
         used += iterations;
+        let from = if k < count {
+            Start::Given(k)
+        } else {
+            Start::Restart(k - count)
+        };
         if converged {
-            return Ok(lm.result(theta, used, k));
+            return Ok(lm.result(theta, used, from));
         }
         let score = selection_score(task, arm, &theta, problem);
         if best.is_none_or(|(s, _, _)| score < s) {
-            best = Some((score, theta, k));
+            best = Some((score, theta, from));
         }
     }
-    let (_, theta, k) = best.expect("invariant: at least one start was refined");
-    Ok(lm.result(theta, used, k))
-}
-
-/// Output values of one problem that [`Solver::solve_refined`] keeps on the stack (eight
-/// heads); a model with more heads uses the heap.
-const STACK_OUTPUTS: usize = 8 * DOF;
-
-impl Solver {
-    /// Solves with the network, then refines its hypotheses best first (by
-    /// [`selection_score`]), then their [`mirrored`] poses and, if none succeeds, random restarts.
-    pub fn solve_refined_batch(
-        &self,
-        problems: &[Problem],
-        options: &RefineOptions,
-    ) -> Result<Vec<Refined>> {
-        if problems.is_empty() {
-            return Ok(Vec::new());
-        }
-        let mut rows = Vec::with_capacity(problems.len() * INPUT_DIM);
-        for p in problems {
-            rows.extend_from_slice(&encode(self.task(), p)?);
-        }
-        let raw = self.forward_raw(&rows)?;
-        let outputs = raw.len() / problems.len();
-        problems
-            .iter()
-            .zip(raw.chunks_exact(outputs))
-            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options))
-            .collect()
-    }
-
-    /// [`Solver::solve_refined_batch`] for one problem, without allocating for models of up
-    /// to eight heads (the path a live page or a control loop takes).
-    pub fn solve_refined(&self, problem: &Problem, options: &RefineOptions) -> Result<Refined> {
-        let row = encode(self.task(), problem)?;
-        let outputs = self.model().meta.architecture.heads * DOF;
-        let mut stack = [0f32; STACK_OUTPUTS];
-        let mut heap = Vec::new();
-        let hyps = if outputs <= STACK_OUTPUTS {
-            &mut stack[..outputs]
-        } else {
-            heap.resize(outputs, 0.0);
-            &mut heap[..]
-        };
-        self.forward_raw_into(&row, hyps)?;
-        self.refine_hypotheses(problem, hyps, options)
-    }
-
-    /// Refines one problem's raw network outputs (`heads × DOF` angles).
-    fn refine_hypotheses(
-        &self,
-        problem: &Problem,
-        hyps: &[f32],
-        options: &RefineOptions,
-    ) -> Result<Refined> {
-        for &v in hyps {
-            finite("network output angle", v)?;
-        }
-        let heads = hyps.len() / DOF;
-        let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
-        // Heads best first, each scored once.
-        let mut order: Vec<(f32, usize)> = Vec::new();
-        if heads > 1 {
-            order.extend((0..heads).map(|h| {
-                let score = selection_score(self.task(), self.arm(), &head(h), problem);
-                (score, h)
-            }));
-            order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        }
-        let ranked = |k: usize| order.get(k).map_or(k, |&(_, h)| h);
-        let start = |k: usize| {
-            if k < heads {
-                head(ranked(k))
-            } else {
-                mirrored(&head(ranked(k - heads)), problem.goal)
-            }
-        };
-        let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
-        if r.start < heads {
-            r.start = ranked(r.start);
-        } else if r.start < 2 * heads {
-            r.start = heads + ranked(r.start - heads);
-        }
-        Ok(r)
-    }
-}
-
-/// The ways of solving that `trainer compare` sets side by side, in its table's order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// The network alone ([`Solver::solve`]).
-    Network,
-    /// The network, then refinement ([`Solver::solve_refined`], [`RefineOptions::NETWORK`]).
-    NetworkRefined,
-    /// A compact network (`www/models/compact`), then the same refinement: the fast path.
-    CompactRefined,
-    /// The numerical method alone from [`HOME_POSE`], no restarts ([`RefineOptions::NUMERICAL`]).
-    FixedPose,
-    /// The numerical method from [`HOME_POSE`], then random restarts ([`RefineOptions::NUMERICAL`]).
-    Restarts,
-}
-
-impl Method {
-    /// All five, in table order.
-    pub const ALL: [Method; 5] = [
-        Method::Network,
-        Method::NetworkRefined,
-        Method::CompactRefined,
-        Method::FixedPose,
-        Method::Restarts,
-    ];
-
-    /// A short stable name (`network+refine`), used as a key in timing files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Network => "network",
-            Method::NetworkRefined => "network+refine",
-            Method::CompactRefined => "compact+refine",
-            Method::FixedPose => "numerical-fixed",
-            Method::Restarts => "numerical-restarts",
-        }
-    }
-
-    /// Whether [`Method::solve`] should be given the compact model rather than the main one.
-    pub fn uses_compact_model(self) -> bool {
-        self == Method::CompactRefined
-    }
-
-    /// Solves `problem` this way with `solver`: the main model, or the compact one if
-    /// [`Method::uses_compact_model`] (the numerical ones use only its task and arm).
-    pub fn solve(self, solver: &Solver, problem: &Problem) -> Result<Outcome> {
-        let (task, arm) = (solver.task(), solver.arm());
-        Ok(match self {
-            Method::Network => solver.solve(problem)?.outcome,
-            Method::NetworkRefined | Method::CompactRefined => {
-                solver
-                    .solve_refined(problem, &RefineOptions::NETWORK)?
-                    .outcome
-            }
-            Method::FixedPose => {
-                let options = RefineOptions::NUMERICAL.without_restarts();
-                refine(task, arm, problem, &[HOME_POSE], &options)?.outcome
-            }
-            Method::Restarts => {
-                refine(task, arm, problem, &[HOME_POSE], &RefineOptions::NUMERICAL)?.outcome
-            }
-        })
-    }
+    let (_, theta, from) = best.expect("invariant: at least one start was refined");
+    Ok(lm.result(theta, used, from))
 }
 
 /// `theta` reflected across the line from the base through `goal`: the same end-effector
@@ -411,7 +314,7 @@ impl Lm<'_> {
     }
 
     /// Scores the final angles.
-    fn result(&self, theta: [f32; DOF], iterations: usize, start: usize) -> Refined {
+    fn result(&self, theta: [f32; DOF], iterations: usize, start: Start) -> Refined {
         let outcome = Outcome::of(self.task, self.arm, &theta, self.problem);
         Refined {
             theta,
@@ -419,6 +322,7 @@ impl Lm<'_> {
             success: outcome.success(self.options.tolerance_m),
             iterations,
             start,
+            head: None,
         }
     }
 

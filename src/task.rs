@@ -288,12 +288,6 @@ impl Task {
         self.obstacle_count() + self.scene.len()
     }
 
-    /// Constraints per instance: position, one per limited joint, one per circle and checked
-    /// part (point or link).
-    pub fn constraint_count(&self) -> usize {
-        1 + if self.limits_enforced { DOF } else { 0 } + DOF * self.circle_count()
-    }
-
     /// Every circle a solution of `problem` must avoid, in constraint order: the problem's
     /// obstacles (static, then dynamic), then the task's scene.
     pub fn circles<'a>(&'a self, problem: &'a Problem) -> impl Iterator<Item = &'a Circle> + 'a {

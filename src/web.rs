@@ -8,14 +8,14 @@ use glam::Vec2;
 use wasm_bindgen::prelude::*;
 
 use crate::arm::DOF;
-use crate::collision::segment_clearance;
+use crate::collision::{segment_clearance, CollisionModel};
+use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
 use crate::error::{finite, Error};
-use crate::metrics::link_crossings;
 use crate::obstacle::Circle;
-use crate::refine::RefineOptions;
+use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
-use crate::task::{Problem, TaskId};
+use crate::task::{Problem, Task, TaskId};
 
 /// Values per obstacle on the JS side: x, y, r (metres).
 const TRIPLE: usize = 3;
@@ -74,7 +74,11 @@ impl Solver {
             .inner
             .solve_refined(&problem, &RefineOptions::default())
             .map_err(js)?;
-        Ok(self.wrap(self.inner.solution(r.theta, &problem, r.start), &problem))
+        Ok(Solution::new(
+            self.inner.refined_solution(&r, &problem),
+            self.inner.task(),
+            &problem,
+        ))
     }
 
     /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
@@ -91,7 +95,7 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Vec<f32>, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (_, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
         Ok(solutions.iter().map(|s| s.outcome.error_m).collect())
     }
 
@@ -108,8 +112,13 @@ impl Solver {
         nx: u32,
         ny: u32,
     ) -> Result<Grid, JsError> {
-        let solutions = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let (problems, solutions) = self.grid(obstacles, [xmin, xmax, ymin, ymax], nx, ny)?;
+        let reach = self.inner.arm().reach();
         Ok(Grid {
+            reachable: problems
+                .iter()
+                .map(|p| u8::from(p.goal.length() <= reach))
+                .collect(),
             errors: solutions.iter().map(|s| s.outcome.error_m).collect(),
             violated: solutions
                 .iter()
@@ -154,11 +163,18 @@ impl Solver {
         self.inner.model().meta.architecture.parameters()
     }
 
-    /// The final Lagrange multipliers in constraint order: position, one per limited joint,
-    /// then three per obstacle (p1, p2, end effector). Empty if the file has none.
+    /// The final Lagrange multipliers, one per entry of `constraintNames`, in that order.
+    /// Empty if the file has none.
     #[wasm_bindgen(getter)]
     pub fn multipliers(&self) -> Vec<f32> {
         self.inner.model().meta.multipliers.clone()
+    }
+
+    /// The task's constraints in multiplier order (`position`, `joint 1 limit`, …,
+    /// `p1 in obstacle 1`, …, `hand in obstacle 4`), for labelling `multipliers`.
+    #[wasm_bindgen(getter, js_name = constraintNames)]
+    pub fn constraint_names(&self) -> Vec<String> {
+        Constraints::of(self.inner.task()).names()
     }
 
     /// The task's static obstacles as `x, y, r` triples (metres).
@@ -206,6 +222,12 @@ impl Solver {
         self.inner.task().joint_limit()
     }
 
+    /// How far the arm reaches (metres): the sum of its link lengths.
+    #[wasm_bindgen(getter)]
+    pub fn reach(&self) -> f32 {
+        self.inner.arm().reach()
+    }
+
     /// Link lengths (metres), base to tip.
     #[wasm_bindgen(getter, js_name = linkLengths)]
     pub fn link_lengths(&self) -> Vec<f32> {
@@ -229,18 +251,13 @@ impl Solver {
             .map_err(js)
     }
 
-    /// Solves a checked problem; `solve` and any refined variant share this.
+    /// Solves a checked problem with the network alone.
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
-        Ok(self.wrap(self.inner.solve(problem).map_err(js)?, problem))
-    }
-
-    /// A core solution of `problem` with its link crossings for JS.
-    fn wrap(&self, inner: CoreSolution, problem: &Problem) -> Solution {
-        let crossings = link_crossings(self.inner.task(), self.inner.arm(), &inner.theta, problem);
-        Solution {
-            inner,
-            crossings: crossings.iter().flatten().map(|&c| u8::from(c)).collect(),
-        }
+        Ok(Solution::new(
+            self.inner.solve(problem).map_err(js)?,
+            self.inner.task(),
+            problem,
+        ))
     }
 
     /// Solutions for the goals at the cell centres of a grid over `[xmin, xmax, ymin, ymax]`.
@@ -250,7 +267,7 @@ impl Solver {
         bounds: [f32; 4],
         nx: u32,
         ny: u32,
-    ) -> Result<Vec<CoreSolution>, JsError> {
+    ) -> Result<(Vec<Problem>, Vec<CoreSolution>), JsError> {
         for (what, v) in ["xmin", "xmax", "ymin", "ymax"].into_iter().zip(bounds) {
             if !v.is_finite() {
                 return Err(js(Error::NonFinite { what, value: v }));
@@ -279,7 +296,8 @@ impl Solver {
                 problems.push(task.problem(goal, &dynamic).map_err(js)?);
             }
         }
-        self.inner.solve_batch(&problems).map_err(js)
+        let solutions = self.inner.solve_batch(&problems).map_err(js)?;
+        Ok((problems, solutions))
     }
 
     /// Parses `x, y, r` triples into circles, with messages that name the obstacle.
@@ -326,8 +344,46 @@ impl Solver {
 #[derive(Clone, Debug)]
 pub struct Solution {
     inner: CoreSolution,
-    /// Per circle (static, dynamic, scene) one flag per link: 1 where the link overlaps it.
-    crossings: Vec<u8>,
+    /// Bit `k` set where a checked point is inside obstacle `k` of the problem (static first).
+    hits: u8,
+    /// Obstacles of the problem (at most `MAX_OBSTACLES`).
+    obstacles: u8,
+    /// Bit `DOF·k + j` set where link `j` overlaps circle `k` of the problem's obstacles and
+    /// then the task's scene (the whole-arm check, whatever the model).
+    crossings: u128,
+    /// Circles checked: the problem's obstacles and the task's scene.
+    circles: u8,
+}
+
+impl Solution {
+    /// A core solution with, per obstacle of `problem`, whether a checked point is inside it,
+    /// and per circle (obstacles, then `task`'s scene) which links overlap it.
+    fn new(inner: CoreSolution, task: &Task, problem: &Problem) -> Self {
+        let hits = problem
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| inner.points.iter().any(|&p| o.circle.contains(p)))
+            .fold(0u8, |bits, (k, _)| bits | (1 << k));
+        let mut crossings = 0u128;
+        let mut circles = 0u8;
+        for (k, circle) in task.circles(problem).enumerate() {
+            let links = CollisionModel::Arm.clearances(&inner.points, task.link_radius, circle);
+            for (j, c) in links.into_iter().enumerate() {
+                if c < 0.0 {
+                    crossings |= 1 << (DOF * k + j);
+                }
+            }
+            circles += 1;
+        }
+        Self {
+            inner,
+            hits,
+            obstacles: problem.obstacles.len() as u8,
+            crossings,
+            circles,
+        }
+    }
 }
 
 #[wasm_bindgen]
@@ -402,7 +458,16 @@ impl Solution {
     /// `j` for link `j`. 1 where the link (with the task's link radius) overlaps the circle.
     #[wasm_bindgen(getter)]
     pub fn crossings(&self) -> Vec<u8> {
-        self.crossings.clone()
+        (0..DOF * usize::from(self.circles))
+            .map(|b| ((self.crossings >> b) & 1) as u8)
+            .collect()
+    }
+
+    /// Per obstacle of the problem (static ones first, then the dynamic ones as passed): 1 where
+    /// a checked point (p1, p2, end effector) is inside it, else 0.
+    #[wasm_bindgen(getter, js_name = obstacleHits)]
+    pub fn obstacle_hits(&self) -> Vec<u8> {
+        (0..self.obstacles).map(|k| (self.hits >> k) & 1).collect()
     }
 
     /// Whether no constraint of the task's own model is violated (limits, and collisions as
@@ -419,11 +484,36 @@ impl Solution {
         !self.inner.outcome.violations.any_link_collision()
     }
 
-    /// Which of the network's hypotheses was chosen; after `solveRefined`, the start the
-    /// refinement succeeded from (the heads first, numbers past them are its further starts).
+    /// Which of the network's hypotheses it chose (0-based, below `hypotheses`); after
+    /// `solveRefined` too, where `start` says what the refinement started from.
     #[wasm_bindgen(getter)]
     pub fn head(&self) -> usize {
         self.inner.head
+    }
+
+    /// How many hypotheses the network proposes per goal.
+    #[wasm_bindgen(getter)]
+    pub fn hypotheses(&self) -> usize {
+        self.inner.hypotheses
+    }
+
+    /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
+    /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
+    #[wasm_bindgen(getter)]
+    pub fn start(&self) -> Option<String> {
+        self.inner.start.map(|s| s.to_string())
+    }
+
+    /// The kind of `start`: `hypothesis`, `mirror` or `restart`; `undefined` after `solve`.
+    #[wasm_bindgen(getter, js_name = startKind)]
+    pub fn start_kind(&self) -> Option<String> {
+        self.inner.start.map(|s| s.kind().to_owned())
+    }
+
+    /// The 0-based index of `start` within its kind (a hypothesis, or a restart's number).
+    #[wasm_bindgen(getter, js_name = startIndex)]
+    pub fn start_index(&self) -> Option<usize> {
+        self.inner.start.map(Start::index)
     }
 }
 
@@ -433,6 +523,7 @@ impl Solution {
 pub struct Grid {
     errors: Vec<f32>,
     violated: Vec<u8>,
+    reachable: Vec<u8>,
 }
 
 #[wasm_bindgen]
@@ -447,6 +538,12 @@ impl Grid {
     #[wasm_bindgen(getter)]
     pub fn violated(&self) -> Vec<u8> {
         self.violated.clone()
+    }
+
+    /// 1 where the cell's goal is within the arm's reach (the sum of its link lengths), else 0.
+    #[wasm_bindgen(getter)]
+    pub fn reachable(&self) -> Vec<u8> {
+        self.reachable.clone()
     }
 }
 

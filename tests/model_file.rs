@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
-use ldl_ik::{Architecture, CollisionModel, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS};
+use ldl_ik::{
+    Architecture, CollisionModel, Constraints, Error, Mlp, Model, ModelMeta, TaskId, MULTIPLIERS,
+};
 
 type Named = Vec<(String, Tensor)>;
 
@@ -32,10 +34,10 @@ fn fresh(task: TaskId) -> (ModelMeta, Vec<(String, Tensor)>) {
     let t = task.task();
     tensors.push((
         MULTIPLIERS.into(),
-        Tensor::ones(t.constraint_count(), DType::F32, &Device::Cpu).unwrap(),
+        Tensor::ones(Constraints::of(&t).len(), DType::F32, &Device::Cpu).unwrap(),
     ));
     let mut meta = ModelMeta::for_task(&t, tiny(), "ours");
-    meta.multipliers = vec![1.0; t.constraint_count()];
+    meta.multipliers = vec![1.0; Constraints::of(&t).len()];
     (meta, tensors)
 }
 
@@ -275,14 +277,17 @@ fn paper_dir() -> PathBuf {
 #[test]
 fn the_papers_checkpoints_load_into_the_paper_architecture() {
     let dir = paper_dir();
-    if !dir.is_dir() {
-        eprintln!("SKIPPED: paper checkpoints not found at {}", dir.display());
-        return;
-    }
+    assert!(
+        dir.is_dir(),
+        "the paper's checkpoints folder {} is missing (CI has it; locally link the shared \
+         reference next to the repository)",
+        dir.display()
+    );
     for id in TaskId::PAPER {
-        let bytes = std::fs::read(dir.join(format!("{id}.safetensors"))).unwrap();
+        let path = dir.join(format!("{id}.safetensors"));
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let m = Model::from_bytes(&bytes, Some(id)).unwrap();
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);
-        assert_eq!(m.meta.multipliers.len(), id.task().constraint_count());
+        assert_eq!(m.meta.multipliers.len(), Constraints::of(&id.task()).len());
     }
 }

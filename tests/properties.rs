@@ -7,7 +7,8 @@ use glam::Vec2;
 use ldl_ik::{
     closest_fraction, constraint_values, constraint_values_tensor, decode, encode,
     joint_limit_violation, link_segments, obstacle_violation, segment_clearance, segment_distance,
-    segment_distance_tensor, Arm, Circle, CollisionModel, Outcome, Slopes, TaskId, DOF,
+    segment_distance_tensor, Arm, Circle, CollisionModel, Constraints, Outcome, Slopes, TaskId,
+    DOF,
 };
 use proptest::prelude::*;
 
@@ -115,7 +116,7 @@ proptest! {
             ).unwrap().to_vec2::<f32>().unwrap();
             for (i, inst) in instances.iter().enumerate() {
                 let s = constraint_values(&task, &arm, &thetas[i], &inst.problem, task.joint_slopes, task.obstacle_slopes);
-                prop_assert_eq!(s.len(), task.constraint_count());
+                prop_assert_eq!(s.len(), Constraints::of(&task).len());
                 for (a, b) in s.iter().zip(&g[i]) {
                     prop_assert!((a - b).abs() < 1e-4 * (1.0 + a.abs()), "{id}: {a} vs {b}");
                 }
@@ -220,7 +221,7 @@ proptest! {
             let goal = Tensor::from_vec(inst.problem.goal.to_array().to_vec(), (1, 2), &dev).unwrap();
             let obs = Tensor::from_vec(obs, (1, task.obstacle_count(), 3), &dev).unwrap();
             let g = constraint_values_tensor(&task, &arm, var.as_tensor(), &goal, &obs, RAW, RAW).unwrap();
-            let c = task.constraint_count();
+            let c = Constraints::of(&task).len();
             let first = 1 + DOF;
             // Each link's clearance: skip constraints near a kink of the segment distance.
             let points = arm.joint_positions(&theta);

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use ldl_ik::TaskId;
+use ldl_ik::{Constraints, TaskId};
 use plotters::prelude::*;
 
 use crate::train::files::write_atomic;
@@ -17,24 +17,6 @@ fn series_color(i: usize) -> RGBColor {
     RGBColor(p.0, p.1, p.2)
 }
 
-/// The name of constraint `j` of `task` (multiplier order).
-pub fn constraint_name(task: TaskId, j: usize) -> String {
-    let t = task.task();
-    let joints = if t.limits_enforced { 3 } else { 0 };
-    let parts: [&str; 3] = match t.collision {
-        ldl_ik::CollisionModel::Joints => ["p1", "p2", "ee"],
-        ldl_ik::CollisionModel::Arm => ["link1", "link2", "link3"],
-    };
-    match j {
-        0 => "position".to_owned(),
-        j if j <= joints => format!("θ{} limit", j - 1),
-        j => {
-            let k = j - 1 - joints;
-            format!("obst{} {}", k / 3 + 1, parts[k % 3])
-        }
-    }
-}
-
 /// Draws the three panels of `log` into `out` (written atomically).
 pub fn training_plot(log: &Path, out: &Path, task: TaskId) -> Result<()> {
     let records = read_log(log)?;
@@ -43,6 +25,17 @@ pub fn training_plot(log: &Path, out: &Path, task: TaskId) -> Result<()> {
 }
 
 fn render(records: &[Record], task: TaskId) -> Result<String> {
+    let names = Constraints::of(&task.task()).names();
+    for r in records {
+        anyhow::ensure!(
+            r.multipliers.len() == names.len() && r.validation.violation_pct.len() == names.len(),
+            "iteration {}: {} multipliers and {} violation rates, task {task} has {} constraints",
+            r.iteration,
+            r.multipliers.len(),
+            r.validation.violation_pct.len(),
+            names.len()
+        );
+    }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area();
@@ -60,7 +53,10 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
             ),
             (
                 "log10 validation mean error (cm)".to_owned(),
-                records.iter().map(|r| log10(r.err_cm_mean)).collect(),
+                records
+                    .iter()
+                    .map(|r| log10(r.validation.pos_err_cm_mean))
+                    .collect(),
             ),
         ];
         panel(
@@ -71,11 +67,11 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
             &xs,
         )?;
 
-        let c = records.first().map_or(0, |r| r.multipliers.len());
+        let c = names.len();
         let lambdas: Vec<(String, Vec<f64>)> = (0..c)
             .map(|j| {
                 (
-                    format!("λ {}", constraint_name(task, j)),
+                    format!("λ {}", names[j]),
                     records.iter().map(|r| r.multipliers[j] as f64).collect(),
                 )
             })
@@ -86,8 +82,11 @@ fn render(records: &[Record], task: TaskId) -> Result<String> {
         let rates: Vec<(String, Vec<f64>)> = (1..c)
             .map(|j| {
                 (
-                    constraint_name(task, j),
-                    records.iter().map(|r| r.violation_pct[j]).collect(),
+                    names[j].clone(),
+                    records
+                        .iter()
+                        .map(|r| r.validation.violation_pct[j])
+                        .collect(),
                 )
             })
             .collect();

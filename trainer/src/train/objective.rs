@@ -3,7 +3,9 @@
 
 use anyhow::Result;
 use candle_core::{DType, Tensor, D};
-use ldl_ik::{constraint_values_tensor, Arm, Mlp, Slopes, Task, DOF, VIOLATION_WEIGHT};
+use ldl_ik::{
+    constraint_values_tensor, score_of, Arm, Constraint, Constraints, Mlp, Slopes, Task, DOF,
+};
 
 use super::data::{Batch, Data};
 use super::settings::{DualRule, Penalty, PositionLoss, Reduce, Settings};
@@ -23,20 +25,27 @@ pub struct Objective {
     task: Task,
     arm: Arm,
     settings: Settings,
+    /// The task's constraints, in multiplier order.
+    constraints: Constraints,
     /// Margin of each constraint in multiplier order (0 for the position term).
     margins: Vec<f32>,
 }
 
-/// What the validation pass measured (network alone, head chosen as the solver chooses it).
-#[derive(Clone, Debug, serde::Serialize)]
+/// What the validation pass measured (network alone, head chosen as the solver chooses it);
+/// flattened into each metrics-log [`Record`](super::log::Record).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validation {
-    /// Mean Euclidean end-effector error (cm).
-    pub err_cm_mean: f64,
+    /// Mean Euclidean end-effector error (cm); `err_cm_mean` in logs written before the name
+    /// was shared with `Summary`.
+    #[serde(alias = "err_cm_mean")]
+    pub pos_err_cm_mean: f64,
     /// Median error (cm).
-    pub err_cm_median: f64,
+    #[serde(alias = "err_cm_median")]
+    pub pos_err_cm_median: f64,
     /// Instances with any joint past its limit (%), if the task has limits.
-    pub jl_pct: Option<f64>,
-    /// Instances colliding under the task's model (%), if the task has obstacles.
+    #[serde(alias = "jl_pct")]
+    pub jl_violation_pct: Option<f64>,
+    /// Instances with any checked point inside an obstacle (%), if the task has obstacles.
     pub collision_pct: Option<f64>,
     /// Per constraint (multiplier order, position first: error > 1 cm) the violation rate (%).
     pub violation_pct: Vec<f64>,
@@ -48,22 +57,27 @@ pub struct Validation {
 impl Objective {
     /// The objective of `task` under `settings`.
     pub fn new(task: Task, settings: Settings) -> Self {
-        let mut margins = vec![0.0];
-        if task.limits_enforced {
-            margins.extend([settings.margin_joint; DOF]);
-        }
-        margins.extend(vec![settings.margin_obstacle; DOF * task.circle_count()]);
+        let constraints = Constraints::of(&task);
+        let margins = constraints
+            .iter()
+            .map(|c| match c {
+                Constraint::Position => 0.0,
+                Constraint::JointLimit { .. } => settings.margin_joint,
+                Constraint::Collision { .. } => settings.margin_obstacle,
+            })
+            .collect();
         Self {
             task,
             arm: Arm::default(),
             settings,
+            constraints,
             margins,
         }
     }
 
     /// Constraints per instance.
     pub fn constraints(&self) -> usize {
-        self.margins.len()
+        self.constraints.len()
     }
 
     /// Constraint values of every (instance, head): `[B·H, C]`, raw amounts (`slopes` = RAW) or g.
@@ -177,17 +191,16 @@ impl Objective {
             .flatten_all()?
             .to_vec1()?;
         let n = data.len;
-        let joints = if self.task.limits_enforced { DOF } else { 0 };
+        let kinds: Vec<Constraint> = self.constraints.iter().collect();
         let mut errors = Vec::with_capacity(n);
         let mut violated = vec![0usize; c];
         let (mut jl, mut col) = (0usize, 0usize);
         let mut signal = vec![0f64; c];
         for i in 0..n {
-            // The head the solver would pick: error plus weighted violation (selection_score).
+            // The head the solver would pick (ldl_ik::selection_score, from the raw values).
             let score = |h: usize| {
                 let row = &raw[(i * heads + h) * c..][..c];
-                (2.0 * row[0]).max(0.0).sqrt()
-                    + VIOLATION_WEIGHT * row[1..].iter().map(|v| v.max(0.0)).sum::<f32>()
+                score_of((2.0 * row[0]).max(0.0).sqrt(), row[1..].iter().copied())
             };
             let best = (0..heads)
                 .min_by(|&a, &b| score(a).total_cmp(&score(b)))
@@ -204,10 +217,13 @@ impl Objective {
                     violated[j] += 1;
                 }
             }
-            if row[1..=joints].iter().any(|&v| v > 0.0) {
+            let violated_where = |kind: fn(&Constraint) -> bool| {
+                kinds.iter().zip(row).any(|(c, &v)| kind(c) && v > 0.0)
+            };
+            if violated_where(Constraint::is_joint_limit) {
                 jl += 1;
             }
-            if row[1 + joints..].iter().any(|&v| v > 0.0) {
+            if violated_where(Constraint::is_collision) {
                 col += 1;
             }
             for j in 0..c {
@@ -226,10 +242,13 @@ impl Objective {
         let mean = errors.iter().sum::<f64>() / n as f64;
         errors.sort_by(f64::total_cmp);
         Ok(Validation {
-            err_cm_mean: mean,
-            err_cm_median: ldl_ik::quantile(&errors, 0.5),
-            jl_pct: (joints > 0).then(|| pct(jl)),
-            collision_pct: (self.task.circle_count() > 0).then(|| pct(col)),
+            pos_err_cm_mean: mean,
+            pos_err_cm_median: ldl_ik::quantile(&errors, 0.5),
+            jl_violation_pct: kinds
+                .iter()
+                .any(Constraint::is_joint_limit)
+                .then(|| pct(jl)),
+            collision_pct: kinds.iter().any(Constraint::is_collision).then(|| pct(col)),
             violation_pct: violated.into_iter().map(pct).collect(),
             dual_signal: signal,
         })
