@@ -43,9 +43,6 @@ pub struct ModelMeta {
     pub joint_limit: Option<f32>,
     /// The task's static obstacles.
     pub static_obstacles: Vec<Circle>,
-    /// The task's fixed scene outside the encoding (absent before the whole-arm tasks: none).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub scene: Vec<Circle>,
     /// Which parts of the arm it was trained to keep out of the obstacles (`"joints"`, the
     /// paper's check, when absent).
     #[serde(default)]
@@ -79,7 +76,6 @@ impl ModelMeta {
             arm: Arm::default(),
             joint_limit: task.joint_limit(),
             static_obstacles: task.static_obstacles.clone(),
-            scene: task.scene.clone(),
             collision: task.collision,
             link_radius: task.link_radius,
             multipliers: Vec::new(),
@@ -101,9 +97,9 @@ impl ModelMeta {
                 self.encoding
             ));
         }
-        if self.joint_limit != task.joint_limit()
-            || self.static_obstacles != task.static_obstacles
-            || self.scene != task.scene
+        // The task's fixed scene (the shelf) is named by the task and not repeated here: it
+        // would take the shelf model past the page's 300 KB budget per file.
+        if self.joint_limit != task.joint_limit() || self.static_obstacles != task.static_obstacles
         {
             return bad(format!(
                 "joint limit or static obstacles differ from task {}",
