@@ -8,14 +8,11 @@
 // move it; touch is tried and reported; the wasm API gives the same angles as in Chromium; the
 // cost of one solve() plus reading its angles and points is printed. The test hooks used are the
 // element's data-* attributes only. Screenshots go to target/browser/<engine>.png.
-import { spawn } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { OUT, serve } from './common.mjs';
 import { ENGINES, KEYS, Session, settled, waitFor } from './webdriver.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const OUT = path.join(ROOT, 'target', 'browser');
 const HAND_TOLERANCE_M = 0.05;
 const PARITY = 1e-5;
 
@@ -24,21 +21,6 @@ const check = (engine, ok, what) => {
   console.log(`${ok ? 'ok  ' : 'FAIL'} [${engine}] ${what}`);
   if (!ok) failures += 1;
 };
-
-function serve() {
-  return new Promise((resolve, reject) => {
-    const child = spawn('python3', [path.join(ROOT, 'scripts/serve.py'), '--port', '0'], {
-      stdio: ['ignore', 'pipe', 'inherit'],
-    });
-    child.on('error', reject);
-    child.stdout.setEncoding('utf8');
-    child.stdout.on('data', (text) => {
-      const m = text.match(/serving (http:\/\/\S+)/);
-      if (m) resolve({ child, url: m[1] });
-    });
-    child.on('exit', (code) => reject(new Error(`scripts/serve.py exited with ${code}`)));
-  });
-}
 
 const STATE = `const d = document.querySelector('ik-demo').dataset;
   return { state: d.state, goal: [Number(d.goalX), Number(d.goalY)], ee: [Number(d.eeX), Number(d.eeY)],
