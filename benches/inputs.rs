@@ -1,5 +1,5 @@
 //! The benchmark's inputs, shared by the native bench (benches/forward.rs) and the wasm bench
-//! (tests/wasm_bench.rs) so that both time the same batches of the same rows.
+//! (tests/forward_bench.rs) so that both time the same batches of the same rows.
 
 use ldl_ik::INPUT_DIM;
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The speed benchmark, one command: the forward pass natively (criterion, candle reference and
-# the packed kernel) and in wasm (release, simd128) in Node, Chromium, Firefox and WebKit, at batch
+# The speed benchmark, one command: the forward pass (candle reference and the packed kernel)
+# natively and in wasm (release, simd128) in Node, Chromium, Firefox and WebKit, at batch
 # 1, 8, 64 and 512, printed as a markdown table beside the paper's Table 2 with the ratio and
 # the fraction of the machine's measured multiply-add peak.
 #
@@ -18,7 +18,6 @@ quick=0
 target=${CARGO_TARGET_DIR:-target}
 out=$target/bench
 mkdir -p "$out"
-rm -rf "$target/criterion/forward" "$target/criterion/peak"
 
 need() { command -v "$1" >/dev/null || { echo "bench.sh: $1 not found ($2)" >&2; exit 1; }; }
 need node "Node.js runs the wasm bench and prints the table"
@@ -26,75 +25,55 @@ need wasm-bindgen-test-runner "cargo install wasm-bindgen-cli --version 0.2.130 
 source scripts/engines.sh
 [ -x "${CHROMEDRIVER_BIN:-/usr/bin/chromedriver}" ] || { echo "bench.sh: chromedriver missing (scripts/setup.sh installs it)" >&2; exit 1; }
 
-echo "== native (criterion)" >&2
-if [ $quick = 1 ]; then
-  crit=(--warm-up-time 0.05 --measurement-time 0.1 --sample-size 10)
-else
-  crit=()
-fi
-cargo bench --bench forward -- "${crit[@]}" 2>&1 | tee "$out/native.log" | grep -E "^(forward|peak)/|time:" >&2
+test=bench_forward_full
+[ $quick = 1 ] && test=bench_forward_quick
+echo "== native" >&2
+cargo test --release --test forward_bench -- --include-ignored --nocapture --exact "$test" \
+  >"$out/native.log" 2>&1 || { cat "$out/native.log" >&2; echo "bench.sh: native bench failed" >&2; exit 1; }
+grep -E "^(SIMD|MACS|BENCH|PEAK)" "$out/native.log" >&2 || true
 
 # The wasm bench in every engine of scripts/engines.sh: Node, then Chromium, Firefox ESR and
 # WebKitGTK through their WebDriver servers.
-test=bench_forward_full
-[ $quick = 1 ] && test=bench_forward_quick
 export WASM_BINDGEN_TEST_TIMEOUT=600
 for engine in "${ENGINES[@]}"; do
   echo "== wasm ($engine)" >&2
-  run_wasm_tests "$engine" "$out" --test wasm_bench -- --include-ignored --nocapture --exact "$test" \
+  run_wasm_tests "$engine" "$out" --test forward_bench -- --include-ignored --nocapture --exact "$test" \
     >"$out/$engine.log" 2>&1 || {
     cat "$out/$engine.log" >&2; echo "bench.sh: wasm bench in $engine failed" >&2; exit 1; }
   grep -E "^(SIMD|MACS|BENCH|PEAK)" "$out/$engine.log" >&2 || true
 done
 
-node - "$out" "$target/criterion" <<'EOF'
-// Reads criterion's samples and the wasm logs; prints the markdown table.
+node - "$out" <<'EOF'
+// Reads the BENCH / PEAK / SIMD / MACS lines of every target's log; prints the markdown table.
 const fs = require("fs"), path = require("path");
-const [out, criterionDir] = process.argv.slice(2);
+const [out] = process.argv.slice(2);
 const batches = [1, 8, 64, 512];
 // The paper's Table 2 (GTX 1050M GPU), ms per example -> µs per example.
 const paper = { 1: 329, 8: 38.7, 64: 4.78, 512: 0.595 };
 const targets = { native: { 1: 5, 512: 1.2 }, chromium: { 1: 12, 512: 4 } };
 
-const quantile = (xs, p) => xs[Math.round((xs.length - 1) * p)];
-function criterion(id) {
-  const file = path.join(criterionDir, id, "new/sample.json");
-  const s = JSON.parse(fs.readFileSync(file, "utf8"));
-  const t = s.times.map((ns, i) => ns / s.iters[i] / 1e3).sort((a, b) => a - b); // µs/iter
-  return { median: quantile(t, 0.5), lo: quantile(t, 0.25), hi: quantile(t, 0.75), n: t.length };
-}
 // Multiply-adds per example of the 8 × 100 and the compact network, from Architecture
-// (the wasm bench prints them: `MACS paper compact`).
+// (every log prints them: `MACS paper compact`).
 let MACS = 0, COMPACT_MACS = 0;
 const results = {}; // env -> impl -> batch -> {median, lo, hi} (µs per call)
 const peaks = {}; // env -> {median, lo, hi} (G multiply-adds/s)
 const simd = {};
-results.native = { candle: {}, kernel: {}, compact: {} };
-for (const impl of ["candle", "kernel"])
-  for (const b of batches) results.native[impl][b] = criterion(`forward/${impl}/${b}`);
-results.native.compact[1] = criterion("forward/compact/1");
-{
-  const p = criterion("peak/multiply-add");
-  const log = fs.readFileSync(path.join(out, "native.log"), "utf8");
-  simd.native = (log.match(/kernel simd: (\S+)/) || [])[1];
-  // Counted by benches/peak.rs itself (rounds × chains × SIMD lanes).
-  const macs = +(log.match(/peak multiply-adds per iteration: (\d+)/) || [])[1];
-  if (!macs) throw new Error("native.log: no peak multiply-add count");
-  peaks.native = { median: macs / p.median / 1e3, lo: macs / p.hi / 1e3, hi: macs / p.lo / 1e3 };
-}
-const wasmEnvs = ["node", "chromium", "firefox", "webkit"];
-const envs = ["native", ...wasmEnvs];
-for (const env of wasmEnvs) {
+// Every target ran tests/forward_bench.rs, so every log has the same lines.
+const envs = ["native", "node", "chromium", "firefox", "webkit"];
+for (const env of envs) {
   results[env] = { candle: {}, kernel: {}, compact: {} };
   for (const line of fs.readFileSync(path.join(out, `${env}.log`), "utf8").split("\n")) {
-    const f = line.trim().split(/\s+/);
+    // Natively the test runner may print "test … ... " before the first line on the same line.
+    const m = line.match(/\b(BENCH|PEAK|SIMD|MACS) .*/);
+    if (!m) continue;
+    const f = m[0].trim().split(/\s+/);
     if (f[0] === "BENCH") results[env][f[1]][+f[2]] = { median: +f[3], lo: +f[4], hi: +f[5] };
     if (f[0] === "PEAK") peaks[env] = { median: +f[1], lo: +f[2], hi: +f[3] };
     if (f[0] === "SIMD") simd[env] = f[1];
     if (f[0] === "MACS") [MACS, COMPACT_MACS] = [+f[1], +f[2]];
   }
 }
-if (!MACS || !COMPACT_MACS) throw new Error("wasm logs: no MACS line (multiply-adds from Architecture)");
+if (!MACS || !COMPACT_MACS) throw new Error("bench logs: no MACS line (multiply-adds from Architecture)");
 
 const fmt = (x) => (x >= 100 ? x.toFixed(0) : x >= 10 ? x.toFixed(1) : x >= 1 ? x.toFixed(2) : x.toFixed(3));
 const label = { native: "native", node: "wasm Node", chromium: "wasm Chromium", firefox: "wasm Firefox", webkit: "wasm WebKit" };

@@ -1,10 +1,10 @@
-//! The forward pass in wasm (release, simd128), in Node or headless Chromium: candle against
-//! the packed kernel at batch 1, 8, 64 and 512, and the measured multiply-add peak.
+//! The forward pass natively and in wasm (release, simd128; Node and the browser engines of
+//! `scripts/engines.sh`), one harness for every target: candle against the packed kernel at
+//! batch 1, 8, 64 and 512, the compact network, and the measured multiply-add peak.
 //!
 //! Benchmarks, not tests: both are `#[ignore]`d so `cargo test` skips them, and
-//! `scripts/bench.sh` runs them with `--include-ignored` (Chromium with
-//! `WASM_BINDGEN_USE_BROWSER=1`). Each result is one `BENCH …` / `PEAK …` line on stdout.
-#![cfg(target_arch = "wasm32")]
+//! `scripts/bench.sh` runs them with `--include-ignored`. Each result is one `BENCH …` /
+//! `PEAK …` line on stdout, the one format the table script reads for every target.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -12,7 +12,15 @@ use std::time::Duration;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use ldl_ik::{Architecture, Kernel, Mlp, INPUT_DIM};
-use wasm_bindgen_test::{console_log, wasm_bindgen_test, Instant};
+#[cfg(not(target_arch = "wasm32"))]
+use std::time::Instant;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::{console_log, wasm_bindgen_test as test, Instant};
+
+#[cfg(not(target_arch = "wasm32"))]
+macro_rules! console_log {
+    ($($t:tt)*) => { println!($($t)*) };
+}
 
 #[path = "../benches/inputs.rs"]
 mod inputs;
@@ -144,13 +152,13 @@ fn run(plan: Plan) {
     );
 }
 
-#[wasm_bindgen_test]
+#[test]
 #[ignore = "benchmark: scripts/bench.sh runs it"]
 fn bench_forward_full() {
     run(FULL);
 }
 
-#[wasm_bindgen_test]
+#[test]
 #[ignore = "benchmark smoke run: scripts/check.d/40-bench-smoke.sh runs it"]
 fn bench_forward_quick() {
     run(QUICK);
