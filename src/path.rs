@@ -69,15 +69,13 @@ pub struct PathStep {
 }
 
 /// The network's candidates for one problem: each hypothesis, then each one's mirrored pose.
-fn candidates(hyps: &[f32], goal: Vec2) -> Result<Vec<([f32; DOF], usize, bool)>> {
-    for &v in hyps {
-        finite("network output angle", v)?;
-    }
+/// `hyps` come from `Solver::forward_raw`, which has already refused non-finite outputs.
+fn candidates(hyps: &[f32], goal: Vec2) -> Vec<([f32; DOF], usize, bool)> {
     let heads = hyps.len() / DOF;
     let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
     let mut out: Vec<_> = (0..heads).map(|h| (head(h), h, false)).collect();
     out.extend((0..heads).map(|h| (mirrored(&head(h), goal), h, true)));
-    Ok(out)
+    out
 }
 
 fn feasible(outcome: &Outcome, refine: Option<&RefineOptions>) -> bool {
@@ -103,7 +101,7 @@ pub fn solve_near(
     }
     let row = encode(solver.task(), problem)?;
     let hyps = solver.forward_raw(&row)?;
-    let cands = candidates(&hyps, problem.goal)?;
+    let cands = candidates(&hyps, problem.goal);
     let mut best: Option<(f32, Solution)> = None;
     let mut consider = |s: Solution| {
         if feasible(&s.outcome, refine_with) {
@@ -201,7 +199,7 @@ pub fn solve_path(
     let mut cands = Vec::with_capacity(waypoints.len());
     let mut node = Vec::with_capacity(waypoints.len());
     for (problem, hyps) in waypoints.iter().zip(raw.chunks_exact(outputs)) {
-        let c = candidates(hyps, problem.goal)?;
+        let c = candidates(hyps, problem.goal);
         node.push(
             c.iter()
                 .map(|(theta, _, _)| {

@@ -7,7 +7,7 @@ use crate::arm::{Arm, DOF};
 use crate::checkpoint::Model;
 use crate::constraint::selection_score;
 use crate::encoding::{decode, encode, INPUT_DIM};
-use crate::error::{finite, Error, Result};
+use crate::error::{Error, Result};
 use crate::kernel::Kernel;
 use crate::metrics::Outcome;
 use crate::refine::{mirrored, refine_starts, RefineOptions, Refined, Start};
@@ -222,9 +222,7 @@ impl Solver {
         hyps: &[f32],
         options: &RefineOptions,
     ) -> Result<Refined> {
-        for &v in hyps {
-            finite("network output angle", v)?;
-        }
+        // `hyps` come from `forward_raw`/`forward_raw_into`, which refuse non-finite outputs.
         let heads = hyps.len() / DOF;
         let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
         // Heads best first, each scored once.
