@@ -96,6 +96,18 @@ pub enum Error {
     #[error("bad model metadata: {reason}")]
     BadMetadata { reason: String },
 
+    /// A training setting that does not make a run (or an unknown one).
+    #[error("training setting {setting}: expected {expected}, found {found}")]
+    BadSetting {
+        setting: &'static str,
+        expected: &'static str,
+        found: String,
+    },
+
+    /// Training produced a non-finite loss.
+    #[error("training diverged: the loss became {loss} at step {step}")]
+    Diverged { step: usize, loss: f64 },
+
     /// An error from candle.
     #[error(transparent)]
     Candle(#[from] candle_core::Error),

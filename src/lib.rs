@@ -14,6 +14,7 @@ mod penalty;
 mod refine;
 mod solver;
 mod task;
+pub mod train;
 
 // Public so the wasm tests (tests/web_api.rs) call the JS-facing API directly.
 #[cfg(target_arch = "wasm32")]

@@ -1,32 +1,20 @@
 //! `trainer train`: Lagrangian dual learning (Eqs. 11 and 13) with distal supervision.
 
-mod adam;
 #[cfg(test)]
 mod corruption_tests;
-pub mod data;
 pub mod files;
 pub mod log;
-pub mod objective;
-pub mod settings;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use candle_core::{DType, Device, Tensor, Var};
-use candle_nn::{VarBuilder, VarMap};
 use indicatif::ProgressBar;
-use ldl_ik::{Architecture, Arm, Mlp, Model, ModelMeta, Solver, Split, Task, TaskId, MULTIPLIERS};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use ldl_ik::train::{Overrides, Preset, Settings, Training};
+use ldl_ik::{Model, Solver, TaskId};
 
-use adam::Adam;
-use data::{epoch_order, train_instances, Batch, Data};
-use files::{check_finite, write_atomic, Checkpoint, Progress, Resume};
+use files::{write_atomic, Checkpoint, Progress, Resume};
 use log::{message, progress_bar, MetricsLog, Record};
-use objective::Objective;
-use settings::{Overrides, Preset, Settings};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -189,43 +177,10 @@ fn run_in_processes(tasks: &[TaskId], jobs: usize) -> Result<()> {
     Ok(())
 }
 
-/// PyTorch's `nn.Linear` initialisation, U(±1/√fan_in) for weights and biases, from the run seed.
-fn initial_weights(arch: Architecture, seed: u64) -> Result<BTreeMap<String, Tensor>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x1417_0000);
-    let mut out = BTreeMap::new();
-    for (name, [rows, cols]) in arch.layer_shapes() {
-        let bound = 1.0 / (cols as f32).sqrt();
-        let mut draw =
-            |n: usize| -> Vec<f32> { (0..n).map(|_| rng.random_range(-bound..bound)).collect() };
-        let w = draw(rows * cols);
-        let b = draw(rows);
-        out.insert(
-            format!("{name}.weight"),
-            Tensor::from_vec(w, (rows, cols), &Device::Cpu)?,
-        );
-        out.insert(
-            format!("{name}.bias"),
-            Tensor::from_vec(b, rows, &Device::Cpu)?,
-        );
-    }
-    Ok(out)
-}
-
-fn vars_of(map: &VarMap) -> BTreeMap<String, Var> {
-    map.data()
-        .lock()
-        .expect("invariant: varmap lock")
-        .iter()
-        .map(|(k, v)| (k.clone(), v.clone()))
-        .collect()
-}
-
-/// Where a run stands: the network's variables, the optimiser, the multipliers and the
-/// iterations done (all from the checkpoint when resumed).
+/// Where a run stands: the core's training state (weights, optimiser, multipliers, steps),
+/// fresh or from the checkpoint when resumed, and what this process adds to it.
 struct State {
-    vars: BTreeMap<String, Var>,
-    adam: Adam,
-    lambda: Vec<f32>,
+    training: Training,
     /// Iterations completed.
     start: usize,
     /// Training wall time before this process (s).
@@ -242,21 +197,12 @@ impl State {
         settings: &Settings,
         args: &Args,
         paths: &Paths,
-        map: &VarMap,
-        constraints: usize,
     ) -> Result<Self> {
-        let vars = vars_of(map);
+        let mut training = Training::new(id, settings.clone())?;
         let resumed = args.resume && paths.checkpoint.exists();
         if !resumed {
-            for (name, w) in initial_weights(settings.architecture, settings.seed)? {
-                vars.get(&name)
-                    .with_context(|| format!("invariant: network has {name}"))?
-                    .set(&w)?;
-            }
             return Ok(Self {
-                adam: Adam::new(vars.clone())?,
-                vars,
-                lambda: vec![settings.lambda0 as f32; constraints],
+                training,
                 start: 0,
                 elapsed_before: 0.0,
                 resumed,
@@ -272,20 +218,19 @@ impl State {
             &paths.log,
             id.name(),
             settings,
-            &vars,
-            constraints,
+            &training.vars,
+            training.lambda.len(),
         )?;
-        for (name, var) in &vars {
+        for (name, var) in &training.vars {
             var.set(&ck.weights[name])?;
         }
-        let mut adam = Adam::new(vars.clone())?;
-        adam.m = ck.m;
-        adam.v = ck.v;
-        adam.t = ck.progress.adam_t;
+        training.adam.m = ck.m;
+        training.adam.v = ck.v;
+        training.adam.t = ck.progress.adam_t;
+        training.lambda = ck.lambda;
+        training.steps = ck.progress.iteration * settings.steps_per_iteration;
         Ok(Self {
-            vars,
-            adam,
-            lambda: ck.lambda,
+            training,
             start: ck.progress.iteration,
             elapsed_before: ck.progress.elapsed_s,
             resumed,
@@ -302,60 +247,25 @@ impl State {
         iteration: usize,
         elapsed_s: f64,
     ) -> Result<()> {
+        let t = &self.training;
         Checkpoint {
             progress: Progress {
                 task: id.name().to_owned(),
                 settings: settings.clone(),
                 iteration,
-                adam_t: self.adam.t,
+                adam_t: t.adam.t,
                 elapsed_s,
             },
-            weights: self
+            weights: t
                 .vars
                 .iter()
                 .map(|(k, v)| (k.clone(), v.as_tensor().clone()))
                 .collect(),
-            m: self.adam.m.clone(),
-            v: self.adam.v.clone(),
-            lambda: self.lambda.clone(),
+            m: t.adam.m.clone(),
+            v: t.adam.v.clone(),
+            lambda: t.lambda.clone(),
         }
         .save(path)
-    }
-}
-
-/// The training instances of each epoch, drawn (or reshuffled) when the epoch starts.
-struct Epochs<'a> {
-    task: &'a Task,
-    arm: &'a Arm,
-    settings: &'a Settings,
-    order: Option<(u64, Vec<u32>)>,
-    data: Option<Data>,
-}
-
-impl Epochs<'_> {
-    /// The batch of gradient step `step` (0-based over the whole run).
-    fn batch(&mut self, step: usize) -> Result<Batch> {
-        let s = self.settings;
-        let spe = s.steps_per_epoch();
-        let epoch = (step / spe) as u64;
-        if self.order.as_ref().is_none_or(|(e, _)| *e != epoch) {
-            if s.fresh || self.data.is_none() {
-                let instances = train_instances(
-                    self.task,
-                    self.arm,
-                    s.train_instances,
-                    s.seed,
-                    epoch,
-                    s.fresh,
-                );
-                self.data = Some(Data::new(self.task, &instances)?);
-            }
-            self.order = Some((epoch, epoch_order(s.train_instances, s.seed, epoch)));
-        }
-        let (_, order) = self.order.as_ref().expect("invariant: epoch order set");
-        let data = self.data.as_ref().expect("invariant: epoch data set");
-        let pos = (step % spe) * s.batch;
-        data.batch(&order[pos..pos + s.batch])
     }
 }
 
@@ -367,36 +277,11 @@ fn train_task(
     paths: &Paths,
     pb: &ProgressBar,
 ) -> Result<String> {
-    let task = Task::new(id);
-    let arm = Arm::default();
-    let map = VarMap::new();
-    let mlp = Mlp::new(
-        VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu),
-        settings.architecture,
-    )?;
-    let objective = Objective::new(task.clone(), settings.clone());
-    let mut state =
-        State::start_or_resume(id, settings, args, paths, &map, objective.constraints())?;
+    let mut state = State::start_or_resume(id, settings, args, paths)?;
     let clock = Instant::now();
     let elapsed_before = state.elapsed_before;
     let elapsed = |c: &Instant| elapsed_before + c.elapsed().as_secs_f64();
-
-    let validation = Data::new(
-        &task,
-        &task.sample_many(
-            &arm,
-            settings.validation_instances,
-            Split::Validation.seed(settings.seed),
-        ),
-    )?;
     let mut log = MetricsLog::create(&paths.log, &state.kept_log)?;
-    let mut epochs = Epochs {
-        task: &task,
-        arm: &arm,
-        settings,
-        order: None,
-        data: None,
-    };
     pb.set_position((state.start * settings.steps_per_iteration) as u64);
     if state.resumed {
         pb.println(format!("{id}: resumed at iteration {}", state.start));
@@ -405,32 +290,24 @@ fn train_task(
     for it in state.start..settings.iterations {
         let mut loss_sum = 0.0;
         let mut lr = settings.lr;
-        for s in 0..settings.steps_per_iteration {
-            let step = it * settings.steps_per_iteration + s;
-            let batch = epochs.batch(step)?;
-            let loss = objective.loss(&mlp, &batch, &state.lambda)?;
-            let grads = loss.backward()?;
-            lr = settings.lr_at(step);
-            state.adam.step(&grads, lr)?;
-            let l = loss.to_scalar::<f32>()? as f64;
-            anyhow::ensure!(l.is_finite(), "{id}: loss became {l} at step {step}");
+        for _ in 0..settings.steps_per_iteration {
+            let (l, step_lr) = state.training.step().with_context(|| format!("{id}"))?;
+            lr = step_lr;
             loss_sum += l;
             pb.inc(1);
         }
         // A weight that turned NaN or infinite stops the run here, before it is checkpointed.
-        for (name, var) in &state.vars {
-            check_finite("weight", name, var.as_tensor())
-                .with_context(|| format!("{id}: training diverged in iteration {}", it + 1))?;
-        }
-        let val = objective.validate(&mlp, &validation)?;
-        objective.update_multipliers(&mut state.lambda, &val);
+        let val = state
+            .training
+            .end_iteration()
+            .with_context(|| format!("{id}: training diverged in iteration {}", it + 1))?;
         let record = Record {
             iteration: it + 1,
             step: (it + 1) * settings.steps_per_iteration,
             elapsed_s: elapsed(&clock),
             lr,
             loss: loss_sum / settings.steps_per_iteration as f64,
-            multipliers: state.lambda.clone(),
+            multipliers: state.training.lambda.clone(),
             validation: val,
         };
         log.append(&record)?;
@@ -446,7 +323,7 @@ fn train_task(
         }
     }
     let wall = elapsed(&clock);
-    finish(id, &task, settings, args, paths, &state, wall)
+    finish(id, settings, args, paths, &state, wall)
 }
 
 /// Writes the trained model (plain MLP tensors plus the final multipliers), scored on fresh
@@ -454,33 +331,14 @@ fn train_task(
 /// returns the summary line.
 fn finish(
     id: TaskId,
-    task: &Task,
     settings: &Settings,
     args: &Args,
     paths: &Paths,
     state: &State,
     wall: f64,
 ) -> Result<String> {
-    let arch = settings.architecture;
-    let lambda = &state.lambda;
-    let mut tensors: Vec<(String, Tensor)> = Vec::new();
-    for (name, _) in arch.layer_shapes() {
-        for part in ["weight", "bias"] {
-            let key = format!("{name}.{part}");
-            let var = state
-                .vars
-                .get(&key)
-                .with_context(|| format!("invariant: network has {key}"))?;
-            tensors.push((key, var.as_tensor().clone()));
-        }
-    }
-    tensors.push((
-        MULTIPLIERS.to_owned(),
-        Tensor::from_slice(lambda, lambda.len(), &Device::Cpu)?,
-    ));
-    let mut meta = ModelMeta::for_task(task, arch, args.preset.origin());
-    meta.multipliers = lambda.clone();
-    meta.seed = Some(settings.seed);
+    let tensors = state.training.tensors()?;
+    let mut meta = state.training.meta(args.preset.origin());
     meta.training = serde_json::json!({
         "command": "trainer train",
         "settings": settings,

@@ -11,7 +11,7 @@ use safetensors::SafeTensors;
 use serde::{Deserialize, Serialize};
 
 use super::log::{resume_log, ResumedLog};
-use super::settings::Settings;
+use ldl_ik::train::Settings;
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
 /// reader (or a run killed mid-write) sees either the old file or the new one, never half.
@@ -77,15 +77,6 @@ pub(super) fn state_digest(progress: &str, tensors: &mut [(&str, &[usize], &[u8]
         fields.extend([name.as_bytes(), &dims[k], data]);
     }
     field_digest(&fields)
-}
-
-/// Checks that every value of `t` is finite (a weight, a moment); names the first that is not.
-pub fn check_finite(what: &str, name: &str, t: &Tensor) -> Result<()> {
-    let values = t.flatten_all()?.to_vec1::<f32>()?;
-    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-        bail!("{what} {name} holds {} at index {i}", values[i]);
-    }
-    Ok(())
 }
 
 fn f32_bytes(t: &Tensor) -> Result<Vec<u8>> {

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use super::files::write_atomic;
-use super::objective::Validation;
+use ldl_ik::train::Validation;
 
 /// One line of the metrics log: the state after a dual iteration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,9 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::{Context, Result};
 use candle_core::backprop::GradStore;
 use candle_core::{Tensor, Var};
+
+use crate::Result;
 
 /// Adam's β1, β2 and ε (PyTorch's defaults, the paper's optimiser).
 pub const BETA1: f64 = 0.9;
@@ -50,8 +51,14 @@ impl Adam {
             let Some(g) = grads.get(var.as_tensor()) else {
                 continue;
             };
-            let m = self.m.get_mut(name).context("invariant: moment per var")?;
-            let v = self.v.get_mut(name).context("invariant: moment per var")?;
+            let m = self
+                .m
+                .get_mut(name)
+                .expect("invariant: a moment per variable");
+            let v = self
+                .v
+                .get_mut(name)
+                .expect("invariant: a moment per variable");
             let new_m = ((&*m * BETA1)? + (g * (1.0 - BETA1))?)?;
             let new_v = ((&*v * BETA2)? + (g.sqr()? * (1.0 - BETA2))?)?;
             let update = ((&new_m / c1)? / ((&new_v / c2)?.sqrt()? + EPS)?)?;

@@ -1,11 +1,15 @@
 //! The Lagrangian of Eq. 11 (and our variants) over a batch, and the validation pass that
 //! drives the multiplier updates of Eq. 13.
 
-use anyhow::Result;
 use candle_core::{DType, Tensor, D};
-use ldl_ik::{
-    constraint_values_tensor, score_of, Arm, Constraint, Constraints, Mlp, Slopes, Task, DOF,
-};
+
+use crate::arm::{Arm, DOF};
+use crate::constraint::{constraint_values_tensor, score_of, Constraint, Constraints};
+use crate::metrics::quantile;
+use crate::model::Mlp;
+use crate::penalty::Slopes;
+use crate::task::Task;
+use crate::Result;
 
 use super::data::{Batch, Data};
 use super::settings::{DualRule, Penalty, PositionLoss, Reduce, Settings};
@@ -32,7 +36,7 @@ pub struct Objective {
 }
 
 /// What the validation pass measured (network alone, head chosen as the solver chooses it);
-/// flattened into each metrics-log [`Record`](super::log::Record).
+/// flattened into each record of the trainer's metrics log.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validation {
     /// Mean Euclidean end-effector error (cm); `err_cm_mean` in logs written before the name
@@ -111,9 +115,9 @@ impl Objective {
             expand(&batch.obstacles)?
         };
         let (joint, obstacle) = slopes.unwrap_or((RAW, RAW));
-        Ok(constraint_values_tensor(
+        constraint_values_tensor(
             &self.task, &self.arm, &theta, &goal, &obstacles, joint, obstacle,
-        )?)
+        )
     }
 
     /// The training loss of a batch: per (instance, head) Lagrangian, winner-takes-all over heads.
@@ -197,7 +201,7 @@ impl Objective {
         let (mut jl, mut col) = (0usize, 0usize);
         let mut signal = vec![0f64; c];
         for i in 0..n {
-            // The head the solver would pick (ldl_ik::selection_score, from the raw values).
+            // The head the solver would pick (crate::selection_score, from the raw values).
             let score = |h: usize| {
                 let row = &raw[(i * heads + h) * c..][..c];
                 score_of((2.0 * row[0]).max(0.0).sqrt(), row[1..].iter().copied())
@@ -243,7 +247,7 @@ impl Objective {
         errors.sort_by(f64::total_cmp);
         Ok(Validation {
             pos_err_cm_mean: mean,
-            pos_err_cm_median: ldl_ik::quantile(&errors, 0.5),
+            pos_err_cm_median: quantile(&errors, 0.5),
             jl_violation_pct: kinds
                 .iter()
                 .any(Constraint::is_joint_limit)

@@ -1,11 +1,14 @@
 //! Instances as tensors: encoded rows, goals and obstacle circles, batched by index.
 
-use anyhow::{Context, Result};
 use candle_core::{DType, Device, Tensor};
-use ldl_ik::{encode_batch, Arm, Instance, Split, Task, INPUT_DIM};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+use crate::arm::Arm;
+use crate::encoding::{encode_batch, INPUT_DIM};
+use crate::task::{Instance, Split, Task};
+use crate::Result;
 
 /// A set of instances laid out for the network and the constraint functions.
 #[derive(Debug)]
@@ -36,8 +39,7 @@ impl Data {
     pub fn new(task: &Task, instances: &[Instance]) -> Result<Self> {
         let dev = Device::Cpu;
         let n = instances.len();
-        let rows = encode_batch(task, instances.iter().map(|i| &i.problem))
-            .context("encoding instances")?;
+        let rows = encode_batch(task, instances.iter().map(|i| &i.problem))?;
         let goal: Vec<f32> = instances
             .iter()
             .flat_map(|i| [i.problem.goal.x, i.problem.goal.y])
@@ -55,10 +57,13 @@ impl Data {
                         .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
                 })
                 .collect();
-            anyhow::ensure!(
-                values.len() == n * k * 3,
-                "every instance has {k} obstacles"
-            );
+            if values.len() != n * k * 3 {
+                return Err(crate::Error::BadLength {
+                    what: "obstacles of the instances",
+                    expected: format!("{k} per instance × 3 ({} values)", n * k * 3),
+                    found: values.len(),
+                });
+            }
             Some(Tensor::from_vec(values, (n, k, 3), &dev)?)
         };
         Ok(Self {

@@ -1,11 +1,17 @@
 //! Every training setting, the two presets, and the command-line overrides.
 
-use clap::ValueEnum;
-use ldl_ik::{Architecture, TaskId};
+use std::fmt;
+use std::str::FromStr;
+
 use serde::{Deserialize, Serialize};
 
+use crate::model::Architecture;
+use crate::task::TaskId;
+use crate::{Error, Result};
+
 /// A named set of defaults.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
     /// The original recipe (reference README): batch 8, Adam 5e-5, signed dual ascent every 500 steps.
@@ -29,7 +35,8 @@ impl Preset {
 }
 
 /// What each constraint contributes to the loss.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Penalty {
     /// λ·g with the paper's signed piecewise-linear g (a "bonus" where the constraint holds).
@@ -39,7 +46,8 @@ pub enum Penalty {
 }
 
 /// How the position constraint enters the loss.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum PositionLoss {
     /// The paper's 0.5·‖FK(θ) − goal‖² (m²).
@@ -49,7 +57,8 @@ pub enum PositionLoss {
 }
 
 /// The multiplier update after each iteration, from the validation instances.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum DualRule {
     /// The paper's Eq. 13 as trained: λ ← max(0, λ + η·Σ_validation g) with signed g.
@@ -63,7 +72,8 @@ pub enum DualRule {
 }
 
 /// Learning-rate schedule over all steps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Schedule {
     /// `lr` throughout.
@@ -73,7 +83,8 @@ pub enum Schedule {
 }
 
 /// How per-instance losses combine over a batch.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Reduce {
     /// Sum over the batch (the original).
@@ -97,6 +108,7 @@ macro_rules! settings {
         }
 
         /// Command-line overrides of the preset; each is a setting of [`Settings`].
+        #[cfg(feature = "cli")]
         #[derive(Debug, Default, clap::Args)]
         pub struct Overrides {
             /// Hidden layers.
@@ -111,6 +123,7 @@ macro_rules! settings {
             $($(#[doc = $doc])* #[arg(long)] pub $field: Option<$ty>,)*
         }
 
+        #[cfg(feature = "cli")]
         impl Overrides {
             /// The preset's settings with every given flag applied.
             pub fn apply(&self, mut s: Settings) -> Settings {
@@ -256,6 +269,22 @@ impl Settings {
         }
     }
 
+    /// The page's defaults (the wasm `Trainer`): `preset`'s recipe on a 4 × 64 network (heads
+    /// as the preset gives them) that learns in a minute or two of one thread, its schedule
+    /// over [`INTERACTIVE_ITERATIONS`] iterations (a run may go on past them at the final rate).
+    pub fn interactive(preset: Preset, task: TaskId) -> Self {
+        let base = Self::preset(preset, task);
+        Self {
+            architecture: Architecture {
+                depth: 4,
+                width: 64,
+                ..base.architecture
+            },
+            iterations: INTERACTIVE_ITERATIONS,
+            ..base
+        }
+    }
+
     /// Total gradient steps.
     pub fn total_steps(&self) -> usize {
         self.iterations * self.steps_per_iteration
@@ -266,47 +295,139 @@ impl Settings {
         (self.train_instances / self.batch).max(1)
     }
 
-    /// Learning rate at `step` (0-based).
+    /// Learning rate at `step` (0-based); past the last step (a run that keeps going, as the
+    /// page's) the schedule's final rate.
     pub fn lr_at(&self, step: usize) -> f64 {
         match self.schedule {
             Schedule::Constant => self.lr,
             Schedule::Cosine => {
-                let t = step as f64 / self.total_steps().max(1) as f64;
+                let t = (step as f64 / self.total_steps().max(1) as f64).min(1.0);
                 self.lr_final
                     + 0.5 * (self.lr - self.lr_final) * (1.0 + (std::f64::consts::PI * t).cos())
             }
         }
     }
 
-    /// Checks the settings make a run.
-    pub fn validate(&self) -> anyhow::Result<()> {
+    /// Checks the settings make a run: a [`Error::BadSetting`] names the first that does not.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |setting: &'static str, expected: &'static str, found: String| {
+            Err(Error::BadSetting {
+                setting,
+                expected,
+                found,
+            })
+        };
         let a = self.architecture;
-        anyhow::ensure!(
-            a.depth >= 1 && a.width >= 1 && a.heads >= 1,
-            "depth, width and heads must be at least 1"
-        );
-        anyhow::ensure!(
-            self.batch >= 1 && self.batch <= self.train_instances,
-            "batch {} must be between 1 and the {} training instances",
-            self.batch,
-            self.train_instances
-        );
-        anyhow::ensure!(
-            self.iterations >= 1 && self.steps_per_iteration >= 1,
-            "iterations and steps per iteration must be at least 1"
-        );
-        anyhow::ensure!(
-            self.validation_instances >= 1,
-            "at least one validation instance"
-        );
-        anyhow::ensure!(
-            self.lr > 0.0 && self.lr_final > 0.0,
-            "learning rates must be positive"
-        );
-        anyhow::ensure!(
-            self.checkpoint_every >= 1,
-            "checkpoint every >= 1 iteration"
-        );
+        for (name, v) in [("depth", a.depth), ("width", a.width), ("heads", a.heads)] {
+            if v < 1 {
+                return bad(name, "at least 1", v.to_string());
+            }
+        }
+        if a.depth > MAX_DEPTH || a.width > MAX_WIDTH || a.heads > MAX_HEADS {
+            return bad(
+                "architecture",
+                "depth ≤ 64, width ≤ 1024 and heads ≤ 16",
+                format!("{}×{} with {} heads", a.depth, a.width, a.heads),
+            );
+        }
+        if self.batch < 1 || self.batch > self.train_instances {
+            return bad(
+                "batch",
+                "between 1 and the training instances",
+                format!("{} (of {})", self.batch, self.train_instances),
+            );
+        }
+        if self.train_instances > MAX_INSTANCES || self.validation_instances > MAX_INSTANCES {
+            return bad(
+                "instances",
+                "at most 1,000,000 training and validation instances",
+                format!("{} and {}", self.train_instances, self.validation_instances),
+            );
+        }
+        if self.iterations < 1 || self.steps_per_iteration < 1 {
+            return bad(
+                "iterations",
+                "at least 1 iteration of at least 1 step",
+                format!("{} of {}", self.iterations, self.steps_per_iteration),
+            );
+        }
+        if self.validation_instances < 1 {
+            return bad("validation_instances", "at least 1", "0".into());
+        }
+        for (name, v) in [("lr", self.lr), ("lr_final", self.lr_final)] {
+            if !(v > 0.0 && v.is_finite()) {
+                return bad(name, "a positive, finite learning rate", v.to_string());
+            }
+        }
+        for (name, v) in [("dual_step", self.dual_step), ("lambda0", self.lambda0)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return bad(name, "finite and not negative", v.to_string());
+            }
+        }
+        for (name, v) in [
+            ("quadratic", self.quadratic),
+            ("wta_others", self.wta_others),
+            ("margin_joint", self.margin_joint as f64),
+            ("margin_obstacle", self.margin_obstacle as f64),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return bad(name, "finite and not negative", v.to_string());
+            }
+        }
+        if self.checkpoint_every < 1 {
+            return bad("checkpoint_every", "at least 1 iteration", "0".into());
+        }
         Ok(())
+    }
+}
+
+/// Iterations of [`Settings::interactive`]: with our recipe 60 × 200 = 12,000 steps, the
+/// schedule's length for the page's minute or two of training.
+pub const INTERACTIVE_ITERATIONS: usize = 60;
+
+/// Largest hidden-layer count [`Settings::validate`] accepts.
+pub const MAX_DEPTH: usize = 64;
+/// Largest hidden-layer width [`Settings::validate`] accepts.
+pub const MAX_WIDTH: usize = 1024;
+/// Most heads [`Settings::validate`] accepts.
+pub const MAX_HEADS: usize = 16;
+/// Most training (or validation) instances [`Settings::validate`] accepts.
+pub const MAX_INSTANCES: usize = 1_000_000;
+
+impl Preset {
+    /// The preset named `name` (`paper`, `ours` or `compact`).
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "paper" => Ok(Preset::Paper),
+            "ours" => Ok(Preset::Ours),
+            "compact" => Ok(Preset::Compact),
+            _ => Err(Error::BadSetting {
+                setting: "recipe",
+                expected: "one of \"ours\", \"paper\", \"compact\"",
+                found: format!("{name:?}"),
+            }),
+        }
+    }
+
+    /// Its name, as [`Preset::from_name`] reads it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::Ours => "ours",
+            Preset::Compact => "compact",
+        }
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Preset {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::from_name(s)
     }
 }
