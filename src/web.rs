@@ -20,6 +20,9 @@ use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
+mod trainer;
+pub use trainer::Trainer;
+
 /// Values `Solver::solve_into` writes: angles, joint points, error, feasible, head.
 const INTO_LEN: usize = 3 * DOF + 3;
 /// Values per obstacle on the JS side: x, y, r (metres).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # wasm parity: the golden-fixture tests (tests/golden.rs), the JS-facing API tests
-# (tests/web_api.rs) and refinement (tests/refine.rs), built once in release for wasm32 and run
+# (tests/web_api.rs), refinement (tests/refine.rs) and training (tests/train.rs), built once in release for wasm32 and run
 # in Node, then in the three browser engines through their WebDriver servers: headless Chromium
 # (chromedriver), headless Firefox ESR (geckodriver) and WebKitGTK, Safari's engine
 # (WebKitWebDriver driving MiniBrowser under Xvfb; its own headless mode hangs).
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
 source scripts/engines.sh
 
-tests=(--test golden --test web_api --test refine --test path)
+tests=(--test golden --test web_api --test refine --test path --test train)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 

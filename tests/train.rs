@@ -1,0 +1,255 @@
+//! Training, one test body natively and in wasm (Node and the browser engines,
+//! scripts/check.d/20-wasm-tests.sh): the first 100 steps of the core's run give the losses and
+//! multipliers native code recorded in `tests/fixtures/train.json` (regenerated natively with
+//! `LDL_IK_BLESS=1 cargo test --release --test train`), and the model file of a run loads and
+//! solves. In wasm also the JS-facing `Trainer`: bad settings throw, `modelBytes()` loads.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::{console_log, wasm_bindgen_test as test};
+
+#[cfg(not(target_arch = "wasm32"))]
+macro_rules! console_log {
+    ($($t:tt)*) => { println!($($t)*) };
+}
+
+use ldl_ik::train::{Preset, Settings, Training};
+use ldl_ik::{Model, Solver, TaskId};
+use serde::{Deserialize, Serialize};
+
+const FIXTURE: &str = include_str!("fixtures/train.json");
+
+/// Relative tolerance on each loss and multiplier: candle's matrix products sum in another
+/// order in wasm (simd128) than natively (AVX2), and Adam carries the last bits along.
+const TOLERANCE: f64 = 1e-3;
+
+/// One recorded run.
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+struct Case {
+    task: String,
+    recipe: String,
+    /// Loss of each of the first 100 steps.
+    losses: Vec<f64>,
+    /// Multipliers after the 100 steps (two dual updates, 50 steps per iteration).
+    multipliers: Vec<f32>,
+}
+
+/// The cases: our recipe on p-jl, the paper's signed ascent on p-jl-4d (obstacles).
+const CASES: [(TaskId, Preset); 2] = [(TaskId::PJl, Preset::Ours), (TaskId::PJl4d, Preset::Paper)];
+
+/// The page's settings for `preset`, a smaller training set and two dual iterations in 100 steps.
+fn settings(task: TaskId, preset: Preset) -> Settings {
+    Settings {
+        steps_per_iteration: 50,
+        train_instances: 4096,
+        validation_instances: 500,
+        ..Settings::interactive(preset, task)
+    }
+}
+
+fn run(task: TaskId, preset: Preset) -> (Case, Training) {
+    let mut t = Training::new(task, settings(task, preset)).expect("valid settings");
+    let mut losses = Vec::new();
+    for _ in 0..100 {
+        losses.push(t.step().expect("a finite step").0);
+        if t.at_iteration_end() {
+            t.end_iteration().expect("finite weights");
+        }
+    }
+    let case = Case {
+        task: task.name().to_owned(),
+        recipe: preset.name().to_owned(),
+        losses,
+        multipliers: t.lambda.clone(),
+    };
+    (case, t)
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-6)
+}
+
+#[test]
+fn the_first_100_steps_give_the_native_losses_and_multipliers() {
+    let cases: Vec<Case> = CASES.iter().map(|&(t, p)| run(t, p).0).collect();
+    #[cfg(not(target_arch = "wasm32"))]
+    if std::env::var_os("LDL_IK_BLESS").is_some() {
+        let text = serde_json::to_string_pretty(&cases).expect("invariant: serialisable");
+        std::fs::write("tests/fixtures/train.json", text + "\n").expect("writing the fixture");
+        return;
+    }
+    let fixture: Vec<Case> = serde_json::from_str(FIXTURE).expect("tests/fixtures/train.json");
+    assert_eq!(fixture.len(), cases.len(), "regenerate: LDL_IK_BLESS=1");
+    for (got, want) in cases.iter().zip(&fixture) {
+        assert_eq!((&got.task, &got.recipe), (&want.task, &want.recipe));
+        let loss = got
+            .losses
+            .iter()
+            .zip(&want.losses)
+            .map(|(&a, &b)| relative(a, b))
+            .fold(0.0, f64::max);
+        let lambda = got
+            .multipliers
+            .iter()
+            .zip(&want.multipliers)
+            .map(|(&a, &b)| relative(a as f64, b as f64))
+            .fold(0.0, f64::max);
+        console_log!(
+            "train {} {}: max relative |diff| of 100 losses {loss:.2e}, of multipliers {lambda:.2e}",
+            got.task, got.recipe
+        );
+        assert!(loss <= TOLERANCE, "{}: losses differ by {loss:e}", got.task);
+        assert!(
+            lambda <= TOLERANCE,
+            "{}: multipliers differ by {lambda:e}",
+            got.task
+        );
+        assert_eq!(got.losses.len(), 100);
+        // Our recipe learns in 100 steps: the last losses well below the first (the paper's,
+        // batch 8 at 5e-5, barely moves in so few).
+        let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+        if got.recipe == "ours" {
+            let (first, last) = (mean(&got.losses[..10]), mean(&got.losses[90..]));
+            assert!(last < 0.8 * first, "{}: {first} → {last}", got.task);
+        }
+    }
+}
+
+#[test]
+fn a_runs_model_file_is_sealed_and_solves() {
+    let (_, t) = run(TaskId::PJl, Preset::Ours);
+    let bytes = t.model_bytes(&t.meta("browser")).expect("model bytes");
+    let model = Model::from_bytes(&bytes, None).expect("loads");
+    assert_eq!(model.integrity(), ldl_ik::Integrity::Verified);
+    assert_eq!(model.meta.multipliers, t.lambda);
+    let solver = Solver::new(model);
+    let task = solver.task().clone();
+    let problem = task
+        .problem(glam::Vec2::new(0.6, 0.4), &[])
+        .expect("a goal");
+    let s = solver.solve(&problem).expect("solves");
+    assert!(s.theta.iter().all(|a| a.is_finite()) && s.outcome.error_m.is_finite());
+}
+
+#[test]
+fn bad_settings_are_refused_with_the_setting_named() {
+    let base = Settings::interactive(Preset::Ours, TaskId::PJl);
+    for (what, s) in [
+        (
+            "lr",
+            Settings {
+                lr: 0.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "lr",
+            Settings {
+                lr: f64::NAN,
+                ..base.clone()
+            },
+        ),
+        (
+            "dual_step",
+            Settings {
+                dual_step: -1.0,
+                ..base.clone()
+            },
+        ),
+        (
+            "batch",
+            Settings {
+                batch: 0,
+                ..base.clone()
+            },
+        ),
+    ] {
+        let e = Training::new(TaskId::PJl, s).expect_err(what).to_string();
+        assert!(e.contains(what), "{e}");
+    }
+    assert!(Preset::from_name("nope").is_err());
+}
+
+#[cfg(target_arch = "wasm32")]
+mod js {
+    use js_sys::{Float32Array, Object, Reflect, Uint8Array};
+    use ldl_ik::web::{Solver, Trainer};
+    use wasm_bindgen::{JsCast, JsError, JsValue};
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    fn message(e: JsError) -> String {
+        JsValue::from(e)
+            .unchecked_into::<js_sys::Error>()
+            .message()
+            .into()
+    }
+
+    fn object(pairs: &[(&str, JsValue)]) -> JsValue {
+        let o = Object::new();
+        for (k, v) in pairs {
+            Reflect::set(&o, &JsValue::from_str(k), v).unwrap();
+        }
+        o.into()
+    }
+
+    fn get(o: &JsValue, k: &str) -> JsValue {
+        Reflect::get(o, &JsValue::from_str(k)).unwrap()
+    }
+
+    #[test]
+    fn bad_settings_throw_an_error_naming_them() {
+        let task = JsValue::from_str("p-jl");
+        let n = |x: f64| JsValue::from_f64(x);
+        let s = |x: &str| JsValue::from_str(x);
+        for (settings, needle) in [
+            (object(&[("recipe", s("adam"))]), "unknown recipe"),
+            (object(&[("lr", n(0.0))]), "lr must be positive"),
+            (
+                object(&[("learningRate", n(-1e-3))]),
+                "learningRate must be positive",
+            ),
+            (
+                object(&[("dualStep", n(f64::NAN))]),
+                "dualStep must be finite",
+            ),
+            (object(&[("dualStep", n(0.0))]), "dualStep must be positive"),
+            (object(&[("batch", n(2.5))]), "batch must be an integer"),
+            (object(&[("lr", s("fast"))]), "lr must be a number"),
+            (object(&[("speed", n(1.0))]), "unknown setting"),
+            (JsValue::from_f64(3.0), "plain object"),
+        ] {
+            let e = Trainer::new(&task, &settings).map(|_| ()).map_err(message);
+            let m = e.expect_err(needle);
+            assert!(m.contains(needle), "{m:?} lacks {needle:?}");
+        }
+        let e = Trainer::new(&JsValue::from_str("p-jl-9"), &JsValue::UNDEFINED).map(|_| ());
+        assert!(message(e.unwrap_err()).contains("unknown task"));
+        let mut t = Trainer::new(&task, &object(&[("trainInstances", n(512.0))])).unwrap();
+        for bad in [f64::NAN, -1.0, 1.5, 1e9] {
+            assert!(message(t.step(bad).unwrap_err()).contains("step count"));
+        }
+    }
+
+    #[test]
+    fn step_reports_and_model_bytes_load_into_the_solver() {
+        let settings = object(&[
+            ("trainInstances", JsValue::from_f64(2048.0)),
+            ("validationInstances", JsValue::from_f64(300.0)),
+            ("stepsPerIteration", JsValue::from_f64(20.0)),
+        ]);
+        let mut t = Trainer::new(&JsValue::from_str("p-jl"), &settings).unwrap();
+        let m = t.step(40.0).unwrap();
+        assert_eq!(get(&m, "steps").as_f64(), Some(40.0));
+        assert!(get(&m, "loss").as_f64().unwrap().is_finite());
+        assert!(get(&m, "errCm").as_f64().unwrap().is_finite());
+        let lambda: Float32Array = get(&m, "multipliers").dyn_into().unwrap();
+        assert_eq!(lambda.length(), 4);
+        let rates: Float32Array = get(&m, "violationPct").dyn_into().unwrap();
+        assert_eq!(rates.length(), 4);
+        let bytes: Uint8Array = t.model_bytes().unwrap();
+        let solver = Solver::from_bytes(&bytes.into(), &JsValue::UNDEFINED).unwrap();
+        assert_eq!(solver.integrity(), "verified");
+        assert_eq!(solver.multipliers(), lambda.to_vec());
+        let s = solver.solve(0.6, 0.4, &[]).unwrap();
+        assert!(s.error().is_finite() && s.theta().iter().all(|a| a.is_finite()));
+    }
+}
