@@ -1,20 +1,32 @@
 #!/usr/bin/env bash
 # Builds the page's wasm (release; +simd128 comes from .cargo/config.toml) into www/pkg/ and
 # prints the shipped sizes: wasm + JS gzipped (budget 400 KB) and each model file (budget 300 KB).
+# Two builds: the page's module without the `trainer` feature (www/pkg/ldl_ik.js), and the
+# training worker's with it (www/pkg/ldl_ik_train.js: Solver and Trainer), loaded only when the
+# page trains, so outside the page's budget.
 set -euo pipefail
 shopt -s nullglob
 cd "$(dirname "$0")/.."
 
-nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown
+nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown --no-default-features
 wasm-bindgen --target web --no-typescript --out-dir www/pkg \
   target/wasm32-unknown-unknown/release/ldl_ik.wasm
+nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown
+wasm-bindgen --target web --no-typescript --out-dir www/pkg --out-name ldl_ik_train \
+  target/wasm32-unknown-unknown/release/ldl_ik.wasm
+grep -q "class Trainer" www/pkg/ldl_ik_train.js || { echo "wasm: FAIL ldl_ik_train.js has no Trainer" >&2; exit 1; }
+if grep -q "class Trainer" www/pkg/ldl_ik.js; then echo "wasm: FAIL the page's ldl_ik.js carries the Trainer" >&2; exit 1; fi
+printf 'size: training worker wasm %d B gzipped (loaded only when the page trains)\n' \
+  "$(gzip -9 -c www/pkg/ldl_ik_train_bg.wasm | wc -c)"
 
 gz() { gzip -9 -c "$1" | wc -c; }
 kb() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1024 }'; }
 wasm=$(gz www/pkg/ldl_ik_bg.wasm)
 glue=$(gz www/pkg/ldl_ik.js)
 page=0
-for f in www/*.js www/ik/*.js www/*.html www/*.css; do page=$((page + $(gz "$f"))); done
+for f in www/*.js www/ik/*.js www/*.html www/*.css; do
+  page=$((page + $(gz "$f")))
+done
 total=$((wasm + glue + page))
 printf 'size: wasm %d B raw, %d B gzipped; wasm-bindgen JS %d B gzipped; page JS/HTML/CSS %d B gzipped\n' \
   "$(wc -c < www/pkg/ldl_ik_bg.wasm)" "$wasm" "$glue" "$page"

@@ -20,7 +20,9 @@ use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
 use crate::task::{Problem, TaskId};
 
+#[cfg(feature = "trainer")]
 mod trainer;
+#[cfg(feature = "trainer")]
 pub use trainer::Trainer;
 
 /// Values `Solver::solve_into` writes: angles, joint points, error, feasible, head.

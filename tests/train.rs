@@ -169,7 +169,7 @@ fn bad_settings_are_refused_with_the_setting_named() {
     assert!(Preset::from_name("nope").is_err());
 }
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "trainer"))]
 mod js {
     use js_sys::{Float32Array, Object, Reflect, Uint8Array};
     use ldl_ik::web::{Solver, Trainer};
