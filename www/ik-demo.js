@@ -226,6 +226,24 @@ export class IkDemo extends Base {
     }
   }
 
+  /**
+   * Shows the model file `bytes` (the Train panel's network, ik-train.js) on the arm and heat map
+   * until the next selection; `label` names its origin in data-model.
+   */
+  async useModelBytes(bytes, label = 'trained') {
+    const w = await ensureWasm(this.loadOptions().wasmUrl);
+    const solver = w.glue.Solver.fromBytes(bytes, undefined);
+    const old = this.primary;
+    const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
+    this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}` };
+    if (old?.solver.task !== solver.task) this.scene.resetFor(solver.maxDynamicObstacles);
+    if (old?.origin === label) old.solver.free(); // only our own: the loaded models are cached
+    Object.assign(this.dataset, { model: this.primary.key, heads: String(solver.heads) });
+    renderModel(this.ui, solver, this.ghost);
+    if (this.hasAttribute('heatmap')) this.setHeatmap(true);
+    this.changed(true);
+  }
+
   /** A few untimed solves, so the readout does not show the first calls' one-off costs. */
   warmUp(solver) {
     const obstacles = new Float32Array(DEFAULT_DYNAMIC.slice(0, solver.maxDynamicObstacles).flat());

@@ -20,4 +20,6 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/demo.test.mjs
+# Training in the page: 10 s of the wasm Trainer in its worker (train.test.mjs).
+TRAIN_SECONDS=10 node tests/browser/train.test.mjs
 node tests/browser/hostile.test.mjs

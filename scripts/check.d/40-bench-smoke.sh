@@ -5,3 +5,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/bench.sh --quick
+# Training throughput, native and wasm (Node), briefly (scripts/train-bench.sh).
+bash scripts/train-bench.sh --quick

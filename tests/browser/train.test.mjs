@@ -1,0 +1,92 @@
+// Real-browser test of training in the page (Playwright + Debian's Chromium):
+//
+//   node tests/browser/train.test.mjs        (needs www/pkg from scripts/build-wasm.sh)
+//
+// Loads index.html, starts the Train panel (<ik-train>, the wasm Trainer in a worker) on p-jl
+// with our recipe for TRAIN_SECONDS, and checks: records arrive; a violated constraint's
+// multiplier rises while its violation rate falls; the arm shows the network being trained
+// (data-model "trained/p-jl") and moves; the main thread's work per frame stays small while
+// the worker trains (p99 printed); pause stops the steps; then the paper's signed ascent runs
+// (its multipliers printed: in a minute they have not collapsed yet); bad settings give a text
+// notice, not a run. Fails on any console error, page error or failed request.
+import { OUT, checker, run, waitReady, watch } from './common.mjs';
+
+const TRAIN_SECONDS = Number(process.env.TRAIN_SECONDS ?? 20);
+const { check, failures } = checker();
+const quantile = (xs, q) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.min(s.length - 1, Math.floor(q * s.length))] : NaN;
+};
+const history = (page) => page.evaluate(() => document.querySelector('ik-train').history());
+const state = (page) => page.evaluate(() => ({ ...document.querySelector('ik-train').dataset }));
+const click = (page, text) =>
+  page.evaluate((text) => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === text).click(), text);
+const setField = (page, index, value) =>
+  page.evaluate(([index, value]) => {
+    const f = document.querySelector('ik-train').shadowRoot.querySelectorAll('select, input')[index];
+    f.value = value;
+    f.dispatchEvent(new Event('change'));
+  }, [index, value]);
+
+run('train', async (browser, url) => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1800 } });
+  const problems = [];
+  watch(page, problems);
+  await page.goto(`${url}/index.html`);
+  await waitReady(page, 'ik-demo');
+  await setField(page, 0, 'p-jl');
+  await click(page, 'Start');
+  await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 2, null, { timeout: 60000 });
+  const work0 = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
+  const ee0 = await page.evaluate(() => document.querySelector('ik-demo').dataset.eeX);
+  await page.waitForTimeout(TRAIN_SECONDS * 1000);
+  const h = await history(page);
+  const n = h.steps.length;
+  check(n >= 10, `${n} records over ${h.steps[n - 1]} steps in ~${TRAIN_SECONDS} s`);
+  check(h.errCm[n - 1] < h.errCm[0], `mean error falls: ${h.errCm[0].toFixed(1)} → ${h.errCm[n - 1].toFixed(2)} cm`);
+  // A constraint (not the position) that was violated, whose multiplier rose and whose
+  // violation rate fell from its peak.
+  const rows = h.names.map((name, j) => {
+    const lam = h.multipliers[j];
+    const v = h.violationPct[j];
+    const peak = Math.max(...v);
+    return { name, j, rise: lam[n - 1] - lam[0], peak, last: v[n - 1] };
+  }).filter((r) => r.j > 0 && r.peak > 0);
+  for (const r of rows) console.log(`     ${r.name}: λ +${r.rise.toFixed(4)}, violations peak ${r.peak.toFixed(2)} % → ${r.last.toFixed(2)} %`);
+  check(rows.some((r) => r.rise > 0 && r.last < r.peak), 'a violated constraint: its λ rises and its violation rate falls');
+  check(rows.every((r) => r.rise >= 0), 'our rule never lowers a multiplier');
+  const demo = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset }));
+  check(demo.model === 'trained/p-jl', `the arm uses the network being trained (data-model ${demo.model})`);
+  check(demo.eeX !== ee0, `the arm moved as the network trained (x ${ee0} → ${demo.eeX})`);
+  const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(work0);
+  console.log(`     main-thread work per frame while training: n ${work.length}, p99 ${quantile(work, 0.99).toFixed(2)} ms, max ${Math.max(...work).toFixed(2)} ms`);
+  check(work.length === 0 || quantile(work, 0.99) <= 16, 'main-thread work per frame p99 ≤ 16 ms while training');
+  await click(page, 'Pause');
+  await page.waitForTimeout(800);
+  const s1 = Number((await state(page)).steps);
+  await page.waitForTimeout(1000);
+  check(Number((await state(page)).steps) === s1, `pause stops the steps (at ${s1})`);
+  await click(page, 'Single step');
+  await page.waitForFunction((s) => Number(document.querySelector('ik-train').dataset.steps) > s, s1, { timeout: 20000 });
+  check(true, 'single step takes one chunk');
+  await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
+
+  // The paper's signed ascent: once the limits are kept with room to spare, their λ falls.
+  await setField(page, 1, 'paper');
+  await click(page, 'Reset');
+  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
+  await click(page, 'Start');
+  await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 5, null, { timeout: 60000 });
+  await click(page, 'Pause');
+  const p = await history(page);
+  const m = p.multipliers.slice(1).map((s) => s[s.length - 1]);
+  console.log(`     paper's recipe after ${p.steps[p.steps.length - 1]} steps: joint-limit λ ${m.map((v) => v.toFixed(4)).join(', ')}`);
+  check(p.steps.length > 0 && m.every(Number.isFinite), "the paper's recipe trains (its multipliers printed above)");
+
+  // Bad settings: a text notice, no run.
+  await setField(page, 2, '-1');
+  await click(page, 'Reset');
+  const bad = await state(page);
+  check(bad.state === 'error' && /learning rate/.test(bad.error ?? ''), `a negative learning rate is refused: ${bad.error}`);
+  check(problems.length === 0, `no console errors or failed requests${problems.length ? `: ${problems.join('; ')}` : ''}`);
+}, failures);

@@ -1,0 +1,214 @@
+// <ik-train>: training in the page. A worker (trainer-worker.js) runs the crate's own training
+// in wasm; this element holds the controls, the live plots and their explanations, and every few
+// iterations shows the network being trained on the page's <ik-demo> (its `for` attribute: the
+// id of that element; default the first on the page). Everything heavy is in the worker.
+//
+// Test hooks: data-state (idle | ready | running | paused | error), data-steps, data-records,
+// data-error; method history() (the records so far, see ik/train-history.js).
+import { History, RECIPES, trainSettings } from './ik/train-history.js';
+import { drawPlot, seriesColour } from './ik/train-plot.js';
+import { TASKS } from './ik/names.js';
+
+const Base = globalThis.HTMLElement ?? class {};
+
+const CSS = `
+:host { display: block; font: 14px/1.4 system-ui, sans-serif; }
+.controls { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; margin-bottom: 10px; }
+label { display: flex; flex-direction: column; font-size: 12px; gap: 2px; }
+input { width: 6em; }
+.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(260px, 1fr)); gap: 12px; }
+figure { margin: 0; }
+canvas { width: 100%; height: 140px; display: block; }
+figcaption { font-size: 12px; color: #444; }
+.legend { display: flex; flex-wrap: wrap; gap: 4px 10px; font-size: 11px; }
+.swatch { display: inline-block; width: 10px; height: 3px; margin-right: 3px; vertical-align: middle; }
+.status { font-size: 12px; color: #444; min-height: 1.4em; }
+.status.error { color: #dc2626; }
+`;
+
+let sheet = null;
+function stylesheet() {
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(CSS);
+  }
+  return sheet;
+}
+
+function el(tag, props = {}, children = []) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (k === 'text') e.textContent = v;
+    else e[k] = v;
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
+
+function select(options, value) {
+  const s = el('select');
+  for (const o of options) s.append(el('option', { value: o.id, text: o.label, selected: o.id === value }));
+  return s;
+}
+
+const PLOTS = [
+  { key: 'loss', title: 'Training loss (log scale)', log: true, why: 'The Lagrangian the gradient steps lower: the distance to the target plus λ times each penalty.' },
+  { key: 'errCm', title: 'Mean end-effector error (cm, validation)', log: true, why: 'How far the hand misses, on instances the steps never see.' },
+  { key: 'violationPct', title: 'Violation rate per constraint (%)', why: 'Violations fall as λ rises: each rise makes breaking that rule cost more in the loss, so the steps push the network away from it.' },
+  { key: 'multipliers', title: 'Multipliers λ per constraint', why: 'λ rises while its constraint is violated on the validation set (dual ascent). With the paper’s signed ascent λ moves by the signed sum of the penalties, which is negative once a rule is kept with room to spare: λ then falls and can collapse to 0.' },
+];
+
+export class IkTrain extends Base {
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    root.adoptedStyleSheets = [stylesheet()];
+    this.ui = {
+      task: select(TASKS, 'p-jl'),
+      recipe: select(RECIPES, 'ours'),
+      lr: el('input', { type: 'text', value: '1e-3', inputMode: 'decimal' }),
+      dual: el('input', { type: 'text', value: '1', inputMode: 'decimal' }),
+      start: el('button', { type: 'button', text: 'Start' }),
+      pause: el('button', { type: 'button', text: 'Pause' }),
+      step: el('button', { type: 'button', text: 'Single step' }),
+      reset: el('button', { type: 'button', text: 'Reset' }),
+      status: el('div', { className: 'status' }),
+      canvases: {},
+      legends: {},
+    };
+    const u = this.ui;
+    u.recipe.addEventListener('change', () => {
+      // The recipes' own defaults, so switching shows what each really uses.
+      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', '1e-4'] : ['1e-3', '1'];
+    });
+    const controls = el('div', { className: 'controls' }, [
+      el('label', { text: 'Task' }, [u.task]),
+      el('label', { text: 'Recipe' }, [u.recipe]),
+      el('label', { text: 'Learning rate' }, [u.lr]),
+      el('label', { text: 'Dual step η' }, [u.dual]),
+      u.start, u.pause, u.step, u.reset,
+    ]);
+    const plots = el('div', { className: 'plots' });
+    for (const p of PLOTS) {
+      const c = el('canvas', { width: 320, height: 140 });
+      u.canvases[p.key] = c;
+      u.legends[p.key] = el('div', { className: 'legend' });
+      plots.append(el('figure', {}, [el('figcaption', { text: p.title }), c, u.legends[p.key], el('figcaption', { text: p.why })]));
+    }
+    root.append(controls, u.status, plots);
+    this.hist = new History();
+    this.worker = null;
+    this.dataset.state = 'idle';
+    u.start.addEventListener('click', () => this.start());
+    u.pause.addEventListener('click', () => this.post({ type: 'pause' }, 'paused'));
+    u.step.addEventListener('click', () => this.ensureRun().then((ok) => ok && this.post({ type: 'step' }, 'paused')));
+    u.reset.addEventListener('click', () => this.reset());
+  }
+
+  disconnectedCallback() {
+    this.worker?.terminate();
+    this.worker = null;
+  }
+
+  /** The records so far, as plain arrays (a test hook). */
+  history() {
+    const h = this.hist;
+    return { names: h.names, steps: h.steps, loss: h.loss, errCm: h.errCm, violationPct: h.violationPct, multipliers: h.multipliers };
+  }
+
+  demo() {
+    const id = this.getAttribute('for');
+    return id ? document.getElementById(id) : document.querySelector('ik-demo');
+  }
+
+  status(text, error = false) {
+    this.ui.status.textContent = text;
+    this.ui.status.classList.toggle('error', error);
+    if (error) this.dataset.error = text;
+  }
+
+  post(msg, state) {
+    if (!this.worker) return;
+    this.worker.postMessage(msg);
+    if (state) this.dataset.state = state;
+  }
+
+  spawn() {
+    if (this.worker) return;
+    this.worker = new Worker(new URL('./trainer-worker.js', import.meta.url), { type: 'module' });
+    this.worker.onmessage = (e) => this.receive(e.data);
+    this.worker.onerror = (e) => this.status(`the training worker failed: ${e.message ?? e}`, true);
+  }
+
+  /** A fresh run with the panel's settings; resolves to whether it started. */
+  reset() {
+    const u = this.ui;
+    const { settings, error } = trainSettings({ recipe: u.recipe.value, lr: u.lr.value, dualStep: u.dual.value });
+    if (error) {
+      this.status(error, true);
+      this.dataset.state = 'error';
+      return Promise.resolve(false);
+    }
+    this.spawn();
+    this.hist = new History();
+    this.draw();
+    this.status('Drawing the training instances…');
+    this.dataset.state = 'idle';
+    return new Promise((resolve) => {
+      this.onReset = resolve;
+      this.worker.postMessage({ type: 'reset', task: u.task.value, settings });
+    });
+  }
+
+  ensureRun() {
+    return this.dataset.state === 'idle' || this.dataset.state === 'error' || !this.worker ? this.reset() : Promise.resolve(true);
+  }
+
+  async start() {
+    if (await this.ensureRun()) this.post({ type: 'run' }, 'running');
+  }
+
+  receive(msg) {
+    if (msg.type === 'reset') {
+      this.hist = new History(msg.names);
+      delete this.dataset.error;
+      this.status(`Ready: ${this.ui.task.value}, ${msg.names.length} constraints.`);
+      this.dataset.state = 'ready';
+      this.onReset?.(true);
+    } else if (msg.type === 'metrics') {
+      const m = msg.m;
+      this.hist.push(m);
+      this.dataset.steps = String(m.steps);
+      this.dataset.records = String(this.hist.length);
+      this.status(`step ${m.steps} · loss ${m.loss.toPrecision(3)} · error ${m.errCm.toFixed(2)} cm` + (m.jlPct === null ? '' : ` · joint limits ${m.jlPct.toFixed(2)} %`) + (m.collisionPct === null ? '' : ` · collisions ${m.collisionPct.toFixed(2)} %`));
+      if (!this.drawPending) {
+        this.drawPending = true;
+        requestAnimationFrame(() => {
+          this.drawPending = false;
+          this.draw();
+        });
+      }
+    } else if (msg.type === 'model') {
+      this.demo()?.useModelBytes?.(new Uint8Array(msg.bytes), 'trained').catch((err) => this.status(`the arm could not use the network: ${err?.message ?? err}`, true));
+    } else if (msg.type === 'error') {
+      this.status(msg.message, true);
+      this.dataset.state = 'error';
+      this.onReset?.(false);
+    }
+  }
+
+  draw() {
+    const h = this.hist;
+    for (const p of PLOTS) {
+      const series = p.key === 'loss' || p.key === 'errCm' ? [h[p.key]] : h[p.key];
+      drawPlot(this.ui.canvases[p.key], h.steps, series, { log: p.log });
+      const legend = this.ui.legends[p.key];
+      if (series.length > 1 && legend.childElementCount !== h.names.length) {
+        legend.replaceChildren(...h.names.map((n) => el('span', {}, [el('span', { className: 'swatch' }), n])));
+        [...legend.children].forEach((s, j) => (s.firstChild.style.background = seriesColour(j)));
+      }
+    }
+  }
+}
+
+if (globalThis.customElements && !customElements.get('ik-train')) customElements.define('ik-train', IkTrain);

@@ -1,0 +1,91 @@
+// Training in the page, the pure part: the metrics history the plots draw, the controls'
+// checks, and the plots' scaling. No DOM, no wasm (tests/js/train.test.mjs).
+
+/** The recipes the Train panel offers (the wasm Trainer's `recipe` setting). */
+export const RECIPES = [
+  { id: 'ours', label: 'ours (hinge, λ up by the violation rate)' },
+  { id: 'paper', label: "paper's signed ascent" },
+];
+
+/**
+ * The Trainer settings from the panel's text fields, or `{ error }` naming the first bad one
+ * (the wasm Trainer checks again; this gives the message before a worker round trip).
+ */
+export function trainSettings({ recipe, lr, dualStep }) {
+  if (!RECIPES.some((r) => r.id === recipe)) return { error: `unknown recipe ${JSON.stringify(String(recipe))}` };
+  const out = { recipe };
+  for (const [key, text, label] of [['learningRate', lr, 'learning rate'], ['dualStep', dualStep, 'dual step']]) {
+    if (text === '' || text === undefined || text === null) continue;
+    const x = Number(text);
+    if (!Number.isFinite(x) || x <= 0) return { error: `${label} must be a positive number, found ${JSON.stringify(String(text))}` };
+    out[key] = x;
+  }
+  return { settings: out };
+}
+
+/** The records of one run, as series over steps. */
+export class History {
+  constructor(names = []) {
+    this.names = names;
+    this.steps = [];
+    this.loss = [];
+    this.errCm = [];
+    this.violationPct = names.map(() => []);
+    this.multipliers = names.map(() => []);
+  }
+
+  /** Appends one `Trainer.step` result (plain object; typed arrays are copied). */
+  push(m) {
+    if (this.names.length === 0 && m.names) {
+      this.names = [...m.names];
+      this.violationPct = this.names.map(() => []);
+      this.multipliers = this.names.map(() => []);
+    }
+    this.steps.push(m.steps);
+    this.loss.push(m.loss);
+    this.errCm.push(m.errCm);
+    this.names.forEach((_, j) => {
+      this.violationPct[j].push(m.violationPct[j]);
+      this.multipliers[j].push(m.multipliers[j]);
+    });
+  }
+
+  get length() {
+    return this.steps.length;
+  }
+
+  /** The constraint (not position) whose multiplier rose most since the first record, or -1. */
+  mostRaised() {
+    let best = -1;
+    let rise = 0;
+    for (let j = 1; j < this.names.length; j++) {
+      const s = this.multipliers[j];
+      const d = s[s.length - 1] - s[0];
+      if (d > rise) [best, rise] = [j, d];
+    }
+    return best;
+  }
+}
+
+/**
+ * Canvas points of series over `xs`, in a `w × h` box with `pad` px margins: shared y range from 0
+ * (or, `log`, log10 over positive values) to the largest value. Non-finite values are skipped.
+ */
+export function scaleSeries(xs, series, w, h, { log = false, pad = 4 } = {}) {
+  const f = log ? (v) => (v > 0 ? Math.log10(v) : NaN) : (v) => v;
+  const all = series.flat().map(f).filter(Number.isFinite);
+  if (xs.length === 0 || all.length === 0) return { lines: series.map(() => []), lo: 0, hi: 1 };
+  let lo = log ? Math.min(...all) : Math.min(0, ...all);
+  let hi = Math.max(...all);
+  if (hi - lo < 1e-9) hi = lo + 1;
+  const [x0, x1] = [xs[0], Math.max(xs[xs.length - 1], xs[0] + 1)];
+  const px = (x) => pad + ((x - x0) / (x1 - x0)) * (w - 2 * pad);
+  const py = (v) => h - pad - ((v - lo) / (hi - lo)) * (h - 2 * pad);
+  const lines = series.map((s) =>
+    s.flatMap((v, i) => {
+      const y = f(v);
+      return Number.isFinite(y) ? [[px(xs[i]), py(y)]] : [];
+    }),
+  );
+  return { lines, lo: log ? 10 ** lo : lo, hi: log ? 10 ** hi : hi };
+}
