@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::arm::Arm;
+use crate::collision::CollisionModel;
 use crate::constraint::Constraints;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
@@ -58,6 +59,13 @@ pub struct ModelMeta {
     pub joint_limit: Option<f32>,
     /// The task's static obstacles.
     pub static_obstacles: Vec<Circle>,
+    /// Which parts of the arm it was trained to keep out of the obstacles (`"joints"`, the
+    /// paper's check, when absent).
+    #[serde(default)]
+    pub collision: CollisionModel,
+    /// Capsule radius of the links (metres) under the whole-arm model (0 when absent).
+    #[serde(default)]
+    pub link_radius: f32,
     /// The final Lagrange multipliers, in constraint order.
     pub multipliers: Vec<f32>,
     /// Where it came from: `ours`, `paper-recipe`, or `paper-checkpoint`.
@@ -84,6 +92,8 @@ impl ModelMeta {
             arm: Arm::default(),
             joint_limit: task.joint_limit(),
             static_obstacles: task.static_obstacles.clone(),
+            collision: task.collision,
+            link_radius: task.link_radius,
             multipliers: Vec::new(),
             origin: origin.to_owned(),
             training: serde_json::Value::Null,
@@ -106,11 +116,19 @@ impl ModelMeta {
                 self.encoding
             ));
         }
+        // The task's fixed scene (the shelf) is named by the task and not repeated here: it
+        // would take the shelf model past the page's 300 KB budget per file.
         if self.joint_limit != task.joint_limit() || self.static_obstacles != task.static_obstacles
         {
             return bad(format!(
                 "joint limit or static obstacles differ from task {}",
                 task.id
+            ));
+        }
+        if self.collision != task.collision {
+            return bad(format!(
+                "collision model {}, task {} uses {}",
+                self.collision, task.id, task.collision
             ));
         }
         let constraints = Constraints::of(task).len();
@@ -223,13 +241,7 @@ impl Model {
             }
             None => Integrity::Unchecked,
         };
-        let ours = raw_meta
-            .map(|json| {
-                serde_json::from_str::<ModelMeta>(json).map_err(|e| Error::BadMetadata {
-                    reason: format!("{META_KEY}: {e}"),
-                })
-            })
-            .transpose()?;
+        let ours = raw_meta.map(parse_meta).transpose()?;
         if let Some(m) = &ours {
             if m.format == FORMAT && integrity == Integrity::Unchecked {
                 return Err(Error::BadMetadata {
@@ -247,7 +259,11 @@ impl Model {
             (None, Some(t)) => t,
             (None, None) => return Err(Error::TaskRequired),
         };
-        let task_def = task_id.task();
+        let task_def = match &ours {
+            // The link radius is the model's (checked), the rest the task's own.
+            Some(m) => task_id.task().with_link_radius(m.link_radius)?,
+            None => task_id.task(),
+        };
 
         let mut tensors = HashMap::new();
         for (name, view) in st.tensors() {
@@ -434,9 +450,13 @@ impl Model {
         safetensors::serialize(views, Some(info)).map_err(malformed)
     }
 
-    /// The task definition this model solves.
+    /// The task definition this model solves (with the link radius it was trained for).
     pub fn task(&self) -> Task {
-        self.meta.task.task()
+        let task = self.meta.task.task();
+        Task {
+            link_radius: self.meta.link_radius,
+            ..task
+        }
     }
 }
 
@@ -547,6 +567,26 @@ pub fn field_digest(fields: &[&[u8]]) -> String {
         h.update(f);
     }
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Parses our metadata, with a typed error for an unknown collision model.
+fn parse_meta(json: &str) -> Result<ModelMeta> {
+    let bad = |e: serde_json::Error| Error::BadMetadata {
+        reason: format!("{META_KEY}: {e}"),
+    };
+    let value: serde_json::Value = serde_json::from_str(json).map_err(bad)?;
+    match value.get("collision") {
+        None => {}
+        Some(serde_json::Value::String(name)) => {
+            name.parse::<CollisionModel>()?;
+        }
+        Some(other) => {
+            return Err(Error::UnknownCollisionModel {
+                found: other.to_string(),
+            })
+        }
+    }
+    serde_json::from_value(value).map_err(bad)
 }
 
 fn expect_shape(tensor: &str, found: Vec<usize>, expected: &[usize]) -> Result<()> {

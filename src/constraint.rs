@@ -3,15 +3,20 @@
 //! Every list of per-constraint numbers (multipliers in model files and checkpoints, the
 //! training margins, the validation violation rates, the plots' legends, the page's panel)
 //! follows [`Constraints::of`]: the position term, then each limited joint, then each
-//! obstacle's checked parts (obstacle-major, obstacles in problem order: static ones first).
+//! obstacle's checked parts (obstacle-major, obstacles in problem order: static ones first,
+//! then the dynamic ones, then the task's fixed scene). The parts are the points p1, p2 and
+//! the hand under the paper's collision model, the three links under the whole-arm one.
 
 use std::fmt;
 
 use candle_core::{Tensor, D};
+use glam::Vec2;
 
 use crate::arm::{Arm, DOF};
+use crate::collision::{link_segments, segment_clearance, segment_distance_tensor, CollisionModel};
 use crate::error::{Error, Result};
-use crate::penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
+use crate::obstacle::Circle;
+use crate::penalty::{joint_limit_violation, position_term, Slopes};
 use crate::task::{Problem, Task};
 
 /// A part of the arm that a collision constraint keeps out of an obstacle.
@@ -20,12 +25,29 @@ pub enum Part {
     /// Joint point `j`: 0 is p1, 1 is p2, 2 the hand (end effector), as the paper checks
     /// them (Sec. 3.3.2).
     Point(usize),
+    /// Link `j` as a capsule: 0 is base→p1, 1 is p1→p2, 2 is p2→hand (the whole-arm model).
+    Link(usize),
 }
 
 impl Part {
-    /// The parts a task checks against each obstacle, in order.
-    fn checked() -> impl Iterator<Item = Part> {
-        (0..DOF).map(Part::Point)
+    /// The parts a collision model checks against each obstacle, in order.
+    fn checked(model: CollisionModel) -> impl Iterator<Item = Part> {
+        (0..DOF).map(move |j| match model {
+            CollisionModel::Joints => Part::Point(j),
+            CollisionModel::Arm => Part::Link(j),
+        })
+    }
+
+    /// Signed clearance (metres) of this part of the pose with joint points `points` from
+    /// `circle`, negative inside; a link is thickened by `link_radius`.
+    pub fn clearance(self, points: &[Vec2; DOF], link_radius: f32, circle: &Circle) -> f32 {
+        match self {
+            Part::Point(j) => circle.clearance(points[j]),
+            Part::Link(j) => {
+                let (a, b) = link_segments(points)[j];
+                segment_clearance(a, b, link_radius, circle)
+            }
+        }
     }
 }
 
@@ -34,6 +56,7 @@ impl fmt::Display for Part {
         match *self {
             Part::Point(j) if j + 1 == DOF => f.write_str("hand"),
             Part::Point(j) => write!(f, "p{}", j + 1),
+            Part::Link(j) => write!(f, "link {}", j + 1),
         }
     }
 }
@@ -48,9 +71,10 @@ pub enum Constraint {
         /// The joint, 0-based.
         joint: usize,
     },
-    /// `part` stays out of obstacle `obstacle` (0-based, in problem order).
+    /// `part` stays out of obstacle `obstacle` (0-based, in problem order, then the scene).
     Collision {
-        /// The obstacle, 0-based, static obstacles first.
+        /// The obstacle, 0-based: static obstacles first, then the dynamic ones, then the
+        /// circles of the task's scene.
         obstacle: usize,
         /// The part of the arm checked.
         part: Part,
@@ -69,7 +93,8 @@ impl Constraint {
     }
 }
 
-/// Readable and 1-based: `position`, `joint 1 limit`, `p1 in obstacle 2`, `hand in obstacle 2`.
+/// Readable and 1-based: `position`, `joint 1 limit`, `p1 in obstacle 2`, `hand in obstacle 2`,
+/// `link 2 in obstacle 1`.
 impl fmt::Display for Constraint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -88,21 +113,36 @@ pub struct Constraints {
     list: Vec<Constraint>,
     /// The joint limit θmax (radians) the joint constraints use, if the task has any.
     joint_limit: Option<f32>,
+    /// Obstacle slots of a problem: collision indices past them are the scene's circles.
+    obstacles: usize,
+    /// The task's fixed scene.
+    scene: Vec<Circle>,
+    /// Capsule radius of the links (metres).
+    link_radius: f32,
 }
 
 impl Constraints {
     /// The constraints of `task`: position, each limited joint, then per obstacle (static
-    /// first, then the dynamic slots) each checked part.
+    /// first, then the dynamic slots, then the scene's circles) each part its collision model
+    /// checks.
     pub fn of(task: &Task) -> Self {
         let joint_limit = task.joint_limit();
         let mut list = vec![Constraint::Position];
         if joint_limit.is_some() {
             list.extend((0..DOF).map(|joint| Constraint::JointLimit { joint }));
         }
-        for obstacle in 0..task.obstacle_count() {
-            list.extend(Part::checked().map(|part| Constraint::Collision { obstacle, part }));
+        for obstacle in 0..task.circle_count() {
+            list.extend(
+                Part::checked(task.collision).map(|part| Constraint::Collision { obstacle, part }),
+            );
         }
-        Self { list, joint_limit }
+        Self {
+            list,
+            joint_limit,
+            obstacles: task.obstacle_count(),
+            scene: task.scene.clone(),
+            link_radius: task.link_radius,
+        }
     }
 
     /// How many (the length of every multiplier vector of the task).
@@ -174,13 +214,13 @@ impl Constraints {
                         .expect("invariant: joint constraints exist only with a limit");
                     Some(joint.apply(joint_limit_violation(theta[j], max)))
                 }
-                Constraint::Collision {
-                    obstacle: k,
-                    part: Part::Point(j),
-                } => problem
-                    .obstacles
-                    .get(k)
-                    .map(|o| obstacle.apply(obstacle_violation(points[j], &o.circle))),
+                Constraint::Collision { obstacle: k, part } => {
+                    let circle = match k.checked_sub(self.obstacles) {
+                        None => problem.obstacles.get(k).map(|o| &o.circle),
+                        Some(s) => self.scene.get(s),
+                    };
+                    circle.map(|c| obstacle.apply(-part.clearance(&points, self.link_radius, c)))
+                }
             })
             .collect()
     }
@@ -201,7 +241,8 @@ pub fn constraint_values(
 /// The same values as [`constraint_values`] for a batch, differentiable in `theta`.
 ///
 /// `theta` `[N, DOF]`, `goal` `[N, 2]`, `obstacles` `[N, K, 3]` (x, y, r; K is 0 or the task's
-/// obstacle count); returns `[N, C]` with the columns of [`Constraints::of`]. Computed by
+/// obstacle count: the problems' own, the task's scene is appended here); returns `[N, C]`
+/// with the columns of [`Constraints::of`]. Computed by
 /// blocks (position, joints, obstacles × parts) rather than per constraint, for speed; the
 /// blocks follow the same order, which a property test holds against [`constraint_values`].
 pub fn constraint_values_tensor(
@@ -223,23 +264,55 @@ pub fn constraint_values_tensor(
         let v = (theta.abs()? - max as f64)?;
         columns.push(joint.apply_tensor(&v)?);
     }
+    let obstacles = with_scene(task, obstacles)?;
     let k = obstacles.dim(1)?;
     if k > 0 {
-        // [N, K, 1] centre and radius against [N, 1, DOF] points -> [N, K, DOF]: obstacle-major,
-        // the parts `Part::Point(0..DOF)` within each obstacle.
+        // [N, K, 1] centre and radius against [N, 1, DOF] points or links -> [N, K, DOF]:
+        // obstacle-major, the parts `Part::checked` within each obstacle.
         let cx = obstacles.narrow(2, 0, 1)?;
         let cy = obstacles.narrow(2, 1, 1)?;
         let r = obstacles.narrow(2, 2, 1)?;
         let px = x.unsqueeze(1)?;
         let py = y.unsqueeze(1)?;
-        let ddx = px.broadcast_sub(&cx)?;
-        let ddy = py.broadcast_sub(&cy)?;
-        // A tiny epsilon keeps the gradient of the norm finite when a point sits on a centre.
-        let dist = ((ddx.sqr()? + ddy.sqr()?)? + 1e-12)?.sqrt()?;
+        let dist = match task.collision {
+            CollisionModel::Joints => {
+                let ddx = px.broadcast_sub(&cx)?;
+                let ddy = py.broadcast_sub(&cy)?;
+                // A tiny epsilon keeps the gradient of the norm finite when a point sits on a centre.
+                ((ddx.sqr()? + ddy.sqr()?)? + 1e-12)?.sqrt()?
+            }
+            CollisionModel::Arm => {
+                // Link j runs from point j − 1 (the base for j = 0) to point j.
+                let start = |p: &Tensor| -> Result<Tensor> {
+                    let base = p.narrow(2, 0, 1)?.zeros_like()?;
+                    Ok(Tensor::cat(&[&base, &p.narrow(2, 0, DOF - 1)?], 2)?)
+                };
+                let (ax, ay) = (start(&px)?, start(&py)?);
+                let d = segment_distance_tensor((&ax, &ay), (&px, &py), (&cx, &cy))?;
+                (d - f64::from(task.link_radius))?
+            }
+        };
         let v = r.broadcast_sub(&dist)?;
         columns.push(obstacle.apply_tensor(&v)?.flatten_from(1)?);
     }
     Ok(Tensor::cat(&columns, D::Minus1)?)
+}
+
+/// `obstacles` `[N, K, 3]` with the task's scene appended: `[N, K + S, 3]`.
+fn with_scene(task: &Task, obstacles: &Tensor) -> Result<Tensor> {
+    if task.scene.is_empty() {
+        return Ok(obstacles.clone());
+    }
+    let n = obstacles.dim(0)?;
+    let values: Vec<f32> = task
+        .scene
+        .iter()
+        .flat_map(|c| [c.center.x, c.center.y, c.radius])
+        .collect();
+    let scene = Tensor::from_vec(values, (1, task.scene.len(), 3), obstacles.device())?
+        .broadcast_as((n, task.scene.len(), 3))?
+        .contiguous()?;
+    Ok(Tensor::cat(&[obstacles, &scene], 1)?)
 }
 
 /// Weight of a unit of violation (radian or metre) against a metre of end-effector error.
@@ -253,10 +326,11 @@ pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Pro
         .joint_limit()
         .into_iter()
         .flat_map(|max| theta.iter().map(move |&t| joint_limit_violation(t, max)));
-    let obstacles = problem
-        .obstacles
-        .iter()
-        .flat_map(|o| points.iter().map(|&p| obstacle_violation(p, &o.circle)));
+    let obstacles = task.circles(problem).flat_map(|circle| {
+        task.collision
+            .clearances(&points, task.link_radius, circle)
+            .map(|c| -c)
+    });
     score_of(
         (points[DOF - 1] - problem.goal).length(),
         joints.chain(obstacles),
@@ -296,13 +370,26 @@ mod tests {
             let task = id.task();
             let c = Constraints::of(&task);
             let limits = if task.limits_enforced { DOF } else { 0 };
-            assert_eq!(c.len(), 1 + limits + DOF * task.obstacle_count(), "{id}");
+            assert_eq!(c.len(), 1 + limits + DOF * task.circle_count(), "{id}");
             assert_eq!(c.iter().filter(Constraint::is_joint_limit).count(), limits);
             for (i, name) in c.names().iter().enumerate() {
                 assert_eq!(c.index_of_name(name), Some(i), "{id}: {name}");
                 assert_eq!(c.index_of(c.get(i).unwrap()), Some(i), "{id}: {name}");
             }
         }
+        assert_eq!(
+            names(TaskId::PJl4dArm)[4..7],
+            [
+                "link 1 in obstacle 1",
+                "link 2 in obstacle 1",
+                "link 3 in obstacle 1"
+            ]
+        );
+        let shelf = TaskId::PJlShelfArm.task();
+        assert_eq!(
+            names(TaskId::PJlShelfArm).last().unwrap(),
+            &format!("link 3 in obstacle {}", shelf.scene.len())
+        );
         let four = Constraints::of(&TaskId::PJl4d.task());
         assert_eq!(four.get(15).unwrap().to_string(), "hand in obstacle 4");
         assert_eq!(four.get(16), None);

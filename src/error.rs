@@ -33,9 +33,16 @@ pub enum Error {
         found: usize,
     },
 
-    /// A task name that is not one of the five.
-    #[error("unknown task {found:?}; expected one of p, p-jl, p-jl-1s, p-jl-4s, p-jl-4d")]
+    /// A task name that is not one of ours.
+    #[error(
+        "unknown task {found:?}; expected one of {}",
+        crate::task::TaskId::names()
+    )]
     UnknownTask { found: String },
+
+    /// A collision model name that is neither `joints` nor `arm`.
+    #[error("unknown collision model {found:?}; expected \"joints\" or \"arm\"")]
+    UnknownCollisionModel { found: String },
 
     /// A model file without our metadata, and no task named to interpret it.
     #[error(

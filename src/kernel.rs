@@ -623,11 +623,13 @@ mod tests {
                     checked += 1;
                 }
             }
-            assert_eq!(
-                checked,
-                TaskId::ALL.len(),
-                "{dir}: expected one model file per task"
-            );
+            // Ours and compact cover every task; the paper's recipe and checkpoints its five.
+            let expected = if dir.ends_with("ours") || dir.ends_with("compact") {
+                TaskId::ALL.len()
+            } else {
+                TaskId::PAPER.len()
+            };
+            assert_eq!(checked, expected, "{dir}: expected one model file per task");
         }
     }
 }

@@ -2,6 +2,7 @@
 
 mod arm;
 mod checkpoint;
+mod collision;
 mod constraint;
 mod encoding;
 mod error;
@@ -24,6 +25,10 @@ pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, CHECKSUM_KEY, ENCODING, FORMAT,
     LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
 };
+pub use collision::{
+    closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,
+    CollisionModel,
+};
 pub use constraint::{
     constraint_values, constraint_values_tensor, score_of, selection_score, Constraint,
     Constraints, Part, VIOLATION_WEIGHT,
@@ -42,4 +47,4 @@ pub use path::{
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
 pub use solver::{Solution, Solver, MAX_OUTPUT_ANGLE};
-pub use task::{DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};
+pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

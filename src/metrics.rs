@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
+use crate::collision::CollisionModel;
 use crate::task::{Problem, Task, TaskId};
 
 /// Which constraints a solution violates.
@@ -10,8 +11,15 @@ use crate::task::{Problem, Task, TaskId};
 pub struct Violations {
     /// Joint `j` is past its limit (`|θj| > θmax`).
     pub joint_limit: [bool; DOF],
-    /// Checked point `j` (p1, p2, end effector) is strictly inside some obstacle.
+    /// Part `j` checked by the task's collision model (point p1, p2, end effector, or link
+    /// j + 1) overlaps some obstacle: what success means.
     pub collision: [bool; DOF],
+    /// Checked point `j` is strictly inside some obstacle (the paper's check, every task).
+    #[serde(default)]
+    pub point_collision: [bool; DOF],
+    /// Link `j + 1` (with the task's link radius) overlaps some obstacle (every task).
+    #[serde(default)]
+    pub link_collision: [bool; DOF],
 }
 
 impl Violations {
@@ -19,9 +27,17 @@ impl Violations {
     pub fn any_joint_limit(&self) -> bool {
         self.joint_limit.iter().any(|&v| v)
     }
-    /// Whether any checked point collides.
+    /// Whether any part the task's collision model checks collides.
     pub fn any_collision(&self) -> bool {
         self.collision.iter().any(|&v| v)
+    }
+    /// Whether any checked point (p1, p2, end effector) is inside an obstacle.
+    pub fn any_point_collision(&self) -> bool {
+        self.point_collision.iter().any(|&v| v)
+    }
+    /// Whether any link overlaps an obstacle.
+    pub fn any_link_collision(&self) -> bool {
+        self.link_collision.iter().any(|&v| v)
     }
     /// Whether nothing is violated.
     pub fn none(&self) -> bool {
@@ -46,12 +62,28 @@ impl Outcome {
             Some(max) => theta.map(|t| t.abs() > max),
             None => [false; DOF],
         };
-        let collision = points.map(|p| problem.obstacles.iter().any(|o| o.circle.contains(p)));
+        let mut point_collision = [false; DOF];
+        let mut link_collision = [false; DOF];
+        for circle in task.circles(problem) {
+            let by = |model: CollisionModel| model.clearances(&points, task.link_radius, circle);
+            for (hit, c) in point_collision.iter_mut().zip(by(CollisionModel::Joints)) {
+                *hit |= c < 0.0;
+            }
+            for (hit, c) in link_collision.iter_mut().zip(by(CollisionModel::Arm)) {
+                *hit |= c < 0.0;
+            }
+        }
+        let collision = match task.collision {
+            CollisionModel::Joints => point_collision,
+            CollisionModel::Arm => link_collision,
+        };
         Self {
             error_m: (points[DOF - 1] - problem.goal).length(),
             violations: Violations {
                 joint_limit,
                 collision,
+                point_collision,
+                link_collision,
             },
         }
     }
@@ -77,8 +109,17 @@ pub struct Summary {
     pub pos_err_cm_p95: f64,
     /// Percentage of instances with any joint past its limit; `None` for `p`.
     pub jl_violation_pct: Option<f64>,
-    /// Percentage of instances with any checked point inside an obstacle; `None` without obstacles.
+    /// Percentage of instances colliding under the task's own collision model; `None`
+    /// without obstacles.
     pub collision_pct: Option<f64>,
+    /// Percentage with any checked point (p1, p2, end effector) inside an obstacle: the
+    /// paper's check, for every model; `None` without obstacles.
+    #[serde(default)]
+    pub collision_joints_pct: Option<f64>,
+    /// Percentage with any link overlapping an obstacle (whole arm), for every model; `None`
+    /// without obstacles.
+    #[serde(default)]
+    pub collision_arm_pct: Option<f64>,
     /// Percentage with error < 1 cm and no violation.
     pub success_1cm_pct: f64,
     /// Percentage with error < 1 mm and no violation.
@@ -113,8 +154,12 @@ impl Summary {
             jl_violation_pct: task
                 .limits_enforced
                 .then(|| pct(count(&|o| o.violations.any_joint_limit()))),
-            collision_pct: (task.obstacle_count() > 0)
+            collision_pct: (task.circle_count() > 0)
                 .then(|| pct(count(&|o| o.violations.any_collision()))),
+            collision_joints_pct: (task.circle_count() > 0)
+                .then(|| pct(count(&|o| o.violations.any_point_collision()))),
+            collision_arm_pct: (task.circle_count() > 0)
+                .then(|| pct(count(&|o| o.violations.any_link_collision()))),
             success_1cm_pct: pct(count(&|o| o.success(0.01))),
             success_1mm_pct: pct(count(&|o| o.success(0.001))),
         }

@@ -3,8 +3,9 @@
 //! Projected Levenberg–Marquardt on the end-effector position. Joint limits are kept by
 //! projection: angles are clamped to the box, and a joint at its limit that the descent
 //! direction pushes outward is held there for the step so the others take up the motion.
-//! Obstacles enter as penalty residuals: a checked point closer than a small safety margin to
-//! a circle contributes `w · (margin − clearance)`, so a converged point lies strictly outside.
+//! Obstacles enter as penalty residuals: a checked part (a point, or under the whole-arm model
+//! the closest point of a link capsule) closer than a small safety margin to a circle
+//! contributes `w · (margin − clearance)`, so a converged part lies strictly outside.
 //! Points, errors and clearances are f32 through the same forward kinematics and tests as
 //! [`Outcome`], so "converged" here means "succeeds" there; only the 3 × 3 solve is f64.
 
@@ -17,10 +18,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
+use crate::collision::{closest_fraction, link_segments, CollisionModel};
 use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
-use crate::obstacle::collides;
+use crate::obstacle::Circle;
 use crate::task::{Problem, Task};
 
 /// The fixed start of the numerical baseline (radians): bent, away from the straight-arm
@@ -331,17 +333,53 @@ impl Lm<'_> {
         }
     }
 
-    /// A uniform pose in the joint range, redrawn a few times while a checked point collides.
+    /// A uniform pose in the joint range, redrawn a few times while it collides under the
+    /// task's model.
     fn random_start(&self, rng: &mut ChaCha8Rng) -> [f32; DOF] {
         let range = self.task.joint_range;
         let mut theta = [0.0; DOF];
         for _ in 0..START_DRAWS {
             theta = std::array::from_fn(|_| rng.random_range(-range..=range));
-            if !collides(&self.arm.joint_positions(&theta), &self.problem.obstacles) {
+            let points = self.arm.joint_positions(&theta);
+            if !self
+                .task
+                .circles(self.problem)
+                .any(|c| self.task.pose_hits(&points, c))
+            {
                 break;
             }
         }
         theta
+    }
+
+    /// Checked part `j` against `circle`: its point nearest the circle, that point's Jacobian
+    /// (metres per radian) and the part's clearance (metres).
+    fn part(
+        &self,
+        j: usize,
+        points: &[Vec2; DOF],
+        jac: &[[Vec2; DOF]; DOF],
+        circle: &Circle,
+    ) -> (Vec2, [Vec2; DOF], f32) {
+        match self.task.collision {
+            CollisionModel::Joints => (points[j], jac[j], circle.clearance(points[j])),
+            CollisionModel::Arm => {
+                // The closest point moves with the link's ends; its fraction is held fixed
+                // (the distance's gradient, by the envelope theorem).
+                let (a, b) = link_segments(points)[j];
+                let t = closest_fraction(a, b, circle.center);
+                let q = a + t * (b - a);
+                let ja = if j == 0 {
+                    [Vec2::ZERO; DOF]
+                } else {
+                    jac[j - 1]
+                };
+                let jq = std::array::from_fn(|k| (1.0 - t) * ja[k] + t * jac[j][k]);
+                let clearance =
+                    (q - circle.center).length() - circle.radius - self.task.link_radius;
+                (q, jq, clearance)
+            }
+        }
     }
 
     /// Clamps to the joint limits, if the task has them.
@@ -373,13 +411,13 @@ impl Lm<'_> {
         let margin = self.options.margin_m;
         let w = f64::from(self.options.obstacle_weight);
         let mut outside = true;
-        for o in &self.problem.obstacles {
-            for (p, jp) in points.iter().zip(&jac) {
-                let clearance = o.circle.clearance(*p);
+        for circle in self.task.circles(self.problem) {
+            for j in 0..DOF {
+                let (p, jp, clearance) = self.part(j, &points, &jac, circle);
                 outside &= clearance >= 0.5 * margin;
                 if clearance < margin {
                     // Outward normal; a point on the centre is pushed away from the base.
-                    let away = (*p - o.circle.center)
+                    let away = (p - circle.center)
                         .try_normalize()
                         .or_else(|| p.try_normalize())
                         .unwrap_or(Vec2::X);

@@ -1,4 +1,5 @@
-//! The five tasks of the paper as data, their problems, and the seeded instance sampler (Sec. 3.4).
+//! The tasks as data (the paper's five and our whole-arm ones), their problems, and the seeded
+//! instance sampler (Sec. 3.4).
 
 use std::f32::consts::PI;
 use std::fmt;
@@ -10,14 +11,15 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
+use crate::collision::CollisionModel;
 use crate::error::{finite, Error, Result};
-use crate::obstacle::{collides, Circle, Obstacle};
+use crate::obstacle::{Circle, Obstacle};
 use crate::penalty::Slopes;
 
 /// Largest |coordinate| (metres) accepted for a goal or an obstacle centre, and the largest radius.
 pub const COORD_LIMIT: f32 = 10.0;
 
-/// One of the paper's five tasks.
+/// A task: one of the paper's five, or one of ours under the whole-arm collision model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum TaskId {
     /// Position only.
@@ -35,17 +37,56 @@ pub enum TaskId {
     /// Position, joint limits, four dynamic obstacles.
     #[serde(rename = "p-jl-4d")]
     PJl4d,
+    /// `p-jl-1s` with every link kept out of the obstacle.
+    #[serde(rename = "p-jl-1s-arm")]
+    PJl1sArm,
+    /// `p-jl-4s` with every link kept out of the obstacles.
+    #[serde(rename = "p-jl-4s-arm")]
+    PJl4sArm,
+    /// `p-jl-4d` with every link kept out of the obstacles.
+    #[serde(rename = "p-jl-4d-arm")]
+    PJl4dArm,
+    /// Position, joint limits and a fixed U-shaped shelf (non-convex) that the arm reaches
+    /// into, every link a 5 cm capsule.
+    #[serde(rename = "p-jl-shelf-arm")]
+    PJlShelfArm,
 }
 
 impl TaskId {
-    /// All five, in the paper's order.
-    pub const ALL: [TaskId; 5] = [
+    /// The paper's five, in its order (collision model `joints`).
+    pub const PAPER: [TaskId; 5] = [
         TaskId::P,
         TaskId::PJl,
         TaskId::PJl1s,
         TaskId::PJl4s,
         TaskId::PJl4d,
     ];
+
+    /// Ours under the whole-arm collision model (`arm`).
+    pub const ARM: [TaskId; 4] = [
+        TaskId::PJl1sArm,
+        TaskId::PJl4sArm,
+        TaskId::PJl4dArm,
+        TaskId::PJlShelfArm,
+    ];
+
+    /// Every task: the paper's five, then ours.
+    pub const ALL: [TaskId; 9] = [
+        TaskId::P,
+        TaskId::PJl,
+        TaskId::PJl1s,
+        TaskId::PJl4s,
+        TaskId::PJl4d,
+        TaskId::PJl1sArm,
+        TaskId::PJl4sArm,
+        TaskId::PJl4dArm,
+        TaskId::PJlShelfArm,
+    ];
+
+    /// Every task name, comma-separated (for messages).
+    pub fn names() -> String {
+        TaskId::ALL.map(TaskId::name).join(", ")
+    }
 
     /// The short name used in file names, flags and the page (`p-jl-4d`).
     pub fn name(self) -> &'static str {
@@ -55,6 +96,10 @@ impl TaskId {
             TaskId::PJl1s => "p-jl-1s",
             TaskId::PJl4s => "p-jl-4s",
             TaskId::PJl4d => "p-jl-4d",
+            TaskId::PJl1sArm => "p-jl-1s-arm",
+            TaskId::PJl4sArm => "p-jl-4s-arm",
+            TaskId::PJl4dArm => "p-jl-4d-arm",
+            TaskId::PJlShelfArm => "p-jl-shelf-arm",
         }
     }
 
@@ -66,6 +111,21 @@ impl TaskId {
             TaskId::PJl1s => "P + JL + 1S",
             TaskId::PJl4s => "P + JL + 4S",
             TaskId::PJl4d => "P + JL + 4D",
+            TaskId::PJl1sArm => "P + JL + 1S + arm",
+            TaskId::PJl4sArm => "P + JL + 4S + arm",
+            TaskId::PJl4dArm => "P + JL + 4D + arm",
+            TaskId::PJlShelfArm => "P + JL + shelf + arm",
+        }
+    }
+
+    /// The paper's task with the same scene, for ours (`p-jl-4d` for `p-jl-4d-arm`).
+    pub fn scene_of(self) -> TaskId {
+        match self {
+            TaskId::PJl1sArm => TaskId::PJl1s,
+            TaskId::PJl4sArm => TaskId::PJl4s,
+            TaskId::PJl4dArm => TaskId::PJl4d,
+            TaskId::PJlShelfArm => TaskId::PJl,
+            other => other,
         }
     }
 
@@ -104,7 +164,7 @@ pub struct DynamicObstacles {
     pub radius: f32,
 }
 
-/// A task: its joint limits, its obstacles, and the paper's penalty slopes.
+/// A task: its joint limits, its obstacles, its collision model, and the paper's penalty slopes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Task {
     /// Which task.
@@ -115,10 +175,20 @@ pub struct Task {
     pub limits_enforced: bool,
     /// The value of the encoding's limit inputs (`±limit_input`, radians).
     pub limit_input: f32,
-    /// The task's fixed obstacles.
+    /// The task's fixed obstacles that the encoding carries (pad −1).
     pub static_obstacles: Vec<Circle>,
     /// Obstacles drawn per instance, if any.
     pub dynamic: Option<DynamicObstacles>,
+    /// The task's fixed scene that the encoding does not carry (the shelf of `p-jl-shelf-arm`):
+    /// circles checked like every obstacle, after the problem's own, in constraint order.
+    #[serde(default)]
+    pub scene: Vec<Circle>,
+    /// Which parts of the arm must stay out of the obstacles.
+    #[serde(default)]
+    pub collision: CollisionModel,
+    /// Capsule radius of every link (metres, ≥ 0) under [`CollisionModel::Arm`].
+    #[serde(default)]
+    pub link_radius: f32,
     /// The paper's slopes for the joint-limit penalty.
     pub joint_slopes: Slopes,
     /// The paper's slopes for the obstacle penalty.
@@ -126,8 +196,39 @@ pub struct Task {
 }
 
 impl Task {
-    /// The task exactly as the original implementation defined it.
+    /// The task: the paper's exactly as the original implementation defined them; ours are the
+    /// same scenes under the whole-arm model (and the shelf).
     pub fn new(id: TaskId) -> Self {
+        let base = Self::paper(id.scene_of());
+        match id {
+            TaskId::PJl1sArm | TaskId::PJl4sArm | TaskId::PJl4dArm => Self {
+                id,
+                collision: CollisionModel::Arm,
+                ..base
+            },
+            TaskId::PJlShelfArm => Self {
+                id,
+                collision: CollisionModel::Arm,
+                link_radius: SHELF_LINK_RADIUS,
+                scene: shelf(),
+                ..base
+            },
+            _ => base,
+        }
+    }
+
+    /// The same task with links of capsule radius `link_radius` (metres, finite, ≥ 0 and at
+    /// most [`COORD_LIMIT`]).
+    pub fn with_link_radius(self, link_radius: f32) -> Result<Self> {
+        check_link_radius(link_radius)?;
+        Ok(Self {
+            link_radius,
+            ..self
+        })
+    }
+
+    /// One of the paper's tasks as the original implementation defined it.
+    fn paper(id: TaskId) -> Self {
         let two_thirds_pi = 2.0 * PI / 3.0;
         let static_at = |centres: &[(f32, f32)]| {
             centres
@@ -163,6 +264,9 @@ impl Task {
             limit_input,
             static_obstacles,
             dynamic,
+            scene: Vec::new(),
+            collision: CollisionModel::Joints,
+            link_radius: 0.0,
             joint_slopes: Slopes {
                 satisfied: joint_satisfied,
                 violated: 1.0,
@@ -177,6 +281,29 @@ impl Task {
     /// Obstacles per instance (static plus dynamic).
     pub fn obstacle_count(&self) -> usize {
         self.static_obstacles.len() + self.dynamic.map_or(0, |d| d.count)
+    }
+
+    /// Circles checked per instance: the problem's obstacles and the task's scene.
+    pub fn circle_count(&self) -> usize {
+        self.obstacle_count() + self.scene.len()
+    }
+
+    /// Every circle a solution of `problem` must avoid, in constraint order: the problem's
+    /// obstacles (static, then dynamic), then the task's scene.
+    pub fn circles<'a>(&'a self, problem: &'a Problem) -> impl Iterator<Item = &'a Circle> + 'a {
+        problem
+            .obstacles
+            .iter()
+            .map(|o| &o.circle)
+            .chain(&self.scene)
+    }
+
+    /// Whether the pose with checked points `points` overlaps `circle` under the task's model.
+    pub fn pose_hits(&self, points: &[Vec2; DOF], circle: &Circle) -> bool {
+        self.collision
+            .clearances(points, self.link_radius, circle)
+            .iter()
+            .any(|&c| c < 0.0)
     }
 
     /// The joint limit θmax (radians) if the task enforces one.
@@ -223,10 +350,11 @@ impl Task {
                 dynamic: false,
             })
             .collect();
+        let fixed: Vec<&Circle> = self.static_obstacles.iter().chain(&self.scene).collect();
         let (theta, points) = loop {
             let theta: [f32; DOF] = std::array::from_fn(|_| rng.random_range(-range..=range));
             let points = arm.joint_positions(&theta);
-            if !collides(&points, &statics) {
+            if !fixed.iter().any(|c| self.pose_hits(&points, c)) {
                 break (theta, points);
             }
         };
@@ -242,7 +370,7 @@ impl Task {
                         center: c,
                         radius: d.radius,
                     };
-                    if !circle.contains(Vec2::ZERO) && !points.iter().any(|&p| circle.contains(p)) {
+                    if !circle.contains(Vec2::ZERO) && !self.pose_hits(&points, &circle) {
                         break circle;
                     }
                 };
@@ -266,6 +394,39 @@ impl Task {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n).map(|_| self.sample(arm, &mut rng)).collect()
     }
+}
+
+/// Capsule radius of the shelf task's links (metres).
+const SHELF_LINK_RADIUS: f32 = 0.05;
+/// Radius of the circles the shelf is built from, and their spacing (metres).
+const SHELF_CIRCLE: (f32, f32) = (0.12, 0.15);
+
+/// The fixed U-shaped shelf of `p-jl-shelf-arm`, open towards the base: a back wall at
+/// x = 1.9 m from y = −0.6 to 0.6 m and two side walls along y = ±0.6 m from x = 1.0 m, each a
+/// row of overlapping circles (no link fits between two of them).
+pub fn shelf() -> Vec<Circle> {
+    let (radius, step) = SHELF_CIRCLE;
+    let at = |x: f32, y: f32| Circle {
+        center: Vec2::new(x, y),
+        radius,
+    };
+    let back = (0..=8).map(|i| at(1.9, -0.6 + step * i as f32));
+    let side = |y: f32| (0..6).map(move |i| at(1.0 + step * i as f32, y));
+    back.chain(side(0.6)).chain(side(-0.6)).collect()
+}
+
+/// Checks a link radius: finite, non-negative, at most [`COORD_LIMIT`] metres.
+pub(crate) fn check_link_radius(value: f32) -> Result<f32> {
+    finite("link radius", value)?;
+    if !(0.0..=COORD_LIMIT).contains(&value) {
+        return Err(Error::OutOfRange {
+            what: "link radius",
+            min: 0.0,
+            max: COORD_LIMIT,
+            value,
+        });
+    }
+    Ok(value)
 }
 
 fn check_coord(what: &'static str, value: f32) -> Result<()> {
@@ -295,7 +456,8 @@ pub struct Problem {
 pub struct Instance {
     /// The problem.
     pub problem: Problem,
-    /// Angles (radians) that solve it within the limits and without collision.
+    /// Angles (radians) that solve it within the limits and without collision under the task's
+    /// collision model.
     pub theta: [f32; DOF],
 }
 

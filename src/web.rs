@@ -11,14 +11,15 @@ use wasm_bindgen::JsCast;
 
 use crate::arm::DOF;
 use crate::checkpoint::MAX_FILE_BYTES;
+use crate::collision::{segment_clearance, CollisionModel};
 use crate::constraint::Constraints;
 use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
-use crate::error::Error;
+use crate::error::{finite, Error};
 use crate::obstacle::Circle;
 use crate::path;
 use crate::refine::{RefineOptions, Start};
 use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
-use crate::task::{Problem, TaskId};
+use crate::task::{Problem, Task, TaskId};
 
 /// Values `Solver::solve_into` writes: angles, joint points, error, feasible, head.
 const INTO_LEN: usize = 3 * DOF + 3;
@@ -125,6 +126,7 @@ impl Solver {
             .map_err(js)?;
         Ok(Solution::new(
             self.inner.refined_solution(&r, &problem),
+            self.inner.task(),
             &problem,
         ))
     }
@@ -198,7 +200,7 @@ impl Solver {
         })?;
         let options = refine.then(RefineOptions::default);
         let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
-        Ok(Solution::new(s, &problem))
+        Ok(Solution::new(s, self.inner.task(), &problem))
     }
 
     /// The per-goal path without allocation: solves like `solve` (or `solveRefined` with
@@ -366,6 +368,27 @@ impl Solver {
         triples(&self.inner.task().static_obstacles)
     }
 
+    /// The task's fixed scene outside the encoding as `x, y, r` triples (metres): the circles
+    /// the non-convex shelf of `p-jl-shelf-arm` is made of (their union is the obstacle);
+    /// empty for other tasks. Checked after the static and dynamic obstacles.
+    #[wasm_bindgen(getter)]
+    pub fn scene(&self) -> Vec<f32> {
+        triples(&self.inner.task().scene)
+    }
+
+    /// What the model was trained to keep out of the obstacles: `"joints"` (the paper's
+    /// check of p1, p2 and the end effector) or `"arm"` (every link).
+    #[wasm_bindgen(getter, js_name = collisionModel)]
+    pub fn collision_model(&self) -> String {
+        self.inner.task().collision.name().to_owned()
+    }
+
+    /// Capsule radius of the links (metres) used by the whole-arm check.
+    #[wasm_bindgen(getter, js_name = linkRadius)]
+    pub fn link_radius(&self) -> f32 {
+        self.inner.task().link_radius
+    }
+
     /// How many dynamic obstacles `solve` accepts (4 for `p-jl-4d`, 0 otherwise).
     #[wasm_bindgen(getter, js_name = maxDynamicObstacles)]
     pub fn max_dynamic_obstacles(&self) -> usize {
@@ -417,6 +440,7 @@ impl Solver {
     fn solve_problem(&self, problem: &Problem) -> Result<Solution, JsError> {
         Ok(Solution::new(
             self.inner.solve(problem).map_err(js)?,
+            self.inner.task(),
             problem,
         ))
     }
@@ -510,28 +534,47 @@ impl Solver {
 
 /// A solved goal: angles, joint points, error and violated constraints.
 #[wasm_bindgen]
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Solution {
     inner: CoreSolution,
     /// Bit `k` set where a checked point is inside obstacle `k` of the problem (static first).
     hits: u8,
     /// Obstacles of the problem (at most `MAX_OBSTACLES`).
     obstacles: u8,
+    /// Bit `DOF·k + j` set where link `j` overlaps circle `k` of the problem's obstacles and
+    /// then the task's scene (the whole-arm check, whatever the model).
+    crossings: u128,
+    /// Circles checked: the problem's obstacles and the task's scene.
+    circles: u8,
 }
 
 impl Solution {
-    /// A core solution with, per obstacle of `problem`, whether a checked point is inside it.
-    fn new(inner: CoreSolution, problem: &Problem) -> Self {
+    /// A core solution with, per obstacle of `problem`, whether a checked point is inside it,
+    /// and per circle (obstacles, then `task`'s scene) which links overlap it.
+    fn new(inner: CoreSolution, task: &Task, problem: &Problem) -> Self {
         let hits = problem
             .obstacles
             .iter()
             .enumerate()
             .filter(|(_, o)| inner.points.iter().any(|&p| o.circle.contains(p)))
             .fold(0u8, |bits, (k, _)| bits | (1 << k));
+        let mut crossings = 0u128;
+        let mut circles = 0u8;
+        for (k, circle) in task.circles(problem).enumerate() {
+            let links = CollisionModel::Arm.clearances(&inner.points, task.link_radius, circle);
+            for (j, c) in links.into_iter().enumerate() {
+                if c < 0.0 {
+                    crossings |= 1 << (DOF * k + j);
+                }
+            }
+            circles += 1;
+        }
         Self {
             inner,
             hits,
             obstacles: problem.obstacles.len() as u8,
+            crossings,
+            circles,
         }
     }
 }
@@ -567,7 +610,8 @@ impl Solution {
             .to_vec()
     }
 
-    /// 1 where checked point `j` (p1, p2, end effector) is inside an obstacle, else 0.
+    /// 1 where part `j` checked by the task's collision model (point p1, p2, end effector
+    /// under `"joints"`; link j + 1 under `"arm"`) overlaps an obstacle, else 0.
     #[wasm_bindgen(getter)]
     pub fn collision(&self) -> Vec<u8> {
         self.inner
@@ -578,6 +622,40 @@ impl Solution {
             .to_vec()
     }
 
+    /// 1 where checked point `j` (p1, p2, end effector) is inside an obstacle, else 0 (the
+    /// paper's check, whatever the model).
+    #[wasm_bindgen(getter, js_name = pointCollision)]
+    pub fn point_collision(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .point_collision
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// 1 where link `j` (0: base→p1, 1: p1→p2, 2: p2→end effector) overlaps an obstacle,
+    /// else 0 (the whole-arm check, whatever the model).
+    #[wasm_bindgen(getter, js_name = linkCollision)]
+    pub fn link_collision(&self) -> Vec<u8> {
+        self.inner
+            .outcome
+            .violations
+            .link_collision
+            .map(u8::from)
+            .to_vec()
+    }
+
+    /// Which link crosses which obstacle: `circles × 3` flags, row `k` for circle `k` in the
+    /// order static obstacles, dynamic obstacles (as passed), then the task's `scene`; column
+    /// `j` for link `j`. 1 where the link (with the task's link radius) overlaps the circle.
+    #[wasm_bindgen(getter)]
+    pub fn crossings(&self) -> Vec<u8> {
+        (0..DOF * usize::from(self.circles))
+            .map(|b| ((self.crossings >> b) & 1) as u8)
+            .collect()
+    }
+
     /// Per obstacle of the problem (static ones first, then the dynamic ones as passed): 1 where
     /// a checked point (p1, p2, end effector) is inside it, else 0.
     #[wasm_bindgen(getter, js_name = obstacleHits)]
@@ -585,10 +663,18 @@ impl Solution {
         (0..self.obstacles).map(|k| (self.hits >> k) & 1).collect()
     }
 
-    /// Whether no constraint is violated (and the error is finite: never true otherwise).
+    /// Whether no constraint of the task's own model is violated (limits, and collisions as
+    /// its model checks them: a joints-only model can be "feasible" with a link through an
+    /// obstacle, see `wholeArmFree`) and the error is finite (never true otherwise).
     #[wasm_bindgen(getter)]
     pub fn feasible(&self) -> bool {
         self.inner.outcome.violations.none() && self.inner.outcome.error_m.is_finite()
+    }
+
+    /// Whether no link overlaps any obstacle.
+    #[wasm_bindgen(getter, js_name = wholeArmFree)]
+    pub fn whole_arm_free(&self) -> bool {
+        !self.inner.outcome.violations.any_link_collision()
     }
 
     /// Which of the network's hypotheses it chose (0-based, below `hypotheses`); after
@@ -715,6 +801,34 @@ pub fn input_dim() -> usize {
 #[wasm_bindgen]
 pub fn dof() -> usize {
     DOF
+}
+
+/// Signed clearance (metres) between the capsule of radius `link_radius` around the segment
+/// `(ax, ay)`–`(bx, by)` and the circle at `(cx, cy)` of radius `r`: negative where they
+/// overlap, zero where they touch (the core's whole-arm check, for drawing and tests).
+#[wasm_bindgen(js_name = segmentClearance)]
+#[allow(clippy::too_many_arguments)]
+pub fn segment_clearance_js(
+    ax: f32,
+    ay: f32,
+    bx: f32,
+    by: f32,
+    link_radius: f32,
+    cx: f32,
+    cy: f32,
+    r: f32,
+) -> Result<f32, JsError> {
+    for (what, v) in [("ax", ax), ("ay", ay), ("bx", bx), ("by", by)] {
+        finite(what, v).map_err(js)?;
+    }
+    let link_radius = crate::task::check_link_radius(link_radius).map_err(js)?;
+    let circle = Circle::try_new(Vec2::new(cx, cy), r).map_err(js)?;
+    Ok(segment_clearance(
+        Vec2::new(ax, ay),
+        Vec2::new(bx, by),
+        link_radius,
+        &circle,
+    ))
 }
 
 /// A solved path: per waypoint the angles, the joint change from the previous waypoint, whether

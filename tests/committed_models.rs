@@ -36,6 +36,34 @@ macro_rules! models {
     };
 }
 
+/// The whole-arm tasks' models (ours and compact only: the paper has no such tasks).
+macro_rules! arm_models {
+    ($dir:literal) => {
+        [
+            (
+                TaskId::PJl1sArm,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-1s-arm.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl4sArm,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-4s-arm.safetensors"))[..],
+            ),
+            (
+                TaskId::PJl4dArm,
+                &include_bytes!(concat!("../www/models/", $dir, "/p-jl-4d-arm.safetensors"))[..],
+            ),
+            (
+                TaskId::PJlShelfArm,
+                &include_bytes!(concat!(
+                    "../www/models/",
+                    $dir,
+                    "/p-jl-shelf-arm.safetensors"
+                ))[..],
+            ),
+        ]
+    };
+}
+
 /// Instances in the fresh sample (the recorded metrics used 4,000 others).
 const SAMPLE: usize = 400;
 /// Seed of the fresh sample: a test stream no training run or recorded metric uses.
@@ -111,6 +139,14 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
         fresh.pos_err_cm_mean,
         recorded.pos_err_cm_mean
     );
+    // Files recorded before the whole-arm check existed hold only their own model's rate,
+    // which for the paper's tasks is the joints one.
+    let recorded_joints = recorded
+        .collision_joints_pct
+        .or(match task.task().collision {
+            ldl_ik::CollisionModel::Joints => recorded.collision_pct,
+            ldl_ik::CollisionModel::Arm => None,
+        });
     let rates = [
         (
             "joint-limit",
@@ -118,6 +154,11 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
             recorded.jl_violation_pct,
         ),
         ("collision", fresh.collision_pct, recorded.collision_pct),
+        (
+            "collision, joints",
+            fresh.collision_joints_pct,
+            recorded_joints,
+        ),
         (
             "success@1cm",
             Some(fresh.success_1cm_pct),
@@ -138,14 +179,14 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
 
 #[test]
 fn our_models_load_and_score_as_recorded() {
-    for (task, bytes) in models!("ours") {
+    for (task, bytes) in models!("ours").into_iter().chain(arm_models!("ours")) {
         check("ours", task, bytes);
     }
 }
 
 #[test]
 fn compact_models_load_and_score_as_recorded() {
-    for (task, bytes) in models!("compact") {
+    for (task, bytes) in models!("compact").into_iter().chain(arm_models!("compact")) {
         check("compact", task, bytes);
     }
 }

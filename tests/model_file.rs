@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use ldl_ik::{
-    Architecture, Constraints, Error, Integrity, Mlp, Model, ModelMeta, Solver, TaskId,
-    CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
+    Architecture, CollisionModel, Constraints, Error, Integrity, Mlp, Model, ModelMeta, Solver,
+    TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
 };
 
 type Named = Vec<(String, Tensor)>;
@@ -165,6 +165,83 @@ fn bad_metadata_is_named() {
     assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
 }
 
+#[test]
+fn whole_arm_metadata_round_trips_and_bad_collision_or_link_radius_is_refused() {
+    let (meta, tensors) = fresh(TaskId::PJlShelfArm);
+    assert_eq!(meta.collision, CollisionModel::Arm);
+    let bytes = bytes_of(&meta, &tensors);
+    let model = Model::from_bytes(&bytes, None).unwrap();
+    assert_eq!(model.meta, meta);
+    assert_eq!(model.task(), TaskId::PJlShelfArm.task());
+    let json: serde_json::Value = serde_json::to_value(&meta).unwrap();
+    assert_eq!(json["collision"], "arm");
+
+    // Edited metadata no longer matches the checksum, so the edits are written as `ldl-ik/1`
+    // files (no checksum) to reach the checks after it.
+    let edit = |key: &str, value: serde_json::Value| {
+        let mut j = json.clone();
+        j["format"] = LEGACY_FORMAT.into();
+        j[key] = value;
+        Model::from_bytes(&with_meta_json(&bytes, &j.to_string()), None).unwrap_err()
+    };
+    let err = edit("collision", "capsules".into());
+    assert!(
+        matches!(&err, Error::UnknownCollisionModel { found } if found == "capsules"),
+        "{err}"
+    );
+    let err = edit("collision", 3.into());
+    assert!(matches!(err, Error::UnknownCollisionModel { .. }), "{err}");
+    // The task's own model, not the other one.
+    let err = edit("collision", "joints".into());
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+    let err = edit("link_radius", (-0.01).into());
+    assert!(
+        matches!(
+            err,
+            Error::OutOfRange {
+                what: "link radius",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    // serde_json writes a non-finite float as null, which is no radius at all.
+    let err = edit("link_radius", serde_json::Value::Null);
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+    // A paper task's file without the key is the paper's check.
+    let (meta, tensors) = fresh(TaskId::PJl4d);
+    let mut j = serde_json::to_value(&meta).unwrap();
+    j.as_object_mut().unwrap().remove("collision");
+    j["format"] = LEGACY_FORMAT.into();
+    let m = Model::from_bytes(
+        &with_meta_json(&bytes_of(&meta, &tensors), &j.to_string()),
+        None,
+    )
+    .unwrap();
+    assert_eq!(m.meta.collision, CollisionModel::Joints);
+}
+
+#[test]
+fn link_radius_and_task_names_are_checked() {
+    let task = TaskId::PJl4dArm.task();
+    for bad in [-1e-3, f32::NAN, f32::INFINITY, 11.0] {
+        assert!(task.clone().with_link_radius(bad).is_err(), "{bad}");
+    }
+    assert!(matches!(
+        task.clone().with_link_radius(f32::NAN),
+        Err(Error::NonFinite { .. })
+    ));
+    assert_eq!(task.clone().with_link_radius(0.1).unwrap().link_radius, 0.1);
+    let err = "p-jl-4d-links".parse::<TaskId>().unwrap_err();
+    assert!(matches!(err, Error::UnknownTask { .. }), "{err}");
+    assert!(err.to_string().contains("p-jl-shelf-arm"), "{err}");
+    for id in TaskId::ALL {
+        assert_eq!(id.name().parse::<TaskId>().unwrap(), id);
+    }
+    let err = "capsule".parse::<CollisionModel>().unwrap_err();
+    assert!(matches!(err, Error::UnknownCollisionModel { .. }), "{err}");
+}
+
 /// Rewrites the `ldl_ik` metadata string of a safetensors file (dropping its checksum, which
 /// would no longer match).
 fn with_meta_json(bytes: &[u8], json: &str) -> Vec<u8> {
@@ -223,7 +300,7 @@ fn the_papers_checkpoints_load_into_the_paper_architecture() {
          reference next to the repository)",
         dir.display()
     );
-    for id in TaskId::ALL {
+    for id in TaskId::PAPER {
         let path = dir.join(format!("{id}.safetensors"));
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let m = Model::from_bytes(&bytes, Some(id)).unwrap();

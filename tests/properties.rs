@@ -1,11 +1,14 @@
 //! Property tests of the geometry, the penalties and the sampler (native: proptest).
 #![cfg(not(target_arch = "wasm32"))]
 
+use candle_core::Var;
 use candle_core::{Device, Tensor};
 use glam::Vec2;
 use ldl_ik::{
-    constraint_values, constraint_values_tensor, decode, encode, joint_limit_violation,
-    obstacle_violation, Arm, Circle, Constraints, Outcome, Slopes, TaskId, DOF,
+    closest_fraction, constraint_values, constraint_values_tensor, decode, encode,
+    joint_limit_violation, link_segments, obstacle_violation, segment_clearance, segment_distance,
+    segment_distance_tensor, Arm, Circle, CollisionModel, Constraints, Outcome, Slopes, TaskId,
+    DOF,
 };
 use proptest::prelude::*;
 
@@ -122,6 +125,185 @@ proptest! {
     }
 }
 
+/// The slopes under which constraint values are the raw violation amounts.
+const RAW: Slopes = Slopes {
+    satisfied: 1.0,
+    violated: 1.0,
+};
+
+proptest! {
+    #[test]
+    fn segment_distance_equals_a_dense_sampling_of_the_segment(a in point2(), b in point2(), p in point2()) {
+        const SAMPLES: usize = 4000;
+        let sampled = (0..=SAMPLES)
+            .map(|k| (a + (k as f32 / SAMPLES as f32) * (b - a) - p).length())
+            .fold(f32::INFINITY, f32::min);
+        let d = segment_distance(a, b, p);
+        // The true minimum lies within half a sample spacing of a sample.
+        let slack = 0.5 * (b - a).length() / SAMPLES as f32 + 1e-4;
+        prop_assert!(d <= sampled + 1e-4, "{d} > sampled {sampled}");
+        prop_assert!(d >= sampled - slack, "{d} < sampled {sampled} - {slack}");
+    }
+
+    #[test]
+    fn tensor_segment_distance_equals_scalar(segs in prop::collection::vec((point2(), point2(), point2()), 1..32)) {
+        let col = |f: &dyn Fn(&(Vec2, Vec2, Vec2)) -> f32| {
+            Tensor::from_vec(segs.iter().map(f).collect::<Vec<_>>(), segs.len(), &Device::Cpu).unwrap()
+        };
+        let d = segment_distance_tensor(
+            (&col(&|s| s.0.x), &col(&|s| s.0.y)),
+            (&col(&|s| s.1.x), &col(&|s| s.1.y)),
+            (&col(&|s| s.2.x), &col(&|s| s.2.y)),
+        ).unwrap().to_vec1::<f32>().unwrap();
+        for (s, d) in segs.iter().zip(d) {
+            let e = segment_distance(s.0, s.1, s.2);
+            prop_assert!((d - e).abs() < 1e-4 * (1.0 + e), "{d} vs {e} for {s:?}");
+        }
+    }
+
+    #[test]
+    fn segment_distance_gradient_matches_finite_differences(a in point2(), b in point2(), p in point2()) {
+        // Away from the kinks (the segment's ends, distance 0, a degenerate segment).
+        let t = (p - a).dot(b - a) / (b - a).length_squared().max(1e-12);
+        prop_assume!((b - a).length() > 0.1 && (t - 0.0).abs() > 0.02 && (t - 1.0).abs() > 0.02);
+        prop_assume!(segment_distance(a, b, p) > 0.05);
+        let vals = [a.x, a.y, b.x, b.y, p.x, p.y];
+        let vars: Vec<Var> = vals.iter().map(|&v| Var::new(&[v], &Device::Cpu).unwrap()).collect();
+        let d = segment_distance_tensor(
+            (vars[0].as_tensor(), vars[1].as_tensor()),
+            (vars[2].as_tensor(), vars[3].as_tensor()),
+            (vars[4].as_tensor(), vars[5].as_tensor()),
+        ).unwrap();
+        let grads = d.sum_all().unwrap().backward().unwrap();
+        let at = |v: [f32; 6]| f64::from(segment_distance(
+            Vec2::new(v[0], v[1]), Vec2::new(v[2], v[3]), Vec2::new(v[4], v[5])));
+        for (k, var) in vars.iter().enumerate() {
+            let g = grads.get(var).unwrap().to_vec1::<f32>().unwrap()[0];
+            let h = 1e-3f32;
+            let (mut up, mut down) = (vals, vals);
+            up[k] += h;
+            down[k] -= h;
+            let fd = (at(up) - at(down)) / (2.0 * f64::from(h));
+            prop_assert!((f64::from(g) - fd).abs() < 2e-2, "d/dx{k}: {g} vs {fd}");
+        }
+    }
+
+    #[test]
+    fn segment_clearance_is_zero_on_the_boundary(a in point2(), b in point2(), t in 0.0f32..1.0,
+                                                 r in 0.05f32..1.0, link in 0.0f32..0.2, side in prop::bool::ANY, cap in 0.0f32..1.0) {
+        prop_assume!((b - a).length() > 0.05);
+        let dir = (b - a).normalize();
+        let normal = if side { dir.perp() } else { -dir.perp() };
+        // A circle touching the capsule's flank, then one touching its round end beyond b.
+        let flank = Circle::try_new(a + t * (b - a) + (r + link) * normal, r).unwrap();
+        prop_assert!(segment_clearance(a, b, link, &flank).abs() < 1e-5 * (1.0 + a.length() + b.length()));
+        let out = Vec2::from_angle((cap - 0.5) * std::f32::consts::PI).rotate(dir);
+        let end = Circle::try_new(b + (r + link) * out, r).unwrap();
+        prop_assert!(segment_clearance(a, b, link, &end).abs() < 1e-5 * (1.0 + a.length() + b.length()));
+        // Just inside overlaps, just outside does not.
+        let inside = Circle::try_new(flank.center - 1e-3 * normal, r).unwrap();
+        prop_assert!(segment_clearance(a, b, link, &inside) < 0.0);
+        let outside = Circle::try_new(flank.center + 1e-3 * normal, r).unwrap();
+        prop_assert!(segment_clearance(a, b, link, &outside) > 0.0);
+        prop_assert!((0.0..=1.0).contains(&closest_fraction(a, b, flank.center)));
+    }
+
+    #[test]
+    fn whole_arm_constraints_gradient_matches_finite_differences(seed in 0u64..1000, theta in theta()) {
+        let arm = Arm::default();
+        for id in TaskId::ARM {
+            let task = id.task();
+            let inst = &task.sample_many(&arm, 1, seed)[0];
+            let obs: Vec<f32> = inst.problem.obstacles.iter()
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius]).collect();
+            let dev = Device::Cpu;
+            let var = Var::from_vec(theta.to_vec(), (1, DOF), &dev).unwrap();
+            let goal = Tensor::from_vec(inst.problem.goal.to_array().to_vec(), (1, 2), &dev).unwrap();
+            let obs = Tensor::from_vec(obs, (1, task.obstacle_count(), 3), &dev).unwrap();
+            let g = constraint_values_tensor(&task, &arm, var.as_tensor(), &goal, &obs, RAW, RAW).unwrap();
+            let c = Constraints::of(&task).len();
+            let first = 1 + DOF;
+            // Each link's clearance: skip constraints near a kink of the segment distance.
+            let points = arm.joint_positions(&theta);
+            let links = link_segments(&points);
+            for (k, circle) in task.circles(&inst.problem).enumerate() {
+                for (j, &(a, b)) in links.iter().enumerate() {
+                    let t = closest_fraction(a, b, circle.center);
+                    if !(0.02..0.98).contains(&t) || segment_distance(a, b, circle.center) < 0.05 {
+                        continue;
+                    }
+                    let col = first + DOF * k + j;
+                    let grads = g.narrow(1, col, 1).unwrap().sum_all().unwrap().backward().unwrap();
+                    let grad = grads.get(&var).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+                    for q in 0..DOF {
+                        let h = 1e-3f32;
+                        let (mut up, mut down) = (theta, theta);
+                        up[q] += h;
+                        down[q] -= h;
+                        let v = |th: &[f32; DOF]| f64::from(constraint_values(&task, &arm, th, &inst.problem, RAW, RAW)[col]);
+                        let fd = (v(&up) - v(&down)) / (2.0 * f64::from(h));
+                        prop_assert!((f64::from(grad[q]) - fd).abs() < 2e-2, "{id} c{col}/{c} dθ{q}: {} vs {fd}", grad[q]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn whole_arm_tasks_check_links_and_paper_tasks_points() {
+    // A straight arm along x through a circle at (0.5, 0.3) of radius 0.35: p1, p2 and the
+    // end effector are outside, link 1 crosses it.
+    let arm = Arm::default();
+    let circle = Circle::try_new(Vec2::new(0.5, 0.3), 0.35).unwrap();
+    let theta = [0.0; DOF];
+    let points = arm.joint_positions(&theta);
+    assert!(CollisionModel::Joints
+        .clearances(&points, 0.0, &circle)
+        .iter()
+        .all(|&c| c > 0.0));
+    let arm_c = CollisionModel::Arm.clearances(&points, 0.0, &circle);
+    assert!(
+        arm_c[0] < 0.0 && arm_c[1] > 0.0 && arm_c[2] > 0.0,
+        "{arm_c:?}"
+    );
+    for (id, crosses) in [(TaskId::PJl4d, false), (TaskId::PJl4dArm, true)] {
+        let task = id.task();
+        let problem = task.problem(points[2], &[circle]).unwrap();
+        let o = Outcome::of(&task, &arm, &theta, &problem);
+        assert_eq!(o.violations.any_collision(), crosses, "{id}");
+        assert_eq!(o.violations.link_collision, [true, false, false], "{id}");
+        assert_eq!(o.violations.point_collision, [false; DOF], "{id}");
+    }
+    // A thick link reaches a circle a thin one misses.
+    let near = Circle::try_new(Vec2::new(1.5, 0.2), 0.15).unwrap();
+    assert!(CollisionModel::Arm.clearances(&points, 0.0, &near)[1] > 0.0);
+    assert!(CollisionModel::Arm.clearances(&points, 0.1, &near)[1] < 0.0);
+}
+
+#[test]
+fn the_shelf_is_non_convex_and_closed_between_its_circles() {
+    let task = TaskId::PJlShelfArm.task();
+    assert!(task.scene.len() >= 10 && task.static_obstacles.is_empty() && task.dynamic.is_none());
+    assert_eq!(task.collision, CollisionModel::Arm);
+    assert!(task.link_radius > 0.0);
+    // Non-convex: the midpoint of two shelf points (one per side wall) lies in the open middle.
+    let inside = |p: Vec2| task.scene.iter().any(|c| c.contains(p));
+    let (top, bottom) = (Vec2::new(1.5, 0.6), Vec2::new(1.5, -0.6));
+    assert!(inside(top) && inside(bottom) && !inside(0.5 * (top + bottom)));
+    // No gap between neighbouring circles a zero-thickness link could pass through.
+    for w in task.scene.windows(2) {
+        let gap = (w[1].center - w[0].center).length();
+        if gap < 0.5 {
+            assert!(gap < w[0].radius + w[1].radius, "{w:?}");
+        }
+    }
+    // The scene is not in the encoding: goal and limits only.
+    let problem = task.problem(Vec2::new(1.5, 0.0), &[]).unwrap();
+    let row = encode(&task, &problem).unwrap();
+    assert!(row[4..].iter().all(|&v| v == 0.0));
+}
+
 #[test]
 fn every_sampled_instance_is_feasible_and_reached_by_its_angles() {
     let arm = Arm::default();
@@ -131,6 +313,16 @@ fn every_sampled_instance_is_feasible_and_reached_by_its_angles() {
             let o = Outcome::of(&task, &arm, &inst.theta, &inst.problem);
             assert!(o.error_m < 1e-6, "{id}: angles do not reach the goal");
             assert!(o.violations.none(), "{id}: infeasible instance {inst:?}");
+            if task.collision == CollisionModel::Arm {
+                // Every link of the drawn pose clears every circle, the scene included.
+                assert!(!o.violations.any_link_collision(), "{id}: {inst:?}");
+                let points = arm.joint_positions(&inst.theta);
+                for circle in task.circles(&inst.problem) {
+                    for (a, b) in link_segments(&points) {
+                        assert!(segment_clearance(a, b, task.link_radius, circle) >= 0.0);
+                    }
+                }
+            }
             assert!(inst.theta.iter().all(|t| t.abs() <= task.joint_range));
             assert_eq!(inst.problem.obstacles.len(), task.obstacle_count());
             assert!(inst

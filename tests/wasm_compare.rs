@@ -20,12 +20,16 @@ macro_rules! models {
     };
 }
 
-const MODELS: [(TaskId, &[u8], &[u8]); 5] = models![
+const MODELS: [(TaskId, &[u8], &[u8]); 9] = models![
     TaskId::P => "p",
     TaskId::PJl => "p-jl",
     TaskId::PJl1s => "p-jl-1s",
     TaskId::PJl4s => "p-jl-4s",
     TaskId::PJl4d => "p-jl-4d",
+    TaskId::PJl1sArm => "p-jl-1s-arm",
+    TaskId::PJl4sArm => "p-jl-4s-arm",
+    TaskId::PJl4dArm => "p-jl-4d-arm",
+    TaskId::PJlShelfArm => "p-jl-shelf-arm",
 ];
 
 /// Median µs per solve of every method on `n` instances of each task, one JSON line per task.

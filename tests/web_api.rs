@@ -10,7 +10,7 @@ use std::fmt::Debug;
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use js_sys::{Array, Float32Array, Object, Uint8Array};
-use ldl_ik::web::{input_dim, max_rows, Solver, MAX_ROWS};
+use ldl_ik::web::{input_dim, max_rows, segment_clearance_js, Solution, Solver, MAX_ROWS};
 use ldl_ik::{decode, Arm, Constraints, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -315,6 +315,99 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
 }
 
 /// The largest difference of `a` from the expected `b`, as `q` measures it.
+/// `crossings` and `linkCollision` of `s` agree with the core's segment geometry as JS calls it.
+fn check_crossings(s: &Solver, sol: &Solution, circles: &[f32]) {
+    let points = sol.points();
+    let link = |j: usize| -> [f32; 4] {
+        let a = if j == 0 {
+            [0.0, 0.0]
+        } else {
+            [points[2 * j - 2], points[2 * j - 1]]
+        };
+        [a[0], a[1], points[2 * j], points[2 * j + 1]]
+    };
+    let crossings = sol.crossings();
+    assert_eq!(crossings.len(), circles.len(), "one row of 3 per circle");
+    let mut any = [0u8; DOF];
+    for (k, c) in circles.chunks_exact(3).enumerate() {
+        for j in 0..DOF {
+            let [ax, ay, bx, by] = link(j);
+            let clear =
+                segment_clearance_js(ax, ay, bx, by, s.link_radius(), c[0], c[1], c[2]).unwrap();
+            assert_eq!(
+                crossings[DOF * k + j],
+                u8::from(clear < 0.0),
+                "circle {k} link {j}"
+            );
+            any[j] |= crossings[DOF * k + j];
+        }
+    }
+    assert_eq!(sol.link_collision(), any.to_vec());
+    assert_eq!(sol.whole_arm_free(), any.iter().all(|&c| c == 0));
+}
+
+#[test]
+fn whole_arm_api_names_the_link_and_the_obstacle() {
+    // A joints-only model whose answer passes its own check with a link through an obstacle.
+    let paper = solver(TaskId::PJl4d);
+    assert_eq!(paper.collision_model(), "joints");
+    assert_eq!(paper.link_radius(), 0.0);
+    assert!(paper.scene().is_empty());
+    let (case, _) = case_of(TaskId::PJl4d);
+    let mut found = false;
+    for row in case.rows.chunks_exact(INPUT_DIM).take(320) {
+        let p = decode(row).unwrap();
+        let obstacles: Vec<f32> = p
+            .obstacles
+            .iter()
+            .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+            .collect();
+        let sol = paper.solve(p.goal.x, p.goal.y, &obstacles).unwrap();
+        check_crossings(&paper, &sol, &obstacles);
+        if sol.feasible() && !sol.whole_arm_free() {
+            assert!(sol.point_collision().iter().all(|&c| c == 0));
+            found = true;
+        }
+    }
+    assert!(
+        found,
+        "no joints-feasible answer with a link through an obstacle among 320"
+    );
+
+    // The whole-arm models: their own check is the links; the shelf is their scene.
+    let arm = solver(TaskId::PJl4dArm);
+    assert_eq!(arm.collision_model(), "arm");
+    let shelf = solver(TaskId::PJlShelfArm);
+    assert_eq!(shelf.collision_model(), "arm");
+    assert!(shelf.link_radius() > 0.0);
+    let scene = shelf.scene();
+    assert_eq!(scene.len(), 3 * TaskId::PJlShelfArm.task().scene.len());
+    for (x, y) in [(1.5, 0.0), (1.2, 0.3), (2.0, 1.0), (-1.0, 1.0)] {
+        let sol = shelf.solve(x, y, &[]).unwrap();
+        check_crossings(&shelf, &sol, &scene);
+        assert_eq!(sol.collision(), sol.link_collision());
+        let r = shelf.solve_refined(x, y, &[]).unwrap();
+        check_crossings(&shelf, &r, &scene);
+    }
+    fails_with(
+        "negative link radius",
+        segment_clearance_js(0.0, 0.0, 1.0, 0.0, -0.1, 0.5, 0.5, 0.1),
+        "link radius",
+    );
+    fails_with(
+        "NaN end",
+        segment_clearance_js(f32::NAN, 0.0, 1.0, 0.0, 0.0, 0.5, 0.5, 0.1),
+        "finite",
+    );
+    fails_with(
+        "zero radius",
+        segment_clearance_js(0.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.5, 0.0),
+        "positive",
+    );
+    let touching = segment_clearance_js(0.0, 0.0, 2.0, 0.0, 0.1, 1.0, 0.5, 0.4).unwrap();
+    assert!(touching.abs() < 1e-6, "{touching}");
+}
+
 fn max_diff(a: &[f32], b: &[f32], q: Quantity) -> f32 {
     assert_eq!(a.len(), b.len());
     a.iter()

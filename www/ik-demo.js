@@ -194,7 +194,14 @@ export class IkDemo extends Base {
       const previousTask = this.primary?.solver.task;
       const { solver } = p;
       // The model's fixed facts, read once rather than through wasm getters every frame.
-      const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
+      const facts = {
+        reach: solver.reach,
+        statics: solver.staticObstacles,
+        sceneCircles: solver.scene,
+        collisionModel: solver.collisionModel,
+        jointLimit: solver.jointLimit,
+        heads: solver.heads,
+      };
       this.primary = { ...p, facts, origin, module: w.module, key: `${origin}/${task}` };
       this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
       if (previousTask !== task) this.scene.resetFor(p.solver.maxDynamicObstacles);
@@ -331,6 +338,7 @@ export class IkDemo extends Base {
       scene,
       reach: facts.reach,
       nStatic: facts.statics.length / 3,
+      collisionModel: facts.collisionModel,
       compactAlone: primary.origin === 'compact' && !this.refining,
       radiusFocused: this.shadowRoot.activeElement === this.ui.radius,
     });

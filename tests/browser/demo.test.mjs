@@ -121,8 +121,35 @@ async function demo(browser, url) {
   const EL = 'ik-demo';
 
   await page.goto(`${url}index.html`);
-  await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
+  await waitReady(page, EL, `${ORIGIN}/p-jl-4d-arm`);
   check(await page.evaluate(() => crossOriginIsolated), 'page is cross-origin isolated (fine-grained timers)');
+
+  // 0. Whole arm. The default is the whole-arm p-jl-4d-arm; its model says so and its default
+  // view has no link through an obstacle. On the paper's p-jl-4d (joints only) the same view
+  // draws a link through an obstacle: the panel names it and never says "all satisfied".
+  {
+    const readout = () => page.evaluate(() => {
+      const e = document.querySelector('ik-demo');
+      const t = (k) => e.shadowRoot.querySelector(`[data-r=${k}]`).textContent;
+      return { model: t('model'), violations: t('violations'), free: e.dataset.wholeArmFree, links: e.dataset.linkCollision };
+    });
+    const arm = await readout();
+    check(/collisions checked along every link/.test(arm.model), `p-jl-4d-arm: the model line says how collisions are checked ("${arm.model}")`);
+    check(arm.free === 'true' && arm.violations === 'all satisfied', `p-jl-4d-arm default view: whole arm free (${arm.free}), "${arm.violations}"`);
+    await select(page, 'task', 'p-jl-4d');
+    await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);
+    const paper = await readout();
+    check(/the paper's check/.test(paper.model), `p-jl-4d: the model line names the paper's check ("${paper.model}")`);
+    check(paper.free === 'false' ? /^link \d crosses obstacle \d.*trained on the paper's check/.test(paper.violations) : paper.violations === 'all satisfied',
+      `p-jl-4d default view: links crossing ${paper.links}, panel "${paper.violations}"`);
+    check(paper.free === 'true' || paper.violations !== 'all satisfied', 'never "all satisfied" while a link crosses an obstacle');
+    await select(page, 'task', 'p-jl-shelf-arm');
+    await waitReady(page, EL, `${ORIGIN}/p-jl-shelf-arm`);
+    const shelf = await readout();
+    check(shelf.free === 'true' || /crosses the shelf/.test(shelf.violations), `p-jl-shelf-arm: "${shelf.violations}" (whole arm free ${shelf.free})`);
+    const models = await page.evaluate(() => [...document.querySelector('ik-demo').shadowRoot.querySelector('select[name=model]').options].map((o) => o.value));
+    check(models.join() === 'ours,compact', `a whole-arm task offers only the models trained for it: ${models.join(', ')}`);
+  }
 
   // 1. Task p: drag the target, the drawn end effector must end within 5 cm of it.
   await select(page, 'task', 'p');
@@ -338,7 +365,15 @@ async function demo(browser, url) {
     const off = await timedDrag(page, EL, 'heat map off');
     await page.locator('ik-demo input[name=heatmap]').check();
     const on = await timedDrag(page, EL, 'heat map on');
-    for (const [what, r] of [['heat map off', off], ['heat map on', on]]) {
+    // The whole-arm default: every link checked against every obstacle in the solve and the panel.
+    const task = (await data(page, EL)).model.split('/')[1];
+    await select(page, 'task', 'p-jl-4d-arm');
+    await waitReady(page, EL, `${ORIGIN}/p-jl-4d-arm`);
+    const arm = await timedDrag(page, EL, 'p-jl-4d-arm, heat map on');
+    console.log(`frames: work per frame while dragging on p-jl-4d-arm: median ${quantile(arm.work, 0.5).toFixed(2)} ms (issue 13's target: under 2 ms)`);
+    await select(page, 'task', task);
+    await waitReady(page, EL, `${ORIGIN}/${task}`);
+    for (const [what, r] of [['heat map off', off], ['heat map on', on], ['p-jl-4d-arm, heat map on', arm]]) {
       check(r.work.length > 50, `${what}: at least 50 frames drawn during the drag (${r.work.length})`);
       check(quantile(r.work, 0.99) < P99_BOUND_MS, `${what}: p99 work per frame < ${P99_BOUND_MS} ms`);
       check(quantile(r.intervals, 0.99) < 2 * P99_BOUND_MS, `${what}: p99 frame interval < ${2 * P99_BOUND_MS} ms`);

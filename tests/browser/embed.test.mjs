@@ -163,11 +163,11 @@ async function main() {
         v = await verdict();
         check(v.verdict === '', `the same without refinement claims nothing ("${v.verdict}"): the network alone may miss a pose that exists`);
         await page.goto(`${url}embed.html?model=compact`);
-        await waitReady(page, 'ik-demo', 'compact/p-jl-4d');
+        await waitReady(page, 'ik-demo', 'compact/p-jl-4d-arm');
         v = await verdict();
         check(v.hint, 'the compact model alone shows that it needs refinement');
         await page.goto(`${url}embed.html?model=compact&refine=1`);
-        await waitReady(page, 'ik-demo', 'compact/p-jl-4d');
+        await waitReady(page, 'ik-demo', 'compact/p-jl-4d-arm');
         v = await verdict();
         check(!v.hint, 'with refinement on, the hint is gone');
         await context.close();

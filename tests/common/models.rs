@@ -66,4 +66,12 @@ pub const MODELS: &[ModelFile<'static>] = embed![
     "paper-recipe" / "p-jl-1s",
     "paper-recipe" / "p-jl-4s",
     "paper-recipe" / "p-jl-4d",
+    "ours" / "p-jl-1s-arm",
+    "ours" / "p-jl-4s-arm",
+    "ours" / "p-jl-4d-arm",
+    "ours" / "p-jl-shelf-arm",
+    "compact" / "p-jl-1s-arm",
+    "compact" / "p-jl-4s-arm",
+    "compact" / "p-jl-4d-arm",
+    "compact" / "p-jl-shelf-arm",
 ];

@@ -1,7 +1,7 @@
 // The readout's text, and the heat map's colours.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from '../../www/ik/format.js';
+import { circleName, crossingTexts, fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from '../../www/ik/format.js';
 import { heatColour, heatPixels } from '../../www/ik/heatmap.js';
 
 test('lengths in mm, cm or m; non-finite as a dash', () => {
@@ -13,9 +13,27 @@ test('multipliers: two significant figures, whole from 100', () => {
 });
 
 test('violations are named; none reads "all satisfied"', () => {
-  assert.deepEqual(violationText([0, 0, 0], [0, 0, 0]), { text: 'all satisfied', ok: true });
-  assert.deepEqual(violationText([0, 1, 0], [0, 0, 1]), { text: 'joint 2 past its limit; the hand inside an obstacle', ok: false });
-  assert.equal(violationText([0, 0, 0], [1, 1, 0]).text, 'p1 inside an obstacle; p2 inside an obstacle');
+  const sol = (jointLimit, pointCollision, crossings = []) => ({ jointLimit, pointCollision, crossings });
+  assert.deepEqual(violationText(sol([0, 0, 0], [0, 0, 0])), { text: 'all satisfied', ok: true });
+  assert.deepEqual(violationText(sol([0, 1, 0], [0, 0, 1])), { text: 'joint 2 past its limit; the hand inside an obstacle', ok: false });
+  assert.equal(violationText(sol([0, 0, 0], [1, 1, 0])).text, 'p1 inside an obstacle; p2 inside an obstacle');
+});
+
+test('a link through an obstacle is named, never "all satisfied", under either model', () => {
+  // One fixed obstacle, two movable ones: link 2 crosses movable obstacle 1.
+  const crossings = [0, 0, 0, 0, 1, 0, 0, 0, 0];
+  const sol = { jointLimit: [0, 0, 0], pointCollision: [0, 0, 0], crossings };
+  const arm = violationText(sol, { nStatic: 1, nDynamic: 2, collision: 'arm' });
+  assert.deepEqual(arm, { text: 'link 2 crosses obstacle 1', ok: false });
+  const joints = violationText(sol, { nStatic: 1, nDynamic: 2, collision: 'joints' });
+  assert.equal(joints.ok, false);
+  assert.match(joints.text, /^link 2 crosses obstacle 1; this model was trained on the paper's check of the joints and the hand only$/);
+  assert.equal(circleName(0, 1, 2), 'fixed obstacle 1');
+  assert.equal(circleName(2, 1, 2), 'obstacle 2');
+  assert.equal(circleName(3, 1, 2), 'the shelf');
+  // The shelf's circles are one obstacle: its links are merged and named once.
+  assert.deepEqual(crossingTexts([1, 0, 0, 0, 1, 0, 0, 1, 0], 0, 1), ['link 1 crosses obstacle 1', 'link 2 crosses the shelf']);
+  assert.deepEqual(crossingTexts([1, 1, 0, 0, 0, 1], 0, 0), ['links 1, 2 and 3 cross the shelf']);
 });
 
 test('hypothesis: the chosen head of the heads, the refinement start named apart', () => {
@@ -32,6 +50,10 @@ test('time, other arms and the model line', () => {
   assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
   assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
+  const arm = { taskLabel: 'P + JL + shelf', depth: 3, width: 16, heads: 1, parameters: 931, collisionModel: 'arm', staticObstacles: [], maxDynamicObstacles: 0, scene: [1, 1, 0.2] };
+  assert.equal(modelText(arm), 'P + JL + shelf · 3×16, 1 head, 931 weights · collisions checked along every link');
+  assert.match(modelText({ ...arm, collisionModel: 'joints' }), /the paper's check\)$/);
+  assert.equal(modelText({ ...arm, scene: [] }), 'P + JL + shelf · 3×16, 1 head, 931 weights', 'no obstacles, no collision model');
 });
 
 test('multiplier bars: the core’s names, shares of the largest', () => {
@@ -64,4 +86,7 @@ test('verdict: out of reach from the solver\'s reach, no pose from the refined s
   assert.match(verdictText([1, 1], 3, { feasible: false, obstacleHits: [0, 1] }, true), /^no pose avoids obstacle 2 here/);
   assert.match(verdictText([1, 1], 3, { feasible: false, obstacleHits: [1, 0] }, true, 1), /^no pose avoids fixed obstacle 1 here/);
   assert.equal(verdictText([1, 1], 3, { feasible: false, obstacleHits: [] }, true), 'no pose within the joint limits reaches the target here');
+  // Whole arm: a link through movable obstacle 2 while every point is outside.
+  const crossed = { feasible: false, obstacleHits: [0, 0], crossings: [0, 0, 0, 0, 1, 0] };
+  assert.match(verdictText([1, 1], 3, crossed, true), /^no pose avoids obstacle 2 here/);
 });

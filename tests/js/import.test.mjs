@@ -12,7 +12,7 @@ for (const root of ['www', 'dist']) {
     assert.equal(globalThis.customElements, undefined);
     const m = await import(file.href);
     assert.equal(typeof m.IkDemo, 'function');
-    assert.deepEqual(m.TASKS.map((t) => t.id), ['p', 'p-jl', 'p-jl-1s', 'p-jl-4s', 'p-jl-4d']);
+    assert.deepEqual(m.TASKS.map((t) => t.id), ['p', 'p-jl', 'p-jl-1s', 'p-jl-4s', 'p-jl-4d', 'p-jl-1s-arm', 'p-jl-4s-arm', 'p-jl-4d-arm', 'p-jl-shelf-arm']);
     assert.equal(typeof m.applyUrlParams, 'function');
   });
 }

@@ -47,13 +47,13 @@ test('readAttributes keeps known names and reports every other value as text', (
   );
   assert.deepEqual(ok.origins, ['ours', 'compact', 'paper-recipe']);
   const none = readAttributes(attrs({}));
-  assert.deepEqual([none.task, none.origin, none.compare, none.notices], ['p-jl-4d', 'ours', null, []]);
+  assert.deepEqual([none.task, none.origin, none.compare, none.notices], ['p-jl-4d-arm', 'ours', null, []]);
   assert.equal(readAttributes(attrs({ compare: 'ours' })).compare, null, 'comparing a model with itself is nothing');
   assert.equal(readAttributes(attrs({ model: 'ours ' })).origin, 'ours', 'names match exactly');
   assert.deepEqual(readAttributes(attrs({ model: 'ours ' })).notices.length, 1);
   for (const v of HOSTILE) {
     const r = readAttributes(attrs({ task: v, model: v, compare: v, goal: v, obstacles: v, origins: v }));
-    assert.equal(r.task, 'p-jl-4d');
+    assert.equal(r.task, 'p-jl-4d-arm');
     assert.equal(r.origin, 'ours');
     assert.equal(r.compare, null);
     assert.ok(r.origins.every((o) => ORIGINS.some((k) => k.id === o)));
@@ -107,4 +107,14 @@ test('applyUrlParams sets attributes on the element and reports rejected ones as
   assert.match(calls[2][2], /model=“<img src=x>” is not a known value/);
   assert.match(calls[2][2], /models is ignored/);
   assert.equal(calls.length, 3);
+});
+
+test('the whole-arm tasks offer only the origins trained for them', () => {
+  const attrs = (a) => (n) => (n in a ? a[n] : null);
+  const r = readAttributes(attrs({ task: 'p-jl-4d-arm', model: 'paper-recipe', compare: 'paper-recipe' }));
+  assert.equal(r.origin, 'ours');
+  assert.equal(r.compare, null);
+  assert.deepEqual(r.origins, ['ours', 'compact']);
+  assert.match(r.notices.join(), /p-jl-4d-arm has no paper-recipe model/);
+  assert.deepEqual(readAttributes(attrs({ task: 'p-jl-4d', model: 'paper-recipe' })).origin, 'paper-recipe');
 });

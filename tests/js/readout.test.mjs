@@ -15,6 +15,8 @@ const sol = (extra = {}) => ({
   error: 0.0123456,
   feasible: false,
   collision: [0, 1, 0],
+  linkCollision: [0, 1, 1],
+  wholeArmFree: false,
   obstacleHits: [0, 1, 0, 0],
   head: 1,
   ...extra,
@@ -24,8 +26,8 @@ test('hooks: what is drawn, in metres, and the wasm flags', () => {
   const d = {};
   writeHooks(d, { sol: sol(), netSol: null, ghostSol: null, scene: new Scene(), timed: { us: 12.34, n: 640, ms: 7.9 } });
   assert.deepEqual(
-    { eeX: d.eeX, eeY: d.eeY, error: d.error, feasible: d.feasible, theta: d.theta, collision: d.collision, obstacleHits: d.obstacleHits, head: d.head, refined: d.refined, solveUs: d.solveUs, selected: d.selected },
-    { eeX: '0.5000', eeY: '1.2500', error: '0.01235', feasible: 'false', theta: '0.0000,1.5708,2.0000', collision: '0,1,0', obstacleHits: '0,1,0,0', head: '1', refined: 'false', solveUs: '12.34', selected: '0' },
+    { eeX: d.eeX, eeY: d.eeY, error: d.error, feasible: d.feasible, theta: d.theta, collision: d.collision, linkCollision: d.linkCollision, wholeArmFree: d.wholeArmFree, obstacleHits: d.obstacleHits, head: d.head, refined: d.refined, solveUs: d.solveUs, selected: d.selected },
+    { eeX: '0.5000', eeY: '1.2500', error: '0.01235', feasible: 'false', theta: '0.0000,1.5708,2.0000', collision: '0,1,0', linkCollision: '0,1,1', wholeArmFree: 'false', obstacleHits: '0,1,0,0', head: '1', refined: 'false', solveUs: '12.34', selected: '0' },
   );
   assert.equal(d.obstacles, '1.350,-0.250,0.400;-0.600,1.450,0.400;-1.250,-0.700,0.400;0.350,-1.450,0.400');
   assert.ok(!('start' in d) && !('networkEeX' in d) && !('compareEeX' in d));

@@ -19,7 +19,7 @@ pub struct Args {
     /// Folder with the compact models (one `<task>.safetensors` per task) for the fast path.
     #[arg(long, default_value = "www/models/compact")]
     pub compact: PathBuf,
-    /// Tasks to compare (default: all five).
+    /// Tasks to compare (default: all).
     #[arg(long, value_delimiter = ',')]
     pub tasks: Vec<TaskId>,
     /// Fresh instances per task, 1 to 1,000,000.

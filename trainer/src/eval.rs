@@ -116,6 +116,8 @@ pub fn table(s: &Summary) -> String {
          error p95            {:.3} cm\n\
          joint-limit viol.    {}\n\
          collision            {}\n\
+         collision, joints    {}\n\
+         collision, arm       {}\n\
          success@1cm          {:.2} %\n\
          success@1mm          {:.2} %\n",
         s.task,
@@ -125,6 +127,8 @@ pub fn table(s: &Summary) -> String {
         s.pos_err_cm_p95,
         rate(s.jl_violation_pct),
         rate(s.collision_pct),
+        rate(s.collision_joints_pct),
+        rate(s.collision_arm_pct),
         s.success_1cm_pct,
         s.success_1mm_pct
     )

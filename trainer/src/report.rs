@@ -27,7 +27,7 @@ pub struct Args {
     /// Seed of the test stream (the `eval` seed).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Only these tasks (default: all five).
+    /// Only these tasks (default: all).
     #[arg(long)]
     pub task: Vec<TaskId>,
 }
@@ -49,11 +49,12 @@ fn pct(v: Option<f64>) -> String {
 
 fn row(task: TaskId, label: &str, s: &Summary, wall: Option<f64>) -> String {
     format!(
-        "| `{task}` | {label} | {:.2} | {:.2} | {} | {} | {:.1} % | {} |",
+        "| `{task}` | {label} | {:.2} | {:.2} | {} | {} | {} | {:.1} % | {} |",
         s.pos_err_cm_mean,
         s.pos_err_cm_p95,
         pct(s.jl_violation_pct),
-        pct(s.collision_pct),
+        pct(s.collision_joints_pct),
+        pct(s.collision_arm_pct),
         s.success_1cm_pct,
         wall.map_or_else(|| "–".to_owned(), |w| format!("{:.1} min", w / 60.0))
     )
@@ -66,20 +67,33 @@ pub fn run(args: &Args) -> Result<()> {
         args.task.clone()
     };
     println!(
-        "Network alone, {} fresh test instances per task (`eval` seed {}), true Euclidean error.\n",
+        "Network alone, {} fresh test instances per task (`eval` seed {}), true Euclidean error; \
+         collisions checked at p1, p2 and the end effector (joints, the paper's check) and for \
+         every link (whole arm); success@1cm under the task's own model.\n",
         args.instances, args.seed
     );
-    println!("| task | model | mean error (cm) | p95 (cm) | joint-limit viol. | collision | success@1cm | training wall time |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| task | model | mean error (cm) | p95 (cm) | joint-limit viol. | collision, joints | collision, whole arm | success@1cm | training wall time |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    // (label, folder, show the shape, trained for the whole-arm tasks too)
     let sources = [
-        ("paper's checkpoint", &args.paper_dir, false),
-        ("paper's recipe (our run)", &args.paper_recipe_dir, false),
-        ("ours", &args.ours_dir, false),
-        ("ours, compact", &args.compact_dir, true),
+        ("paper's checkpoint", &args.paper_dir, false, false),
+        (
+            "paper's recipe (our run)",
+            &args.paper_recipe_dir,
+            false,
+            false,
+        ),
+        ("ours", &args.ours_dir, false, true),
+        ("ours, compact", &args.compact_dir, true, true),
     ];
     let mut absent = Vec::new();
     for &task in &tasks {
-        for (label, dir, shape) in sources {
+        // The paper has no whole-arm tasks: only our recipes are trained for them.
+        let arm_task = task.task().collision == ldl_ik::CollisionModel::Arm;
+        for (label, dir, shape, for_arm) in sources {
+            if arm_task && !for_arm {
+                continue;
+            }
             let path = dir.join(format!("{task}.safetensors"));
             match load(&path, task)? {
                 Some(solver) => {
@@ -99,7 +113,7 @@ pub fn run(args: &Args) -> Result<()> {
                     println!("{}", row(task, &label, &s, wall));
                 }
                 None => {
-                    println!("| `{task}` | {label} | absent | | | | | |");
+                    println!("| `{task}` | {label} | absent | | | | | | |");
                     absent.push(path.display().to_string());
                 }
             }

@@ -6,8 +6,9 @@ const GRID_STEP = 0.5; // workspace grid (m)
 const COLOURS = { network: '100,116,139', ghost: '124,58,237' };
 
 /**
- * Draws a frame. `f`: `{ reach, statics (x,y,r triples), jointLimit, scene, sol, netSol, ghostSol,
- * heatImage, focused }`; `sol.obstacleHits` has one 0/1 per obstacle, static ones first.
+ * Draws a frame. `f`: `{ reach, statics, sceneCircles (x,y,r triples), jointLimit, scene, sol,
+ * netSol, ghostSol, heatImage, focused }`; `sol.obstacleHits` has one 0/1 per obstacle, static
+ * ones first; `sol.crossings` 3 flags (links) per circle: static, movable, then the scene's.
  */
 export function drawFrame(ctx, vp, dpr, f) {
   const size = vp.size;
@@ -21,17 +22,25 @@ export function drawFrame(ctx, vp, dpr, f) {
   reachCircle(ctx, vp, f.reach);
 
   const { sol, scene } = f;
-  const hits = sol.obstacleHits;
   const statics = f.statics;
   const nStatic = statics.length / 3;
+  // Obstacle k is red when a checked point is inside it or a link crosses it (whatever the model).
+  const crossed = (k) => sol.crossings?.[3 * k] || sol.crossings?.[3 * k + 1] || sol.crossings?.[3 * k + 2];
+  const hit = (k) => sol.obstacleHits[k] || crossed(k);
+  const shelf = f.sceneCircles ?? [];
+  if (shelf.length) {
+    const first = nStatic + scene.dynamic.length;
+    const any = Array.from({ length: shelf.length / 3 }, (_, k) => crossed(first + k)).some(Boolean);
+    union(ctx, vp, shelf, any ? '#dc2626' : '#475569');
+  }
   for (let k = 0; k < nStatic; k++) {
     const [x, y, r] = [statics[3 * k], statics[3 * k + 1], statics[3 * k + 2]];
-    circle(ctx, vp.x(x), vp.y(y), vp.px(r), 'rgba(100,116,139,0.28)', hits[k] ? '#dc2626' : '#64748b', 1.5);
-    label(ctx, 'fixed', vp.x(x), vp.y(y) + 4, '#475569', 'center');
+    circle(ctx, vp.x(x), vp.y(y), vp.px(r), 'rgba(100,116,139,0.28)', hit(k) ? '#dc2626' : '#64748b', 1.5);
+    label(ctx, `fixed ${k + 1}`, vp.x(x), vp.y(y) + 4, '#475569', 'center');
   }
   scene.dynamic.forEach(([x, y, r], k) => {
     const sel = scene.selected === k + 1;
-    circle(ctx, vp.x(x), vp.y(y), vp.px(r), 'rgba(59,130,246,0.22)', hits[nStatic + k] ? '#dc2626' : '#2563eb', sel ? 3 : 1.5);
+    circle(ctx, vp.x(x), vp.y(y), vp.px(r), 'rgba(59,130,246,0.22)', hit(nStatic + k) ? '#dc2626' : '#2563eb', sel ? 3 : 1.5);
     label(ctx, `${k + 1}`, vp.x(x), vp.y(y) + 4, '#1d4ed8', 'center');
     if (sel && f.focused) focusRing(ctx, vp.x(x), vp.y(y), vp.px(r) + 6);
   });
@@ -47,6 +56,26 @@ export function drawFrame(ctx, vp, dpr, f) {
   ctx.fillStyle = '#334155';
   ctx.fillRect(14, size - 18, vp.px(1), 3);
   label(ctx, '1 m', 14, size - 24, '#334155', 'left');
+}
+
+/**
+ * A non-convex obstacle made of circles (`x, y, r` triples): its outline, then one fill over all
+ * circles, so only the union's boundary shows.
+ */
+function union(ctx, vp, circles, outline) {
+  const path = new Path2D();
+  for (let k = 0; 3 * k < circles.length; k++) {
+    const [x, y, r] = [vp.x(circles[3 * k]), vp.y(circles[3 * k + 1]), vp.px(circles[3 * k + 2])];
+    path.moveTo(x + r, y);
+    path.arc(x, y, Math.max(r, 0.5), 0, 2 * Math.PI);
+  }
+  ctx.strokeStyle = outline;
+  ctx.lineWidth = 3;
+  ctx.stroke(path);
+  ctx.fillStyle = '#cbd5e1';
+  ctx.fill(path);
+  const [cx, cy] = [circles[0], circles[1]].map((v, i) => (i ? vp.y(v) : vp.x(v)));
+  label(ctx, 'shelf', cx, cy + 4, '#334155', 'center');
 }
 
 function label(ctx, text, x, y, colour, align) {
@@ -156,6 +185,15 @@ function arm(ctx, vp, sol, ghost, limit) {
   ctx.moveTo(...p[0]);
   for (let j = 1; j < 4; j++) ctx.lineTo(...p[j]);
   ctx.stroke();
+  // A link through an obstacle (the whole-arm check, whatever the model was trained on), in red.
+  ctx.strokeStyle = '#dc2626';
+  for (let j = 0; j < 3; j++) {
+    if (!sol.linkCollision?.[j]) continue;
+    ctx.beginPath();
+    ctx.moveTo(...p[j]);
+    ctx.lineTo(...p[j + 1]);
+    ctx.stroke();
+  }
   ctx.setLineDash([]);
   if (!ghost) {
     // Base: a pedestal under the first joint.
@@ -170,7 +208,7 @@ function arm(ctx, vp, sol, ghost, limit) {
     ctx.fill();
   }
   for (let j = 0; j < 4; j++) {
-    const bad = j > 0 && sol.collision[j - 1];
+    const bad = j > 0 && sol.pointCollision[j - 1]; // the point itself inside an obstacle
     const limitBad = j < 3 && sol.jointLimit[j];
     const r = ghost ? 3.5 : j === 3 ? 5 : 7;
     if (bad && !ghost) circle(ctx, p[j][0], p[j][1], 13, 'rgba(220,38,38,0.25)', null, 0);

@@ -12,13 +12,50 @@ export const fmtLambda = (v) =>
 const POINTS = ['p1', 'p2', 'the hand'];
 
 /**
- * The broken constraints of a solution (`jointLimit`, `collision`: one 0/1 per joint / checked
- * point), numbered from 1 as the core's constraint names are ("joint 1 limit").
+ * The name of circle `k` in a solution's `crossings` order: the task's fixed obstacles, the
+ * movable ones (as passed), then the circles of the task's scene (the shelf of `p-jl-shelf-arm`).
  */
-export function violationText(jointLimit, collision) {
+export function circleName(k, nStatic = 0, nDynamic = Infinity) {
+  if (k < nStatic) return `fixed obstacle ${k + 1}`;
+  if (k < nStatic + nDynamic) return `obstacle ${k - nStatic + 1}`;
+  return 'the shelf';
+}
+
+const and = (items) => (items.length < 2 ? items.join('') : `${items.slice(0, -1).join(', ')} and ${items.at(-1)}`);
+
+/**
+ * Which links cross which obstacle, from `crossings` (circles × 3 flags from wasm, row `k` for
+ * circle `k`): ["link 2 crosses obstacle 1", "links 1 and 2 cross the shelf"]. The shelf's
+ * circles are one obstacle, named once.
+ */
+export function crossingTexts(crossings, nStatic = 0, nDynamic = Infinity) {
+  const byName = new Map();
+  for (let k = 0; 3 * k < crossings.length; k++) {
+    const links = [0, 1, 2].filter((j) => crossings[3 * k + j]);
+    if (!links.length) continue;
+    const name = circleName(k, nStatic, nDynamic);
+    byName.set(name, [...new Set([...(byName.get(name) ?? []), ...links])].sort());
+  }
+  return [...byName].map(([name, links]) =>
+    links.length > 1 ? `links ${and(links.map((j) => j + 1))} cross ${name}` : `link ${links[0] + 1} crosses ${name}`,
+  );
+}
+
+/**
+ * The broken constraints of a solution, every check whatever the model was trained on:
+ * `sol.jointLimit` (per joint), `sol.pointCollision` (p1, p2, the hand inside an obstacle: the
+ * paper's check) and `sol.crossings` (a link through an obstacle: the whole-arm check), numbered
+ * from 1 as the core's constraint names are ("joint 1 limit"). `collision` is the model's own
+ * check (`solver.collisionModel`): under `joints`, a crossing is also said to be one the model
+ * was not trained to avoid. Never "all satisfied" while a link crosses an obstacle.
+ */
+export function violationText(sol, { nStatic = 0, nDynamic = Infinity, collision = 'joints' } = {}) {
   const v = [];
-  jointLimit.forEach((b, j) => b && v.push(`joint ${j + 1} past its limit`));
-  collision.forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
+  Array.from(sol.jointLimit).forEach((b, j) => b && v.push(`joint ${j + 1} past its limit`));
+  Array.from(sol.pointCollision ?? []).forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
+  const crossed = crossingTexts(sol.crossings ?? [], nStatic, nDynamic);
+  v.push(...crossed);
+  if (crossed.length && collision === 'joints') v.push("this model was trained on the paper's check of the joints and the hand only");
   return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
 }
 
@@ -45,26 +82,37 @@ export function timeText(timed, refined) {
 /**
  * Why no valid pose is shown, or null: the goal is beyond the arm's reach (`goal`, `reach` in
  * metres, from wasm `Solver.reach`), or, after refinement, the best pose still hits an obstacle
- * (`sol.obstacleHits`, one 0/1 per obstacle, static ones first) or breaks a joint limit.
+ * (`sol.obstacleHits`: a checked point inside obstacle k, static ones first; `sol.crossings`: a
+ * link through circle k) or breaks a joint limit.
  */
-export function verdictText(goal, reach, sol, refined, nStatic = 0) {
+export function verdictText(goal, reach, sol, refined, nStatic = 0, nDynamic = Infinity) {
   const d = Math.hypot(goal[0], goal[1]);
   if (d > reach + 1e-4) return `out of reach: the target is ${d.toFixed(2)} m from the base, the arm reaches ${reach.toFixed(2)} m`;
   if (!refined || sol.feasible) return null;
-  const hit = Array.from(sol.obstacleHits).findIndex((b) => b);
-  if (hit >= 0) {
-    const name = hit < nStatic ? `fixed obstacle ${hit + 1}` : `obstacle ${hit - nStatic + 1}`;
-    return `no pose avoids ${name} here: refinement found none that reaches the target`;
+  const hits = Array.from(sol.obstacleHits ?? []);
+  const crossings = Array.from(sol.crossings ?? []);
+  const circles = Math.max(hits.length, crossings.length / 3);
+  for (let k = 0; k < circles; k++) {
+    if (hits[k] || crossings.slice(3 * k, 3 * k + 3).some(Boolean)) {
+      return `no pose avoids ${circleName(k, nStatic, nDynamic)} here: refinement found none that reaches the target`;
+    }
   }
   return 'no pose within the joint limits reaches the target here';
 }
 
 /** One line about a second solution (network alone, or the compared model). */
-export const otherText = (s) => `${fmtLen(s.error)}${s.feasible ? '' : ', breaks a constraint'}`;
+export const otherText = (s) =>
+  `${fmtLen(s.error)}${s.feasible ? '' : ', breaks a constraint'}${s.feasible && s.wholeArmFree === false ? ', a link crosses an obstacle' : ''}`;
 
-/** The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights". */
-export const modelText = ({ taskLabel, depth, width, heads, parameters }) =>
-  `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}, ${parameters.toLocaleString('en')} weights`;
+const CHECKED = { joints: "collisions checked at the joints and hand (the paper's check)", arm: 'collisions checked along every link' };
+
+/** The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights · collisions checked along every link". */
+export const modelText = ({ taskLabel, depth, width, heads, parameters, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
+  const line = `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}, ${parameters.toLocaleString('en')} weights`;
+  // A task without obstacles has no collision model to speak of.
+  const obstacles = (staticObstacles?.length ?? 0) + (maxDynamicObstacles ?? 0) + (scene?.length ?? 0) > 0;
+  return obstacles && CHECKED[collisionModel] ? `${line} · ${CHECKED[collisionModel]}` : line;
+};
 
 /**
  * Bars for the multipliers: `[{ label, share (0–100 % of the largest), text }]`; `names` are the

@@ -1,12 +1,20 @@
 // The names a page may choose among, and the fixed sizes of the drawn workspace. A URL parameter or
 // attribute selects one of these by id; nothing else picks a task, a model folder or a file.
 
+const WHOLE_ARM_ORIGINS = ['ours', 'compact'];
+
 export const TASKS = [
   { id: 'p', label: 'P — reach only' },
   { id: 'p-jl', label: 'P + JL — joint limits' },
   { id: 'p-jl-1s', label: 'P + JL + 1S — 1 fixed obstacle' },
   { id: 'p-jl-4s', label: 'P + JL + 4S — 4 fixed obstacles' },
   { id: 'p-jl-4d', label: 'P + JL + 4D — 4 moving obstacles' },
+  // Whole arm: no link may cross an obstacle (the paper checks only the joints and the hand).
+  // Only our recipes were trained for these, so only `ours` and `compact` are offered.
+  { id: 'p-jl-1s-arm', label: 'P + JL + 1S, whole arm — no link through the obstacle', origins: WHOLE_ARM_ORIGINS },
+  { id: 'p-jl-4s-arm', label: 'P + JL + 4S, whole arm — 4 fixed obstacles', origins: WHOLE_ARM_ORIGINS },
+  { id: 'p-jl-4d-arm', label: 'P + JL + 4D, whole arm — 4 moving obstacles', origins: WHOLE_ARM_ORIGINS },
+  { id: 'p-jl-shelf-arm', label: 'P + JL + shelf, whole arm — a U-shaped shelf', origins: WHOLE_ARM_ORIGINS },
 ];
 
 /** Model folders under `models/`; `optional` ones are offered only when asked for (`origins`). */
@@ -17,11 +25,13 @@ export const ORIGINS = [
   { id: 'paper-checkpoints', label: "paper's own checkpoint", optional: true },
 ];
 
-export const DEFAULT_TASK = 'p-jl-4d';
+export const DEFAULT_TASK = 'p-jl-4d-arm';
 export const DEFAULT_ORIGIN = 'ours';
 export { DEFAULT_ORIGINS } from './build.js';
 
 export const taskById = (id) => TASKS.find((t) => t.id === id) ?? null;
+/** Whether models of `origin` exist for `task` (the whole-arm tasks have only our recipes). */
+export const offers = (task, origin) => !taskById(task)?.origins || taskById(task).origins.includes(origin);
 export const originById = (id) => ORIGINS.find((o) => o.id === id) ?? null;
 /** An origin's label without its parenthesised note ("compact 3×16"). */
 export const originLabel = (id) => (originById(id)?.label ?? '').replace(/ \(.*\)$/, '');

@@ -2,7 +2,7 @@
 // attribute are untrusted: they select among known names (names.js) or parse as numbers, and any
 // value that does not is reported as text (a notice), never used. Model locations come only from
 // the embedder's `models` attribute or the element's own folder, never from a URL parameter.
-import { DEFAULT_ORIGIN, DEFAULT_ORIGINS, DEFAULT_TASK, MAX_R, MIN_R, VIEW, originById, taskById } from './names.js';
+import { DEFAULT_ORIGIN, DEFAULT_ORIGINS, DEFAULT_TASK, MAX_R, MIN_R, VIEW, offers, originById, taskById } from './names.js';
 
 const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
 const NUMBER = /^\s*[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?\s*$/i;
@@ -49,12 +49,17 @@ export function readAttributes(get) {
   const listed = (get('origins') ?? DEFAULT_ORIGINS.join(' ')).split(/\s+/).filter(Boolean);
   const unknown = listed.filter((o) => !originById(o));
   if (unknown.length) notices.push(`unknown model origin ${unknown.map(quote).join(', ')} ignored`);
-  const origins = listed.filter((o) => originById(o));
+  // Only the origins that have a model for this task (the whole-arm tasks: ours and compact).
+  const origins = listed.filter((o) => originById(o) && offers(task, o));
   const m = get('model');
-  const origin = originById(m) ? m : DEFAULT_ORIGIN;
+  let origin = originById(m) ? m : DEFAULT_ORIGIN;
   if (m !== null && origin !== m) notices.push(`unknown model ${quote(m)}, showing ${origin}`);
+  else if (!offers(task, origin)) {
+    notices.push(`${task} has no ${origin} model (only our recipes were trained for it), showing ${DEFAULT_ORIGIN}`);
+    origin = DEFAULT_ORIGIN;
+  }
   const c = get('compare');
-  const compare = originById(c) && c !== origin ? c : null;
+  const compare = originById(c) && c !== origin && offers(task, c) ? c : null;
   if (c !== null && c !== 'none' && !originById(c)) notices.push(`unknown model to compare ${quote(c)}, comparing nothing`);
   const g = get('goal');
   const goal = g === null ? null : parseGoal(g);

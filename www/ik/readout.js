@@ -27,7 +27,7 @@ export function renderModel(ui, solver, ghost) {
 
 /**
  * One frame's readout. `f`: `{ sol, netSol, ghostSol, ghostLabel, heads, timed, scene, reach,
- * nStatic, radiusFocused, compactAlone }`; `sol.head` is the network's hypothesis and `sol.start`
+ * nStatic, collisionModel, radiusFocused, compactAlone }`; `sol.head` is the network's hypothesis and `sol.start`
  * the refinement's start (when refined). Returns the announcement for the live region: what a
  * screen reader should hear when it changes (feasible or not, the error's band, a verdict).
  */
@@ -35,10 +35,10 @@ export function renderFrame(ui, f) {
   const { sol, netSol, ghostSol, scene } = f;
   ui.r.error.textContent = fmtLen(sol.error);
   ui.r.error.className = sol.error < 0.01 ? 'ok' : 'bad';
-  const v = violationText(sol.jointLimit, sol.collision);
+  const v = violationText(sol, { nStatic: f.nStatic, nDynamic: scene.dynamic.length, collision: f.collisionModel });
   ui.r.violations.textContent = v.text;
   ui.r.violations.className = v.ok ? 'ok' : 'bad';
-  const verdict = verdictText(scene.goal, f.reach, sol, !!netSol, f.nStatic);
+  const verdict = verdictText(scene.goal, f.reach, sol, !!netSol, f.nStatic, scene.dynamic.length);
   ui.verdict.textContent = verdict ?? '';
   ui.verdict.hidden = !verdict;
   ui.hint.hidden = !f.compactAlone;
@@ -86,6 +86,8 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   d.error = sol.error.toFixed(5);
   d.feasible = String(sol.feasible);
   d.collision = Array.from(sol.collision).join(',');
+  d.linkCollision = Array.from(sol.linkCollision).join(',');
+  d.wholeArmFree = String(sol.wholeArmFree);
   d.obstacleHits = Array.from(sol.obstacleHits).join(',');
   d.theta = Array.from(sol.theta, (t) => t.toFixed(4)).join(',');
   d.obstacles = scene.dynamic.map((o) => o.map((v) => v.toFixed(3)).join(',')).join(';');

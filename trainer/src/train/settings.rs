@@ -248,7 +248,11 @@ impl Settings {
             Preset::Compact => Self {
                 preset,
                 architecture: Architecture {
-                    heads: if task == TaskId::PJl4s { 2 } else { 1 },
+                    heads: if matches!(task, TaskId::PJl4s | TaskId::PJl4sArm) {
+                        2
+                    } else {
+                        1
+                    },
                     ..Architecture::COMPACT
                 },
                 ..Self::preset(Preset::Ours, task)
