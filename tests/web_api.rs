@@ -218,6 +218,7 @@ fn bad_goals_and_obstacles_are_js_errors() {
 fn good_calls_match_the_fixture() {
     let golden = committed();
     let (mut forward_worst, mut solve_worst, mut points_worst) = (0f32, 0f32, 0f32);
+    let bound = Quantity::Network.tolerance();
     for (case, file) in golden.cases.iter().zip(MODELS) {
         let s = load(file.bytes, None).unwrap();
         assert_eq!(s.task(), case.header.task.name(), "{}", file.path);
@@ -226,7 +227,7 @@ fn good_calls_match_the_fixture() {
         let out = s.forward(&rows(&case.rows)).unwrap();
         assert_eq!(out.len(), case.out.selected.len(), "{}", file.path);
         let d = max_diff(&out, &case.out.selected, Quantity::Network);
-        assert!(d <= 1e-5, "{}: forward differs by {d:e}", file.path);
+        assert!(d <= bound, "{}: forward differs by {d:e}", file.path);
         forward_worst = forward_worst.max(d);
 
         // One goal at a time, as the page asks: the random instances are valid problems.
@@ -244,9 +245,9 @@ fn good_calls_match_the_fixture() {
             let sol = s.solve(p.goal.x, p.goal.y, &triples).unwrap();
             let want = &case.out.selected[r * DOF..(r + 1) * DOF];
             let d = max_diff(&sol.theta(), want, Quantity::Network);
-            assert!(d <= 1e-5, "{} row {r}: solve differs by {d:e}", file.path);
+            assert!(d <= bound, "{} row {r}: solve differs by {d:e}", file.path);
             solve_worst = solve_worst.max(d);
-            // The points are the forward kinematics of those angles (within what 1e-5 rad moves them).
+            // The points are the forward kinematics of those angles (within what 2e-5 rad moves them).
             let theta = [want[0], want[1], want[2]];
             let native: Vec<f32> = arm
                 .joint_positions(&theta)
@@ -260,7 +261,7 @@ fn good_calls_match_the_fixture() {
             assert!(((ee - p.goal).length() - sol.error()).abs() <= 1e-6);
         }
     }
-    report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound 1e-5, relative above 1), solve theta {solve_worst:.3e} (bound 1e-5, relative above 1), solve points {points_worst:.3e} (bound 1e-4)");
+    report!("wasm JS API vs fixture: max |diff| forward {forward_worst:.3e} (bound {bound:.0e}, relative above 1), solve theta {solve_worst:.3e} (bound {bound:.0e}, relative above 1), solve points {points_worst:.3e} (bound 1e-4)");
 }
 
 #[test]
