@@ -338,13 +338,14 @@ fn the_committed_models_refine_to_the_target() {
             );
             assert_eq!(s.theta, r.theta);
         }
-        // The whole-arm compact starts were trained short on a loaded machine (docs/training):
-        // at least 95 % from the network, except p-jl-4s-arm (82.9 %) and p-jl-shelf-arm
-        // (93.9 %), which still reach >= 99.5 % success through the restarts. They are held to
-        // 80 % until retrained; every other model to 95 %.
-        let whole_arm_compact =
-            dir.ends_with("compact") && id.task().collision == ldl_ik::CollisionModel::Arm;
-        let share = if whole_arm_compact { 80 } else { 95 };
+        // At least 95 % of refined solves start from the network's hypotheses, except the
+        // compact p-jl-4s-arm model (88.4 %; four heads, 50,000 steps), which
+        // still reaches its success through the restarts: held to 85 %.
+        let share = if dir.ends_with("compact") && id == TaskId::PJl4sArm {
+            85
+        } else {
+            95
+        };
         assert!(
             from_network * 100 >= share * problems.len(),
             "{path:?}: only {from_network} of {} came from the network's hypotheses",
