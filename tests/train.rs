@@ -224,6 +224,9 @@ mod js {
         let e = Trainer::new(&JsValue::from_str("p-jl-9"), &JsValue::UNDEFINED).map(|_| ());
         assert!(message(e.unwrap_err()).contains("unknown task"));
         let mut t = Trainer::new(&task, &object(&[("trainInstances", n(512.0))])).unwrap();
+        // The whole-arm tasks are task names like the others.
+        let arm = Trainer::new(&JsValue::from_str("p-jl-1s-arm"), &JsValue::UNDEFINED).unwrap();
+        assert_eq!(arm.task(), "p-jl-1s-arm");
         for bad in [f64::NAN, -1.0, 1.5, 1e9] {
             assert!(message(t.step(bad).unwrap_err()).contains("step count"));
         }
@@ -251,5 +254,28 @@ mod js {
         assert_eq!(solver.multipliers(), lambda.to_vec());
         let s = solver.solve(0.6, 0.4, &[]).unwrap();
         assert!(s.error().is_finite() && s.theta().iter().all(|a| a.is_finite()));
+    }
+}
+
+#[test]
+fn every_task_trains_validates_and_writes_a_model_file() {
+    for task in TaskId::ALL {
+        let s = Settings {
+            steps_per_iteration: 2,
+            train_instances: 64,
+            validation_instances: 32,
+            batch: 16,
+            ..Settings::interactive(Preset::Ours, task)
+        };
+        let mut t = Training::new(task, s).expect("valid settings");
+        for _ in 0..4 {
+            assert!(t.step().expect("a step").0.is_finite(), "{task}");
+            if t.at_iteration_end() {
+                let v = t.end_iteration().expect("finite weights");
+                assert_eq!(v.violation_pct.len(), t.lambda.len(), "{task}");
+            }
+        }
+        let bytes = t.model_bytes(&t.meta("browser")).expect("model bytes");
+        Model::from_bytes(&bytes, None).unwrap_or_else(|e| panic!("{task}: {e}"));
     }
 }

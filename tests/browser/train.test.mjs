@@ -70,6 +70,7 @@ run('train', async (browser, url) => {
   await page.waitForFunction((s) => Number(document.querySelector('ik-train').dataset.steps) > s, s1, { timeout: 20000 });
   check(true, 'single step takes one chunk');
   await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
+  await page.locator('.card.train').screenshot({ path: `${OUT}/train-panel.png` });
 
   // The paper's signed ascent: once the limits are kept with room to spare, their λ falls.
   await setField(page, 1, 'paper');
