@@ -53,9 +53,9 @@ function select(options, value) {
 
 const PLOTS = [
   { key: 'loss', title: 'Training loss (log scale)', log: true, why: 'The Lagrangian the gradient steps lower: the distance to the target plus λ times each penalty.' },
-  { key: 'errCm', title: 'Mean end-effector error (cm, validation)', log: true, why: 'How far the hand misses, on instances the steps never see.' },
-  { key: 'violationPct', title: 'Violation rate per constraint (%)', why: 'Violations fall as λ rises: each rise makes breaking that rule cost more in the loss, so the steps push the network away from it.' },
-  { key: 'multipliers', title: 'Multipliers λ per constraint', why: 'λ rises while its constraint is violated on the validation set (dual ascent). With the paper’s signed ascent λ moves by the signed sum of the penalties, which is negative once a rule is kept with room to spare: λ then falls and can collapse to 0.' },
+  { key: 'errCm', title: 'Mean end-effector error (cm, validation, log scale)', log: true, why: 'How far the hand misses, on instances the steps never see.' },
+  { key: 'violationPct', title: 'Violation rate per constraint (%, log scale)', log: true, why: 'Violations fall as λ rises: each rise makes breaking that rule cost more in the loss, so the steps push the network away from it.' },
+  { key: 'multipliers', title: 'Multipliers λ per constraint', fromZero: false, why: 'λ rises while its constraint is violated on the validation set (dual ascent). With the paper’s signed ascent λ moves by the signed sum of the penalties, which is negative once a rule is kept with room to spare: λ then falls and can collapse to 0.' },
 ];
 
 export class IkTrain extends Base {
@@ -151,6 +151,7 @@ export class IkTrain extends Base {
     }
     this.spawn();
     this.hist = new History();
+    Object.assign(this.dataset, { records: '0', steps: '0' });
     this.draw();
     this.status('Drawing the training instances…');
     this.dataset.state = 'idle';
@@ -201,7 +202,7 @@ export class IkTrain extends Base {
     const h = this.hist;
     for (const p of PLOTS) {
       const series = p.key === 'loss' || p.key === 'errCm' ? [h[p.key]] : h[p.key];
-      drawPlot(this.ui.canvases[p.key], h.steps, series, { log: p.log });
+      drawPlot(this.ui.canvases[p.key], h.steps, series, { log: p.log, fromZero: p.fromZero ?? true });
       const legend = this.ui.legends[p.key];
       if (series.length > 1 && legend.childElementCount !== h.names.length) {
         legend.replaceChildren(...h.names.map((n) => el('span', {}, [el('span', { className: 'swatch' }), n])));

@@ -42,6 +42,8 @@ test('scaling: inside the box, y from 0 up, log scale over positives, non-finite
   assert.deepEqual([log.lo, log.hi], [1, 100]);
   assert.deepEqual(log.lines[0], [[0, 10], [10, 0]]);
   assert.deepEqual(scaleSeries([], [[]], 10, 10).lines, [[]]);
+  const near = scaleSeries([0, 1], [[1, 1.5]], 10, 10, { fromZero: false, pad: 0 });
+  assert.deepEqual([near.lo, near.hi], [1, 1.5]);
 });
 
 test('ik-train.js imports in Node without a DOM, defining nothing', async () => {

@@ -69,13 +69,14 @@ export class History {
 
 /**
  * Canvas points of series over `xs`, in a `w × h` box with `pad` px margins: shared y range from 0
- * (or, `log`, log10 over positive values) to the largest value. Non-finite values are skipped.
+ * (`fromZero: false`: from the smallest value; `log`: log10 over positive values) to the largest
+ * value. Non-finite values are skipped.
  */
-export function scaleSeries(xs, series, w, h, { log = false, pad = 4 } = {}) {
+export function scaleSeries(xs, series, w, h, { log = false, pad = 4, fromZero = true } = {}) {
   const f = log ? (v) => (v > 0 ? Math.log10(v) : NaN) : (v) => v;
   const all = series.flat().map(f).filter(Number.isFinite);
   if (xs.length === 0 || all.length === 0) return { lines: series.map(() => []), lo: 0, hi: 1 };
-  let lo = log ? Math.min(...all) : Math.min(0, ...all);
+  let lo = log || !fromZero ? Math.min(...all) : Math.min(0, ...all);
   let hi = Math.max(...all);
   if (hi - lo < 1e-9) hi = lo + 1;
   const [x0, x1] = [xs[0], Math.max(xs[xs.length - 1], xs[0] + 1)];

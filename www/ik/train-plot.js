@@ -7,13 +7,13 @@ const COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b
 export const seriesColour = (j) => COLOURS[j % COLOURS.length];
 
 /** Draws `series` over `xs` on `canvas`, with the y range written in its corner. */
-export function drawPlot(canvas, xs, series, { log = false, unit = '' } = {}) {
+export function drawPlot(canvas, xs, series, { log = false, fromZero = true, unit = '' } = {}) {
   const ctx = canvas.getContext('2d');
   const { width: w, height: h } = canvas;
   ctx.clearRect(0, 0, w, h);
   ctx.strokeStyle = '#ccc';
   ctx.strokeRect(0.5, 0.5, w - 1, h - 1);
-  const { lines, lo, hi } = scaleSeries(xs, series, w, h, { log });
+  const { lines, lo, hi } = scaleSeries(xs, series, w, h, { log, fromZero });
   lines.forEach((pts, j) => {
     if (pts.length === 0) return;
     ctx.strokeStyle = seriesColour(j);
@@ -24,7 +24,7 @@ export function drawPlot(canvas, xs, series, { log = false, unit = '' } = {}) {
   });
   ctx.fillStyle = '#555';
   ctx.font = '11px sans-serif';
-  const fmt = (v) => (Math.abs(v) >= 100 || v === 0 ? v.toFixed(0) : v.toPrecision(2));
+  const fmt = (v) => (Math.abs(v) >= 100 || v === 0 ? v.toFixed(0) : v.toPrecision(3));
   ctx.fillText(`${fmt(hi)}${unit}`, 6, 13);
   ctx.fillText(`${fmt(lo)}${unit}`, 6, h - 6);
 }
