@@ -242,10 +242,12 @@ export class IkDemo extends Base {
     const solver = w.glue.Solver.fromBytes(bytes, undefined);
     const old = this.primary;
     const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
-    this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}` };
+    // A key per file, so the heat map's worker takes each new network (data-model stays the name).
+    this.trainedVersion = (this.trainedVersion ?? 0) + 1;
+    this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}@${this.trainedVersion}` };
     if (old?.solver.task !== solver.task) this.scene.resetFor(solver.maxDynamicObstacles);
     if (old?.origin === label) old.solver.free(); // only our own: the loaded models are cached
-    Object.assign(this.dataset, { model: this.primary.key, heads: String(solver.heads) });
+    Object.assign(this.dataset, { model: `${label}/${solver.task}`, heads: String(solver.heads) });
     renderModel(this.ui, solver, this.ghost);
     if (this.hasAttribute('heatmap')) this.setHeatmap(true);
     this.changed(true);

@@ -35,10 +35,12 @@ run('train', async (browser, url) => {
   await page.goto(`${url}/index.html`);
   await waitReady(page, 'ik-demo');
   await setField(page, 0, 'p-jl');
+  await page.evaluate(() => document.querySelector('ik-demo').toggleAttribute('heatmap', true));
   await click(page, 'Start');
   await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 2, null, { timeout: 60000 });
   const work0 = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
   const ee0 = await page.evaluate(() => document.querySelector('ik-demo').dataset.eeX);
+  const heat0 = Number(await page.evaluate(() => document.querySelector('ik-demo').dataset.heatmapCount ?? 0));
   await page.waitForTimeout(TRAIN_SECONDS * 1000);
   const h = await history(page);
   const n = h.steps.length;
@@ -58,6 +60,7 @@ run('train', async (browser, url) => {
   const demo = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset }));
   check(demo.model === 'trained/p-jl', `the arm uses the network being trained (data-model ${demo.model})`);
   check(demo.eeX !== ee0, `the arm moved as the network trained (x ${ee0} → ${demo.eeX})`);
+  check(Number(demo.heatmapCount ?? 0) > heat0, `the heat map was recomputed for the new networks (${heat0} → ${demo.heatmapCount} grids)`);
   const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(work0);
   console.log(`     main-thread work per frame while training: n ${work.length}, p99 ${quantile(work, 0.99).toFixed(2)} ms, max ${Math.max(...work).toFixed(2)} ms`);
   check(work.length === 0 || quantile(work, 0.99) <= 16, 'main-thread work per frame p99 ≤ 16 ms while training');
