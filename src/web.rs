@@ -12,7 +12,7 @@ use wasm_bindgen::JsCast;
 use crate::arm::DOF;
 use crate::checkpoint::MAX_FILE_BYTES;
 use crate::constraint::Constraints;
-use crate::encoding::{INPUT_DIM, MAX_OBSTACLES};
+use crate::encoding::{encode, INPUT_DIM, MAX_OBSTACLES};
 use crate::error::Error;
 use crate::obstacle::Circle;
 use crate::path;
@@ -308,6 +308,57 @@ impl Solver {
                 .map(|s| u8::from(!s.solution.outcome.violations.none()))
                 .collect(),
         })
+    }
+
+    /// Scores given angles θ0 θ1 θ2 (radians) on a goal and dynamic obstacles, as `solve` scores
+    /// the network's: that pose's joint points, error and violations, no network run. The page
+    /// draws a solved path's waypoint with it.
+    pub fn pose(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+        theta: &[f32],
+    ) -> Result<Solution, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let theta: [f32; DOF] = theta.try_into().map_err(|_| {
+            js(Error::BadLength {
+                what: "pose angles",
+                expected: DOF.to_string(),
+                found: theta.len(),
+            })
+        })?;
+        if let Some(&value) = theta.iter().find(|v| !v.is_finite()) {
+            return Err(js(Error::NonFinite {
+                what: "pose angle",
+                value,
+            }));
+        }
+        Ok(Solution::new(
+            self.inner.solution(theta, &problem, 0),
+            &problem,
+        ))
+    }
+
+    /// Every hypothesis the network proposes for one goal, in head order: `heads × 6` values,
+    /// each one's p1, p2 and end effector as x, y pairs (metres). The page draws them faintly,
+    /// so the solution branches the network sees are visible.
+    #[wasm_bindgen(js_name = hypothesisPoints)]
+    pub fn hypothesis_points(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+    ) -> Result<Vec<f32>, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let row = encode(self.inner.task(), &problem).map_err(js)?;
+        let raw = self.inner.forward_raw(&row).map_err(js)?;
+        let arm = self.inner.arm();
+        Ok(raw
+            .chunks_exact(DOF)
+            .flat_map(|h| arm.joint_positions(&[h[0], h[1], h[2]]))
+            .flat_map(|p| [p.x, p.y])
+            .collect())
     }
 
     /// The task's short name (`p-jl-4d`).

@@ -11,7 +11,7 @@ use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use js_sys::{Array, Float32Array, Object, Uint8Array};
 use ldl_ik::web::{input_dim, max_rows, Solver, MAX_ROWS};
-use ldl_ik::{decode, Arm, Constraints, TaskId, DOF, INPUT_DIM};
+use ldl_ik::{decode, Arm, Constraints, Problem, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -38,6 +38,15 @@ fn fails_with<T: Debug>(what: &str, r: Result<T, JsError>, needle: &str) {
         m.contains(needle),
         "{what}: message {m:?} does not mention {needle:?}"
     );
+}
+
+/// A problem's dynamic obstacles as the JS API takes them: `x, y, r` triples.
+fn dynamic_triples(p: &Problem) -> Vec<f32> {
+    p.obstacles
+        .iter()
+        .filter(|o| o.dynamic)
+        .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+        .collect()
 }
 
 /// `Solver.fromBytes(bytes, task)` as JS calls it: a `Uint8Array` and a string or `undefined`.
@@ -235,12 +244,7 @@ fn good_calls_match_the_fixture() {
         for r in (0..random).step_by(5) {
             let row = &case.rows[r * INPUT_DIM..(r + 1) * INPUT_DIM];
             let p = decode(row).unwrap();
-            let triples: Vec<f32> = p
-                .obstacles
-                .iter()
-                .filter(|o| o.dynamic)
-                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
-                .collect();
+            let triples = dynamic_triples(&p);
             let sol = s.solve(p.goal.x, p.goal.y, &triples).unwrap();
             let want = &case.out.selected[r * DOF..(r + 1) * DOF];
             let d = max_diff(&sol.theta(), want, Quantity::Network);
@@ -284,13 +288,7 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
         let s = solver(task);
         let instances = task.task().sample_many(&Arm::default(), 50, 3);
         for i in &instances {
-            let triples: Vec<f32> = i
-                .problem
-                .obstacles
-                .iter()
-                .filter(|o| o.dynamic)
-                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
-                .collect();
+            let triples = dynamic_triples(&i.problem);
             let (x, y) = (i.problem.goal.x, i.problem.goal.y);
             let alone = s.solve(x, y, &triples).unwrap();
             let refined = s.solve_refined(x, y, &triples).unwrap();
@@ -312,6 +310,51 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
         }
     }
+}
+
+/// `pose` scores given angles exactly as `solve` scores the network's, and `hypothesisPoints`
+/// holds every head's joint points, the chosen head's among them.
+#[test]
+fn poses_and_hypotheses_match_the_solution() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        for i in &task.task().sample_many(&Arm::default(), 20, 5) {
+            let triples = dynamic_triples(&i.problem);
+            let (x, y) = (i.problem.goal.x, i.problem.goal.y);
+            let alone = s.solve(x, y, &triples).unwrap();
+            let pose = s.pose(x, y, &triples, &alone.theta()).unwrap();
+            assert_eq!(pose.points(), alone.points(), "{task}");
+            assert_eq!(pose.error(), alone.error(), "{task}");
+            assert_eq!(pose.collision(), alone.collision(), "{task}");
+            assert_eq!(pose.joint_limit(), alone.joint_limit(), "{task}");
+            assert_eq!(pose.obstacle_hits(), alone.obstacle_hits(), "{task}");
+            let hyps = s.hypothesis_points(x, y, &triples).unwrap();
+            assert_eq!(hyps.len(), s.heads() * 2 * DOF, "{task}");
+            let chosen = &hyps[alone.head() * 2 * DOF..(alone.head() + 1) * 2 * DOF];
+            assert_eq!(chosen, &alone.points()[..], "{task}");
+        }
+    }
+    let s = solver(TaskId::P);
+    fails_with(
+        "pose: two angles",
+        s.pose(1.0, 1.0, &[], &[0.1, 0.2]),
+        "pose angles",
+    );
+    fails_with(
+        "pose: NaN",
+        s.pose(1.0, 1.0, &[], &[0.1, f32::NAN, 0.2]),
+        "pose angle",
+    );
+    fails_with(
+        "pose: NaN goal",
+        s.pose(f32::NAN, 1.0, &[], &[0.1, 0.1, 0.2]),
+        "must be finite",
+    );
+    fails_with(
+        "hypotheses: NaN goal",
+        s.hypothesis_points(1.0, f32::INFINITY, &[]),
+        "must be finite",
+    );
 }
 
 /// The largest difference of `a` from the expected `b`, as `q` measures it.
