@@ -19,9 +19,13 @@
 // data-error (metres), data-feasible, data-collision, data-obstacle-hits, data-theta,
 // data-obstacles, data-heads, data-head, data-start (when refined), data-heatmap-count,
 // data-notice, data-solve-us (µs per solve, from a timed batch), data-heat-mode (worker | main),
-// data-load-error; methods toClient(x, y) (metres to client pixels) and frameTimes() (ms of work
-// per frame).
+// data-load-error; in path mode (ik/pathmode.js) data-path (the shape), data-path-waypoints,
+// data-path-at, data-path-jumps (steps > 0.5 rad), data-path-unavoidable, data-path-violated,
+// data-path-largest (rad), data-path-ms, data-path-solves (solvePath calls so far),
+// data-path-plotted, data-path-playing, and data-hypotheses (arms drawn faintly); methods
+// toClient(x, y) (metres to client pixels) and frameTimes() (ms of work per frame).
 import { drawFrame } from './ik/draw.js';
+import { drawOverlay } from './ik/overlay.js';
 import { HeatMap } from './ik/heatmap.js';
 import { wireCanvas } from './ik/input.js';
 import { PACKED } from './ik/build.js';
@@ -31,6 +35,7 @@ import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from '
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
 import { renderFrame, renderModel, writeHooks } from './ik/readout.js';
+import { PathMode } from './ik/pathmode.js';
 import { Scene } from './ik/scene.js';
 import { stylesheet } from './ik/styles.js';
 import { Viewport } from './ik/viewport.js';
@@ -50,6 +55,7 @@ export class IkDemo extends Base {
     const root = this.attachShadow({ mode: 'open' });
     root.adoptedStyleSheets = [stylesheet()];
     this.ui = buildPanel(root);
+    this.path = new PathMode(this); // the path mode and the hypotheses toggle (ik/pathmode.js)
     this.ctx = this.ui.canvas.getContext('2d');
     this.vp = new Viewport(VIEW);
     this.scene = new Scene();
@@ -299,27 +305,44 @@ export class IkDemo extends Base {
     if (!this.primary || !this.cssSize) return;
     if (Math.round(this.cssSize * (window.devicePixelRatio || 1)) !== this.ui.canvas.width) this.resize(); // zoom
     const t0 = performance.now();
-    const { scene, primary, ghost } = this;
+    const { primary, ghost, path } = this;
+    let { scene } = this;
+    let view = null;
     try {
-      // The last frame's poses carry over while the models and the refine setting stay.
-      const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
-      const last = this.lastModels === models ? this : {};
-      Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
-      this.lastModels = models;
+      // Path mode: the whole path solved in one call when it changed, the arm at its waypoint.
+      if (path.active) {
+        path.update(primary, this.refining, scene);
+        if (path.advance(t0)) this.schedule();
+        view = path.view(primary.solver, scene);
+      }
+      if (view) {
+        scene = Object.create(scene, { goal: { value: view.goal }, dynamic: { value: view.dynamic } });
+        Object.assign(this, { sol: view.sol, netSol: null, ghostSol: null });
+        this.lastModels = '';
+      } else {
+        // The last frame's poses carry over while the models and the refine setting stay.
+        const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
+        const last = this.lastModels === models ? this : {};
+        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
+        this.lastModels = models;
+      }
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
     }
     const { facts } = primary;
     const vp = this.viewport();
+    const overlay = path.overlay(primary.solver, scene.goal, new Float32Array(scene.dynamic.flat()), view ? -1 : this.sol.head);
     drawFrame(this.ctx, vp, this.ui.canvas.width / vp.size, {
       ...facts,
       scene,
       sol: this.sol,
       netSol: this.netSol,
       ghostSol: this.ghostSol,
-      heatImage: this.hasAttribute('heatmap') ? this.heatImage : null,
+      // The heat map is for the obstacles where they were placed: not while they move along a path.
+      heatImage: this.hasAttribute('heatmap') && !view?.moving ? this.heatImage : null,
       focused: this.shadowRoot.activeElement === this.ui.canvas,
+      overlay: (ctx, v) => drawOverlay(ctx, v, overlay),
     });
     const said = renderFrame(this.ui, {
       sol: this.sol,
@@ -334,8 +357,10 @@ export class IkDemo extends Base {
       compactAlone: primary.origin === 'compact' && !this.refining,
       radiusFocused: this.shadowRoot.activeElement === this.ui.radius,
     });
+    path.render(this.ui);
     if (said !== this.said) this.ui.live.textContent = this.said = said; // polite, and only on a change
     writeHooks(this.dataset, { sol: this.sol, netSol: this.netSol, ghostSol: this.ghostSol, scene, timed: this.timed });
+    path.writeFrameHooks();
     if (this.readyPending) {
       this.readyPending = false;
       this.dataset.state = 'ready';

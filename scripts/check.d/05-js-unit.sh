@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Unit tests of the page's pure modules (www/ik/: URL and attribute validation, scene hit tests
-# and keys, the viewport, the readout's text and test hooks, the heat map's colours, and a guard
+# and keys, the viewport, the readout's text and test hooks, the heat map's colours, the path
+# mode's shapes, resampling and moving obstacles, and a guard
 # that no page file parses markup or inlines scripts or styles) with node:test: no browser, no
 # wasm build needed.
 set -euo pipefail

@@ -7,7 +7,7 @@ const COLOURS = { network: '100,116,139', ghost: '124,58,237' };
 
 /**
  * Draws a frame. `f`: `{ reach, statics (x,y,r triples), jointLimit, scene, sol, netSol, ghostSol,
- * heatImage, focused }`; `sol.obstacleHits` has one 0/1 per obstacle, static ones first.
+ * heatImage, focused, overlay }`; `sol.obstacleHits` has one 0/1 per obstacle, static ones first.
  */
 export function drawFrame(ctx, vp, dpr, f) {
   const size = vp.size;
@@ -35,6 +35,8 @@ export function drawFrame(ctx, vp, dpr, f) {
     label(ctx, `${k + 1}`, vp.x(x), vp.y(y) + 4, '#1d4ed8', 'center');
     if (sel && f.focused) focusRing(ctx, vp.x(x), vp.y(y), vp.px(r) + 6);
   });
+
+  if (f.overlay) f.overlay(ctx, vp); // under the arms: a path, a stroke, faint hypotheses (ik/overlay.js)
 
   // The main arm, then the comparison arms over it, thin and dashed, so both stay visible.
   arm(ctx, vp, sol, null, f.jointLimit);

@@ -85,6 +85,11 @@ export function solveWith(solver, goal, obstacles, refined, previous = null) {
   const s = previous
     ? solver.solveNear(goal[0], goal[1], obstacles, previous, refined)
     : refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
+  return plainSolution(s);
+}
+
+/** A wasm Solution's values as a plain object (what drawing and the readout read); frees it. */
+export function plainSolution(s, head = s.head) {
   const out = {
     theta: s.theta,
     points: s.points,
@@ -93,7 +98,7 @@ export function solveWith(solver, goal, obstacles, refined, previous = null) {
     collision: s.collision,
     obstacleHits: s.obstacleHits,
     feasible: s.feasible,
-    head: s.head,
+    head,
     start: s.start,
   };
   s.free();

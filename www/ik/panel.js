@@ -38,7 +38,7 @@ export function buildPanel(root) {
   ui.netKey.hidden = true;
   ui.heatKey = swatch('ramp', 'error 1 mm → 10 cm+ (goal placed there)');
   ui.heatKey.hidden = true;
-  const legend = h(
+  const legend = (ui.legend = h(
     'div',
     { className: 'legend' },
     swatch('target', 'target (drag it)'),
@@ -49,7 +49,7 @@ export function buildPanel(root) {
     ui.ghostKey,
     ui.netKey,
     ui.heatKey,
-  );
+  ));
   const stage = h('div', { className: 'stage' }, ui.canvas, ui.status, ui.verdict, legend, ui.notice, ui.live);
 
   const select = (name) => h('select', { name });
@@ -93,7 +93,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Task ', ui.task)),
     row(h('label', {}, 'Model ', ui.model)),
     row(h('label', {}, 'Compare with (dashed purple arm) ', ui.compare)),
-    row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow),
+    (ui.checksRow = row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow)),
     row(ui.add, ui.remove),
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h(

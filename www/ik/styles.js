@@ -23,9 +23,16 @@ const CSS = `
    element (its touchstart cancels the pan), so a swipe elsewhere scrolls and does not drag. */
 canvas { display: block; width: min(100%, 70vh, 70svh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: pan-x pan-y pinch-zoom;
   border-radius: 10px; background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
+/* Drawing a path: every touch on the canvas is the stroke's, none scrolls the page. */
+canvas[data-drawing] { touch-action: none; }
 canvas[data-cursor=grab] { cursor: grab; }
 canvas[data-cursor=resize] { cursor: nwse-resize; }
 canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
+/* The path mode's plot, as wide as the canvas above it. */
+.plot { display: block; width: min(100%, 70vh, 70svh); height: 120px; margin: 8px auto 0; border-radius: 8px; background: #fff;
+  box-shadow: 0 0 0 1px #cbd5e1; }
+.path-summary { margin: 4px 0 0; font-size: 12px; text-align: center; }
+.row > label.grow { flex: 3 1 160px; }
 .status { position: absolute; inset: 0; display: none; place-items: center; text-align: center; padding: 24px;
   background: rgba(255,255,255,.85); border-radius: 10px; font-weight: 600; }
 .status.show { display: grid; }
@@ -43,16 +50,17 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
 :host([controls="none"]) .grid { grid-template-columns: 1fr; }
 label { display: flex; flex-direction: column; gap: 2px; font-size: 12px; font-weight: 600; color: #475569; }
 select { width: 100%; min-width: 0; }
-select, button { font: inherit; font-size: 13px; padding: 5px 8px; min-height: 36px; border-radius: 6px; border: 1px solid #cbd5e1;
+/* Touch targets at least 44 px tall (a checkbox's target is its whole label row). */
+select, button { font: inherit; font-size: 13px; padding: 5px 8px; min-height: 44px; border-radius: 6px; border: 1px solid #cbd5e1;
   background: #fff; color: #0f172a; }
 button { cursor: pointer; font-weight: 600; }
 button:disabled, select:disabled { opacity: .45; cursor: not-allowed; }
 button:focus-visible, select:focus-visible, input:focus-visible { outline: 2px solid #2563eb; outline-offset: 1px; }
 .row { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; }
 .row > label { flex: 1 1 120px; }
-.check { flex-direction: row; align-items: center; gap: 6px; font-size: 13px; color: #0f172a; }
-input[type=range] { width: 100%; min-height: 28px; }
-input[type=checkbox] { width: 20px; height: 20px; margin: 0; }
+.check { flex-direction: row; align-items: center; gap: 8px; font-size: 13px; color: #0f172a; min-height: 44px; cursor: pointer; }
+input[type=range] { width: 100%; min-height: 44px; margin: 0; }
+input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
 .readouts { display: grid; grid-template-columns: auto 1fr; gap: 3px 10px; margin: 0; font-size: 13px; }
 .readouts dt { color: #64748b; }
 .readouts dd { margin: 0; font-variant-numeric: tabular-nums; font-weight: 600; }
@@ -76,6 +84,9 @@ kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bott
 .sw.broken { background: #dc2626; }
 .sw.ghost { background: #7c3aed; }
 .sw.network { background: #94a3b8; }
+.sw.j1 { background: #2563eb; } .sw.j2 { background: #db2777; } .sw.j3 { background: #0d9488; }
+.sw.now { background: #0f172a; width: 3px; }
+.sw.hyp { background: rgba(71,85,105,.45); }
 .sw.ramp { width: 70px; background: linear-gradient(90deg, #2b7a8e, #6cc56a, #fde725); }
 /* The panel keeps its own light card in a light scheme and turns dark in a dark one; the canvas
    stays a light sheet (its drawing colours are chosen for white). Text outside the panel (the
