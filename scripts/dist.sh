@@ -7,9 +7,10 @@
 #                                wherever ik-demo.js loads (script-src), even where the host's CSP
 #                                forbids fetching from our origin (connect-src)
 #   dist/models/{ours,compact}/  the models (each .safetensors and its .js twin)
+#   dist/embed.html              the iframe page (with its page.js, style.css, favicon.svg)
 #   dist/package.json            name ldl-ik, "exports" for the element and the wasm API
 # The paper-recipe models (a comparison for the project's own page), the training plots and the
-# pages stay out. Prints the gzipped size of the code (everything but the models; budget 400 KB)
+# project's other pages stay out. Prints the gzipped size of the code (everything but the models; budget 400 KB)
 # and fails past it. `npm pack` in dist/ then makes ldl-ik-<version>.tgz.
 set -euo pipefail
 shopt -s nullglob
@@ -20,6 +21,8 @@ version=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
 rm -rf dist
 mkdir -p dist/ik dist/pkg dist/models/ours dist/models/compact
 cp www/ik-demo.js www/heatmap-worker.js dist/
+# The iframe page, beside the element it loads (page.js imports ./ik-demo.js).
+cp www/embed.html www/page.js www/style.css www/favicon.svg dist/
 cp www/ik/*.js dist/ik/
 cat > dist/ik/build.js <<'JS'
 // dist/'s layout (written by scripts/dist.sh; www/ik/build.js is the page's): the wasm module and
@@ -58,7 +61,7 @@ cat > dist/package.json <<JSON
     "./models/*": "./models/*",
     "./package.json": "./package.json"
   },
-  "files": ["ik-demo.js", "heatmap-worker.js", "ik/", "pkg/", "models/"],
+  "files": ["ik-demo.js", "heatmap-worker.js", "ik/", "pkg/", "models/", "embed.html", "page.js", "style.css", "favicon.svg"],
   "sideEffects": ["./ik-demo.js"],
   "license": "MIT OR Apache-2.0"
 }

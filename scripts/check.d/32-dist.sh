@@ -4,7 +4,7 @@
 # `import 'ldl-ik'` resolves through package.json "exports"; then served from one origin with
 # CORS headers to host pages on another origin and on the same one, each under a strict CSP
 # (tests/browser/embed.test.mjs in Chromium: ready, heat map, 0 CSP violations, keys, bad models,
-# axe-core, the iframe height; embed-engines.test.mjs: the two hosts in all three engines).
+# axe-core, the iframe height, dist/embed.html; embed-engines.test.mjs: the two hosts in all three engines).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/dist.sh
@@ -16,7 +16,7 @@ tgz=$(ls "$work"/ldl-ik-*.tgz)
 echo "dist: npm pack -> $(basename "$tgz") ($(wc -c < "$tgz") B)"
 mkdir "$work/host"
 (cd "$work/host" && npm init -y >/dev/null && npm install --offline --no-audit --no-fund "$tgz" >/dev/null)
-for f in ik-demo.js heatmap-worker.js ik/models.js pkg/ldl_ik.js pkg/ldl_ik_bg.wasm.js models/ours/p-jl-4d.safetensors models/compact/p.safetensors.js; do
+for f in ik-demo.js heatmap-worker.js embed.html page.js style.css ik/models.js pkg/ldl_ik.js pkg/ldl_ik_bg.wasm.js models/ours/p-jl-4d.safetensors models/compact/p.safetensors.js; do
   [ -f "$work/host/node_modules/ldl-ik/$f" ] || { echo "dist: the installed package lacks $f" >&2; exit 1; }
 done
 (cd "$work/host" && node --input-type=module -e \

@@ -45,6 +45,18 @@ async function main() {
       check(seen.length > 0, `negative control: an inline style on a host page is reported (${seen[0]})`);
       await page.close();
     }
+    // dist/ ships the iframe page: it loads from the dist origin and reads its URL parameters.
+    {
+      const page = await browser.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${D}/embed.html?task=p-jl&refine=1&goal=1.5,1`);
+      await waitReady(page, 'ik-demo', 'ours/p-jl');
+      const d = await data(page);
+      check(d.refined === 'true' && d.goalX === '1.5000' && problems.length === 0,
+        `dist/embed.html: ready (${d.model}), its URL parameters applied (refined ${d.refined}, goal ${d.goalX}, ${d.goalY}), ${problems.length} errors`);
+      await page.close();
+    }
     for (const [name, url, mode] of [
       ['another origin', `${H}/cross.html`, 'main'],
       ['the same origin', `${D}/same.html`, 'worker'],
