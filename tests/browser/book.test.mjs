@@ -3,7 +3,8 @@
 // its canvas move the target and do not turn the book's page (mdBook turns pages on ArrowLeft /
 // ArrowRight at the document); the element fits the book's text column (no horizontal overflow);
 // in the light and the navy theme axe-core finds no violation in the element (colour contrast
-// included). Prints the element's size in the column.
+// included); it is at most 1,000 px tall there. Prints the element's size in the column, also in
+// path mode.
 //
 //   node tests/browser/book.test.mjs target/book
 import { createRequire } from 'node:module';
@@ -14,6 +15,7 @@ import { serveDir } from './hosts.mjs';
 const { check, failures } = checker();
 const require = createRequire(import.meta.url);
 const AXE = require.resolve('axe-core/axe.min.js');
+const MAX_HEIGHT_PX = 1000; // the element's height in the book's column, at a 900 px tall window
 
 async function main() {
   const dir = path.resolve(process.argv[2] ?? 'target/book');
@@ -35,8 +37,17 @@ async function main() {
       });
       check(layout.left >= layout.colLeft - 0.5 && layout.right <= layout.colRight + 0.5 && layout.scrollW <= layout.innerW,
         `${theme}: the element fits the ${layout.colW.toFixed(0)} px column: ${layout.w.toFixed(0)} × ${layout.h.toFixed(0)} px (in a <${layout.parent.toLowerCase()}>), page ${layout.scrollW} px wide in a ${layout.innerW} px window`);
+      // Compact enough for a book: the panel beside the canvas in the 750 px column.
+      check(layout.h <= MAX_HEIGHT_PX, `${theme}: the element is ${layout.h.toFixed(0)} px tall in the ${layout.colW.toFixed(0)} px column (at most ${MAX_HEIGHT_PX})`);
+      if (theme === 'light') {
+        await page.locator('ik-demo select[name=path]').selectOption('circle');
+        await page.waitForFunction(() => document.querySelector('ik-demo').dataset.pathPlotted);
+        const hp = await page.evaluate(() => document.querySelector('ik-demo').getBoundingClientRect().height);
+        console.log(`book: in path mode (circle, plot shown) the element is ${hp.toFixed(0)} px tall`);
+        await page.locator('ik-demo select[name=path]').selectOption('none');
+      }
       check(layout.parent !== 'P', `${theme}: mdBook did not wrap the element in a paragraph (its parent is a <${layout.parent.toLowerCase()}>)`);
-      const canvas = page.locator('ik-demo canvas');
+      const canvas = page.locator('ik-demo canvas[role=application]');
       await canvas.click({ position: { x: 20, y: 20 } }); // focuses the canvas (and moves the target there)
       await page.waitForTimeout(300);
       const before = await page.evaluate(() => document.querySelector('ik-demo').dataset.goalX);

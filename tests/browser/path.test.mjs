@@ -149,7 +149,7 @@ async function pathMode(browser, url) {
     }, EL);
     await frames(page, 4);
     const box = await page.locator('.card').first().boundingBox();
-    await page.screenshot({ path: path.join(OUT, 'path-card.png'), clip: box });
+    await page.screenshot({ path: path.join(OUT, 'path-card.png'), fullPage: true, clip: box });
     console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'path-card.png'))} (the README's docs/path.png)`);
   }
 

@@ -103,8 +103,7 @@ export function buildPanel(root) {
       readouts,
       (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
     ),
-    h('p', { className: 'sub' }, 'Multipliers λ of this model'),
-    ui.mult,
+    (ui.multBox = h('details', { className: 'mult-box' }, h('summary', { className: 'sub' }, 'Multipliers λ of this model'), ui.mult)),
     h(
       'p',
       { className: 'help' },

@@ -51,9 +51,9 @@ export class PathMode {
     p.moving = h('input', { type: 'checkbox', name: 'path-obstacles', checked: true });
     p.movingRow = h('label', { className: 'check' }, p.moving, ' obstacles move along the path');
     p.hypotheses = h('input', { type: 'checkbox', name: 'hypotheses' });
-    p.controls = h('div', { className: 'row path-controls', hidden: true }, p.play, h('label', { className: 'grow' }, 'Waypoint ', p.atOut, p.at));
+    p.controls = h('div', { className: 'row path-controls', hidden: true }, p.play, h('label', { className: 'grow' }, 'Waypoint ', p.atOut, p.at), p.movingRow);
     const shapeRow = h('div', { className: 'row' }, h('label', {}, 'Path for the target ', p.shape));
-    const checks = h('div', { className: 'row' }, h('label', { className: 'check' }, p.hypotheses, ' every hypothesis (faint)'), p.movingRow);
+    const checks = h('div', { className: 'row' }, h('label', { className: 'check' }, p.hypotheses, ' every hypothesis (faint)'));
     ui.checksRow.after(shapeRow, p.controls, checks);
 
     p.box = null; // the plot, made when a path is first chosen (the element has one canvas until then)
@@ -299,8 +299,8 @@ export class PathMode {
     p.summary.textContent = text;
     p.plot.setAttribute('aria-label', `Joint angles θ1, θ2, θ3 along the path. ${text}`);
     this.plot(r);
-    ui.r.head.textContent = 'chosen along the path (dynamic programming over the hypotheses and their mirrors)';
-    ui.r.time.textContent = `${(1000 * r.ms / r.n).toFixed(1)} µs per waypoint (the whole path in one call)`;
+    ui.r.head.textContent = 'chosen along the path (dynamic programming)';
+    ui.r.time.textContent = `${(1000 * r.ms / r.n).toFixed(1)} µs per waypoint (one call for the path)`;
   }
 
   plot(r) {

@@ -12,10 +12,13 @@ const CSS = `
    what the arm does is read right below it; wide: the panel beside the canvas. */
 .readout-box { order: -1; display: flex; flex-direction: column; gap: 6px; }
 @container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } .readout-box { order: 0; } }
-/* Medium (a book's 750 px column): the panel under the canvas, its controls in two columns. */
-@container (min-width: 540px) and (max-width: 759.98px) {
+/* Medium (a book's 750 px column): the panel beside the canvas, narrower, the readout first, so
+   the element is about as tall as its panel rather than canvas + panel. */
+@container (min-width: 640px) and (max-width: 759.98px) { .grid { grid-template-columns: minmax(0, 1fr) 280px; gap: 10px; } .readouts, .row > button { font-size: 12px; } }
+/* Between phone and medium: the panel under the canvas, its controls in two columns. */
+@container (min-width: 540px) and (max-width: 639.98px) {
   .wrap .panel { display: grid; grid-template-columns: 1fr 1fr; column-gap: 14px; align-content: start; }
-  .wrap .panel > .readout-box, .wrap .panel > .sub, .wrap .panel > .mult, .wrap .panel > .help { grid-column: 1 / -1; }
+  .wrap .panel > .readout-box, .wrap .panel > .mult-box, .wrap .panel > .help { grid-column: 1 / -1; }
   .wrap .mult { grid-template-columns: repeat(2, auto 1fr auto); column-gap: 10px; }
 }
 .stage { position: relative; min-width: 0; }
@@ -58,6 +61,8 @@ button:disabled, select:disabled { opacity: .45; cursor: not-allowed; }
 button:focus-visible, select:focus-visible, input:focus-visible { outline: 2px solid #2563eb; outline-offset: 1px; }
 .row { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; }
 .row > label { flex: 1 1 120px; }
+.row > label.check { flex: 1 1 100px; }
+.row > button { flex: 1 1 auto; padding: 5px 6px; }
 .check { flex-direction: row; align-items: center; gap: 8px; font-size: 13px; color: #0f172a; min-height: 44px; cursor: pointer; }
 input[type=range] { width: 100%; min-height: 44px; margin: 0; }
 input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
@@ -71,6 +76,9 @@ input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
 .mult .bar { height: 8px; border-radius: 4px; background: #e2e8f0; overflow: hidden; }
 .mult .bar i { display: block; height: 100%; background: #6366f1; }
 .mult .none { grid-column: 1 / -1; color: #64748b; }
+/* The multipliers fold away (unfolded from the start where the element is wide: ik-demo.js). */
+details.mult-box > summary { cursor: pointer; padding: 13px 0; }
+details.mult-box > .mult { margin-top: 4px; }
 .help { margin: 0; font-size: 12px; color: #64748b; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
   padding: 0 3px; background: #fff; }
