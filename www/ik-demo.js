@@ -8,6 +8,7 @@
 // paper-checkpoints), compare (a second model drawn as a ghost arm, or none), heatmap (present =
 // on), refine (present = network + numerical refinement, with the network-only arm drawn too),
 // controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
+// path (circle | eight | line | none: the target follows that path, ik/pathmode.js),
 // origins (the model origins offered, space-separated), models (base URL of the model folders,
 // set by the embedding page; default ./models/ next to this file), wasm (URL of ldl_ik_bg.wasm;
 // default next to this file; the first element on a page decides for all). Unknown values are
@@ -49,7 +50,7 @@ const MULTIPLIERS_OPEN_PX = 1000; // from this element width the multipliers sta
 const Base = globalThis.HTMLElement ?? class {};
 
 export class IkDemo extends Base {
-  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'wasm', 'goal', 'obstacles', 'origins'];
+  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'wasm', 'goal', 'obstacles', 'origins', 'path'];
 
   constructor() {
     super();
@@ -84,7 +85,7 @@ export class IkDemo extends Base {
   }
 
   connectedCallback() {
-    this.readSettings(true);
+    if (this.readSettings(true).path) this.path.setShape(this.settings.path);
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this.ui.canvas);
     this.scheduleReload();
@@ -105,7 +106,8 @@ export class IkDemo extends Base {
       this.ui.refine.checked = newValue !== null;
       this.timed = null; // the last batch timed the other kind of solve
       this.changed(false);
-    } else if (name === 'goal' || name === 'obstacles') {
+    } else if (name === 'path') this.path.setShape(this.readSettings().path ?? 'none');
+    else if (name === 'goal' || name === 'obstacles') {
       this.readSettings(true);
       this.changed(true);
     } else this.scheduleReload();

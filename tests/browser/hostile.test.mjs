@@ -28,8 +28,8 @@ const PAYLOADS = [
   'ours/../../x',
   '1,1<img src=x onerror=alert(1)>',
 ];
-const URL_PARAMS = ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'models', 'heatmap', 'refine', 'checkpoints'];
-const ATTRIBUTES = ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'heatmap', 'refine'];
+const URL_PARAMS = ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'path', 'models', 'heatmap', 'refine', 'checkpoints'];
+const ATTRIBUTES = ['task', 'model', 'compare', 'controls', 'goal', 'obstacles', 'origins', 'path', 'heatmap', 'refine'];
 
 /** Tag names of the document and of every shadow root, with counts. */
 const TAGS = () => {

@@ -3,7 +3,7 @@
 // finger; the hypotheses toggle draws every head; on p-jl-4d with refine the circle path has no
 // jump > 0.5 rad (printed); the element's other hooks keep working; axe-core finds no violation
 // in path mode (light and dark). Screenshot: target/browser/path-card.png (the README's
-// docs/path.png).
+// docs/path.png). The `path` URL parameter chooses a shape.
 //
 //   node tests/browser/path.test.mjs        (needs www/pkg from scripts/build-wasm.sh)
 import { createRequire } from 'node:module';
@@ -205,9 +205,12 @@ async function pathMode(browser, url) {
   for (const scheme of ['light', 'dark']) {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 1000 }, colorScheme: scheme });
     const p = await ctx.newPage();
-    await p.goto(`${url}index.html`);
+    // The path comes from the URL (the `path` parameter sets the element's attribute).
+    await p.goto(`${url}index.html?path=eight`);
     await waitReady(p, EL, 'ours/p-jl-4d');
-    await choose(p, 'eight');
+    await p.waitForFunction((sel) => document.querySelector(sel).dataset.pathPlotted, EL, { timeout: 10000 });
+    const shown = await ui(p, 'select[name=path]').inputValue();
+    check(shown === 'eight' && (await data(p)).pathWaypoints === String(N), `?path=eight: the figure 8 is solved and chosen in the panel (${shown})`);
     await ui(p, 'input[name=hypotheses]').check();
     await frames(p, 3);
     await p.addScriptTag({ path: AXE });

@@ -108,3 +108,20 @@ test('applyUrlParams sets attributes on the element and reports rejected ones as
   assert.match(calls[2][2], /models is ignored/);
   assert.equal(calls.length, 3);
 });
+
+test('path: a built-in shape or none from an attribute or a link; a drawn path, or anything else, is not', () => {
+  const attrs = (a) => (n) => (n in a ? a[n] : null);
+  for (const id of ['circle', 'eight', 'line', 'none']) {
+    const r = readAttributes(attrs({ path: id }));
+    assert.deepEqual([r.path, r.notices], [id, []], id);
+    assert.deepEqual(readUrlParams(`?path=${id}`).set, [['path', id]], id);
+  }
+  assert.equal(readAttributes(attrs({})).path, null, 'no attribute: the element keeps its mode');
+  for (const v of ['drawn', 'Circle', ' circle', ...HOSTILE]) {
+    const r = readAttributes(attrs({ path: v }));
+    assert.equal(r.path, 'none', JSON.stringify(v));
+    assert.equal(r.notices.length, 1, JSON.stringify(v));
+    const u = readUrlParams(`?path=${encodeURIComponent(v)}`);
+    assert.deepEqual([u.set, u.rejected.length], [[], 1], JSON.stringify(v));
+  }
+});

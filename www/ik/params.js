@@ -3,6 +3,10 @@
 // value that does not is reported as text (a notice), never used. Model locations come only from
 // the embedder's `models` attribute or the element's own folder, never from a URL parameter.
 import { DEFAULT_ORIGIN, DEFAULT_ORIGINS, DEFAULT_TASK, MAX_R, MIN_R, VIEW, originById, taskById } from './names.js';
+import { PATH_SHAPES } from './path.js';
+
+/** A path an attribute or link may choose: a built-in shape, or none (a drawn one is drawn). */
+const pathById = (id) => id !== 'drawn' && PATH_SHAPES.some((s) => s.id === id);
 
 const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
 const NUMBER = /^\s*[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?\s*$/i;
@@ -38,7 +42,7 @@ export const quote = (v) => `“${String(v).length > 40 ? `${String(v).slice(0, 
 
 /**
  * The element's settings from its attributes (`get(name)` returns the attribute or null):
- * `{ task, origin, compare, origins, goal, obstacles, notices }`, every value valid, every
+ * `{ task, origin, compare, origins, goal, obstacles, path, notices }`, every value valid, every
  * rejected one named in `notices` (text).
  */
 export function readAttributes(get) {
@@ -62,7 +66,10 @@ export function readAttributes(get) {
   const o = get('obstacles');
   const obstacles = o === null ? null : parseObstacles(o);
   if (o !== null && !obstacles) notices.push(`obstacles ${quote(o)} are not "x,y,r;…" in metres`);
-  return { task, origin, compare, origins: origins.includes(origin) ? origins : [...origins, origin], goal, obstacles, notices };
+  const pa = get('path');
+  const path = pa === null ? null : pathById(pa) ? pa : 'none';
+  if (pa !== null && path !== pa) notices.push(`unknown path ${quote(pa)}, the target is dragged`);
+  return { task, origin, compare, origins: origins.includes(origin) ? origins : [...origins, origin], goal, obstacles, path, notices };
 }
 
 /**
@@ -90,6 +97,7 @@ const URL_VALUES = {
   },
   goal: (v) => parseGoal(v) !== null,
   obstacles: (v) => parseObstacles(v) !== null,
+  path: pathById,
 };
 const URL_FLAGS = ['heatmap', 'refine'];
 

@@ -60,7 +60,13 @@ export class PathMode {
     p.hypKey = h('span', { hidden: true }, h('i', { className: 'sw hyp' }), 'every hypothesis of the network');
     ui.legend.append(p.hypKey);
 
-    p.shape.addEventListener('change', () => this.setShape(p.shape.value));
+    // A built-in shape is the element's `path` attribute (as the task select sets `task`); a
+    // drawn path has no attribute.
+    p.shape.addEventListener('change', () => {
+      if (p.shape.value !== 'drawn') return this.el.setAttribute('path', p.shape.value);
+      this.el.removeAttribute('path');
+      this.setShape('drawn');
+    });
     p.play.addEventListener('click', () => this.setPlaying(!this.playing));
     p.at.addEventListener('input', () => this.seek(Number(p.at.value)));
     p.moving.addEventListener('change', () => this.el.changed(true));
