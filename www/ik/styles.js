@@ -36,6 +36,7 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
   box-shadow: 0 0 0 1px #cbd5e1; }
 .path-summary { margin: 4px 0 0; font-size: 12px; text-align: center; }
 .row > label.grow { flex: 3 1 160px; }
+.path-controls > label.check { flex: 1 1 100%; }
 .status { position: absolute; inset: 0; display: none; place-items: center; text-align: center; padding: 24px;
   background: rgba(255,255,255,.85); border-radius: 10px; font-weight: 600; }
 .status.show { display: grid; }
