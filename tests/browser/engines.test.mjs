@@ -6,7 +6,8 @@
 // In each engine: the embedding page becomes ready and draws the heat map; a real mouse drag
 // (WebDriver pointer actions) moves the target and the `p` model's hand follows it; arrow keys
 // move it; touch is tried and reported; the wasm API gives the same angles as in Chromium; the
-// cost of one solve() plus reading its angles and points is printed. The test hooks used are the
+// cost of one solve() plus reading its angles and points is printed; a circle path on p-jl-4d
+// (?path=circle, refined) is solved in one call with no jump. The test hooks used are the
 // element's data-* attributes only. Screenshots go to target/browser/<engine>.png.
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -151,6 +152,14 @@ async function runEngine(name, url, reference) {
     } else {
       check(name, api.thetas.every((t) => t.length === 3 && t.every(Number.isFinite)), 'the wasm API gives finite angles');
     }
+    // The path mode: a circle on p-jl-4d from the URL, refined, solved in one solvePath call.
+    await s.navigate(`${url}/embed.html?task=p-jl-4d&model=ours&path=circle&refine=1`);
+    const plotted = await waitFor(s, `const d = document.querySelector('ik-demo')?.dataset;
+      return d && d.state === 'ready' && d.pathPlotted && [d.pathWaypoints, d.pathJumps, d.pathSolves, d.pathViolated];`, 60000, 'the path plot');
+    const [waypoints, jumps, solves, violated] = plotted.value;
+    result.pathJumps = jumps;
+    check(name, waypoints === '121' && jumps === '0' && solves === '1',
+      `path mode: a circle of ${waypoints} waypoints on p-jl-4d, refined, in ${solves} solvePath call: ${jumps} jumps > 0.5 rad, ${violated} waypoints violated`);
     const final = await settled(s, STATE);
     check(name, final.state === 'ready', `still ready at the end (${final.state})`);
     mkdirSync(OUT, { recursive: true });

@@ -17,7 +17,10 @@ export function wireCanvas(el) {
     el.path.pointerUp(e);
     scene.release(e.pointerId);
   });
-  c.addEventListener('pointercancel', (e) => scene.release(e.pointerId));
+  c.addEventListener('pointercancel', (e) => {
+    el.path.pointerCancel(e);
+    scene.release(e.pointerId);
+  });
   c.addEventListener('keydown', (e) => keyDown(el, e));
   c.addEventListener('focus', () => el.schedule());
   c.addEventListener('blur', () => el.schedule());

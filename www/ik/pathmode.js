@@ -13,7 +13,7 @@
 import { plainSolution } from './models.js';
 import { fillSelect, h } from './panel.js';
 import { JUMP_RAD, PATH_SHAPES, WAYPOINTS, countJumps, extendStroke, isClosed, obstacleTrack, obstaclesAt, resample, shapeWaypoints } from './path.js';
-import { JOINT_COLOURS, drawPlot } from './plot.js';
+import { drawPlot } from './plot.js';
 
 const PLAY_SECONDS = 8; // one pass along a path
 const HIT_PX = 12; // as ik/input.js: which press is on an obstacle
@@ -25,6 +25,7 @@ export class PathMode {
   constructor(el) {
     this.el = el;
     this.shape = 'none';
+    this.builtIn = null; // a built-in shape's goals (flat x, y)
     this.drawn = null; // the drawn path's goals (flat x, y), once drawn
     this.stroke = null; // [[x, y], ...] while a stroke is drawn
     this.strokeId = null;
@@ -79,7 +80,9 @@ export class PathMode {
     if (p.box) return p.box;
     p.plot = h('canvas', { className: 'plot', attrs: { role: 'img', 'aria-label': 'Joint angles along the path' } });
     const key = (colour, text) => h('span', {}, h('i', { className: `sw ${colour}` }), text);
-    p.summary = h('p', { className: 'path-summary', attrs: { 'aria-live': 'polite' } });
+    // Not a live region: it changes with every re-solve (while an obstacle is dragged), which
+    // would flood a screen reader; the plot's label and the element's polite readout say it.
+    p.summary = h('p', { className: 'path-summary' });
     p.box = h(
       'div',
       { className: 'path-box' },
@@ -102,8 +105,7 @@ export class PathMode {
 
   /** The path's goals (flat x, y), or null (none chosen, or nothing drawn yet). */
   get goals() {
-    if (this.shape === 'drawn') return this.drawn;
-    return shapeWaypoints(this.shape);
+    return this.shape === 'drawn' ? this.drawn : this.builtIn;
   }
 
   /** Whether the obstacles move along the path (and there are any). */
@@ -113,6 +115,7 @@ export class PathMode {
 
   setShape(id) {
     this.shape = PATH_SHAPES.some((s) => s.id === id) ? id : 'none';
+    this.builtIn = shapeWaypoints(this.shape); // null for none and drawn
     this.ui.shape.value = this.shape;
     this.setPlaying(false);
     this.seek(0);
@@ -157,13 +160,21 @@ export class PathMode {
     // The target follows the path; a still obstacle can be dragged as usual.
     const scene = this.el.scene;
     const hit = scene.hit(w, HIT_PX / vp.scale);
-    return this.moves(scene) || !hit || hit.handle === 0;
+    const took = this.moves(scene) || !hit || hit.handle === 0;
+    if (took && e.pointerType === 'mouse') this.el.ui.canvas.focus({ preventScroll: true }); // for Space, `,` and `.`
+    return took;
   }
 
   pointerMove(e) {
     if (!this.stroke || e.pointerId !== this.strokeId) return false;
     if (extendStroke(this.stroke, this.el.viewport().toWorld(e.clientX, e.clientY))) this.el.schedule();
     return true;
+  }
+
+  /** A stroke cancelled (the browser took the pointer) is dropped. */
+  pointerCancel(e) {
+    if (this.stroke && e.pointerId === this.strokeId) this.stroke = null;
+    this.el.schedule();
   }
 
   pointerUp(e) {
@@ -353,4 +364,3 @@ export class PathMode {
   }
 }
 
-export { JOINT_COLOURS };
