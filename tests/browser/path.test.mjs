@@ -92,6 +92,12 @@ async function pathMode(browser, url) {
     const s = await data(page);
     const label = await slider.getAttribute('aria-valuetext');
     check(s.pathAt === '10' && label === `waypoint 11 of ${N}`, `${shape}: the slider scrubs by keyboard to waypoint ${s.pathAt} ("${label}")`);
+    // A press on the plot seeks there: its middle is the middle waypoint.
+    const plot = await ui(page, 'canvas.plot').boundingBox();
+    await page.mouse.click(plot.x + 34 + (plot.width - 42) / 2, plot.y + plot.height / 2);
+    await frames(page);
+    const clicked = await data(page);
+    check(clicked.pathAt === String((N - 1) / 2), `${shape}: a click in the plot's middle seeks to waypoint ${clicked.pathAt}`);
     check(s.goalX !== d.goalX || s.goalY !== d.goalY, `${shape}: the target moved along the path (${d.goalX}, ${d.goalY}) → (${s.goalX}, ${s.goalY})`);
     check(s.theta !== undefined && s.error !== undefined && s.state === 'ready', `${shape}: the element's hooks keep working (data-state ${s.state}, data-error ${s.error})`);
   }

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import {
   PATH_SHAPES, WAYPOINTS, circle, countJumps, extendStroke, figureEight, isClosed, line, obstacleTrack, obstaclesAt, resample, shapeWaypoints,
 } from '../../www/ik/path.js';
-import { angleRange } from '../../www/ik/plot.js';
+import { angleRange, waypointAt } from '../../www/ik/plot.js';
 
 const near = (a, b, eps = 1e-5) => assert.ok(Math.abs(a - b) < eps, `${a} ≉ ${b}`);
 const pts = (flat) => Array.from({ length: flat.length / 2 }, (_, k) => [flat[2 * k], flat[2 * k + 1]]);
@@ -105,4 +105,13 @@ test('angleRange: the angles\' own range, padded, never narrower than ±1 rad', 
   const [lo, hi] = angleRange([-3, 2.5]);
   near(lo, -3.44);
   near(hi, 2.94);
+});
+
+test('waypointAt: the plot\'s x to a waypoint, clamped to the path', () => {
+  // The plot's axes start 34 px from the left and end 8 px from the right.
+  assert.equal(waypointAt(34, 542, 121), 0);
+  assert.equal(waypointAt(534, 542, 121), 120);
+  assert.equal(waypointAt(284, 542, 121), 60);
+  assert.equal(waypointAt(-50, 542, 121), 0);
+  assert.equal(waypointAt(9999, 542, 121), 120);
 });

@@ -13,7 +13,7 @@
 import { plainSolution } from './models.js';
 import { fillSelect, h } from './panel.js';
 import { JUMP_RAD, PATH_SHAPES, WAYPOINTS, countJumps, extendStroke, isClosed, obstacleTrack, obstaclesAt, resample, shapeWaypoints } from './path.js';
-import { drawPlot } from './plot.js';
+import { drawPlot, waypointAt } from './plot.js';
 
 const PLAY_SECONDS = 8; // one pass along a path
 const HIT_PX = 12; // as ik/input.js: which press is on an obstacle
@@ -91,6 +91,12 @@ export class PathMode {
       p.summary,
     );
     this.el.ui.canvas.after(p.box);
+    // A press on the plot seeks to that waypoint (the slider is the keyboard's way).
+    p.plot.addEventListener('pointerdown', (e) => {
+      if (!this.result) return;
+      const rect = p.plot.getBoundingClientRect();
+      this.seek(waypointAt(e.clientX - rect.left, rect.width, this.result.n));
+    });
     return p.box;
   }
 

@@ -5,6 +5,13 @@ export const JOINT_COLOURS = ['#2563eb', '#db2777', '#0d9488'];
 const JUMP_COLOUR = '#dc2626';
 const PAD = { left: 34, right: 8, top: 8, bottom: 16 };
 
+/** The waypoint (0 … n−1) under x CSS px of a plot `width` px wide: a click on the plot seeks there. */
+export function waypointAt(x, width, n) {
+  const w = width - PAD.left - PAD.right;
+  const u = Math.min(Math.max((x - PAD.left) / w, 0), 1);
+  return Math.round(u * (n - 1));
+}
+
 /**
  * The plot's y range (radians): the angles' own, padded, and at least ±1 rad, so a still joint
  * does not fill the plot with noise.
