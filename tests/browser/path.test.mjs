@@ -191,6 +191,12 @@ async function pathMode(browser, url) {
     await tp.goto(`${url}index.html?task=p-jl`);
     await waitReady(tp, EL, 'ours/p-jl');
     await ui(tp, 'select[name=path]').selectOption('drawn');
+    // Touch targets: every control (a checkbox by its label row) at least 44 px tall.
+    const small = await tp.evaluate((sel) => [...document.querySelector(sel).shadowRoot.querySelectorAll('select, button, input[type=range], label.check, summary')]
+      .filter((e) => e.getClientRects().length && e.getBoundingClientRect().height < 44)
+      .map((e) => `${e.tagName.toLowerCase()}${e.name ? `[name=${e.name}]` : ''} ${e.getBoundingClientRect().height.toFixed(1)} px`), EL);
+    const all = await tp.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelectorAll('select, button, input[type=range], label.check, summary').length, EL);
+    check(small.length === 0, `phone: all ${all} controls (selects, buttons, sliders, checkbox rows, the multipliers' toggle) are at least 44 px tall${small.length ? ': ' + small.join(', ') : ''}`);
     await ui(tp, 'canvas').first().scrollIntoViewIfNeeded();
     const y0 = await tp.evaluate(() => scrollY);
     const a = await client(tp, -1.5, 1.0);

@@ -78,7 +78,7 @@ input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
 .mult .bar i { display: block; height: 100%; background: #6366f1; }
 .mult .none { grid-column: 1 / -1; color: #64748b; }
 /* The multipliers fold away (unfolded from the start where the element is wide: ik-demo.js). */
-details.mult-box > summary { cursor: pointer; padding: 13px 0; }
+details.mult-box > summary { cursor: pointer; padding: 12px 0; min-height: 44px; box-sizing: border-box; }
 details.mult-box > .mult { margin-top: 4px; }
 .help { margin: 0; font-size: 12px; color: #64748b; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
