@@ -60,7 +60,7 @@ async function pathMode(browser, url) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
   const page = await context.newPage();
   watch(page, problems);
-  await page.goto(`${url}index.html`);
+  await page.goto(`${url}index.html?task=p-jl-4d`);
   await waitReady(page, EL, 'ours/p-jl-4d');
   const heat0 = await data(page);
 
@@ -218,7 +218,7 @@ async function pathMode(browser, url) {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 1000 }, colorScheme: scheme });
     const p = await ctx.newPage();
     // The path comes from the URL (the `path` parameter sets the element's attribute).
-    await p.goto(`${url}index.html?path=eight`);
+    await p.goto(`${url}index.html?task=p-jl-4d&path=eight`);
     await waitReady(p, EL, 'ours/p-jl-4d');
     await p.waitForFunction((sel) => document.querySelector(sel).dataset.pathPlotted, EL, { timeout: 10000 });
     const shown = await ui(p, 'select[name=path]').inputValue();
