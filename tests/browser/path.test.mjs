@@ -159,6 +159,20 @@ async function pathMode(browser, url) {
     console.log(`screenshot: ${path.relative(ROOT, path.join(OUT, 'path-card.png'))} (the README's docs/path.png)`);
   }
 
+  // 4b. The same circle on the whole-arm task (no link through an obstacle), refined: printed.
+  {
+    const solves = Number((await data(page)).pathSolves);
+    await ui(page, 'select[name=task]').selectOption('p-jl-4d-arm');
+    await page.waitForFunction(([sel, n]) => {
+      const d = document.querySelector(sel).dataset;
+      return d.model === 'ours/p-jl-4d-arm' && Number(d.pathSolves) > n && d.pathPlotted;
+    }, [EL, solves], { timeout: 30000 });
+    await frames(page);
+    const a = await data(page);
+    console.log(`path: circle on p-jl-4d-arm (whole arm), refine on, obstacles moving: ${a.pathJumps} jumps > 0.5 rad (${a.pathUnavoidable} unavoidable), largest step ${a.pathLargest} rad, ${a.pathViolated} waypoints violated, ${a.pathMs} ms`);
+    check(a.path === 'circle' && a.pathWaypoints === String(N), `p-jl-4d-arm: the path stays chosen across a task change and is solved again (${a.pathWaypoints} waypoints)`);
+  }
+
   // 5. A path drawn with the mouse: resampled to N waypoints, solved, plotted.
   {
     await choose(page, 'drawn');
