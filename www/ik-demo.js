@@ -44,7 +44,7 @@ import { Viewport } from './ik/viewport.js';
 export { ORIGINS, TASKS, applyUrlParams };
 
 const WORK_KEPT = 2000; // frame times kept for frameTimes()
-const MULTIPLIERS_OPEN_PX = 1000; // from this element width the multipliers start unfolded (the project page; not a book or a 900 px iframe)
+const UNFOLDED_PX = 1000; // from this element width the multipliers and the help start unfolded (the project page; not a book or a 900 px iframe)
 
 // Without a DOM (Node, server-side rendering) the class extends a stand-in and is not defined.
 const Base = globalThis.HTMLElement ?? class {};
@@ -303,8 +303,12 @@ export class IkDemo extends Base {
     const c = this.ui.canvas;
     const css = c.getBoundingClientRect().width;
     const px = Math.round(css * (window.devicePixelRatio || 1));
-    // The multipliers start open where the element is wide (panel beside a large canvas), folded elsewhere.
-    if (css > 0 && this.multOpened === undefined) this.ui.multBox.open = this.multOpened = this.getBoundingClientRect().width >= MULTIPLIERS_OPEN_PX;
+    // The multipliers and the help start open where the element is wide (panel beside a large
+    // canvas), folded elsewhere (a book's column, a phone), so the element stays compact there.
+    if (css > 0 && this.foldsSet === undefined) {
+      this.foldsSet = this.getBoundingClientRect().width >= UNFOLDED_PX;
+      this.ui.multBox.open = this.ui.helpBox.open = this.foldsSet;
+    }
     if (css > 0 && (c.width !== px || this.cssSize !== css)) {
       c.width = c.height = px;
       this.cssSize = css;

@@ -210,7 +210,7 @@ async function pathMode(browser, url) {
       .filter((e) => e.getClientRects().length && e.getBoundingClientRect().height < 44)
       .map((e) => `${e.tagName.toLowerCase()}${e.name ? `[name=${e.name}]` : ''} ${e.getBoundingClientRect().height.toFixed(1)} px`), EL);
     const all = await tp.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelectorAll('select, button, input[type=range], label.check, summary').length, EL);
-    check(small.length === 0, `phone: all ${all} controls (selects, buttons, sliders, checkbox rows, the multipliers' toggle) are at least 44 px tall${small.length ? ': ' + small.join(', ') : ''}`);
+    check(small.length === 0, `phone: all ${all} controls (selects, buttons, sliders, checkbox rows, the folds' toggles) are at least 44 px tall${small.length ? ': ' + small.join(', ') : ''}`);
     await ui(tp, 'canvas').first().scrollIntoViewIfNeeded();
     const y0 = await tp.evaluate(() => scrollY);
     const a = await client(tp, -1.5, 1.0);

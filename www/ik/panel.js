@@ -103,14 +103,19 @@ export function buildPanel(root) {
       readouts,
       (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
     ),
-    (ui.multBox = h('details', { className: 'mult-box' }, h('summary', { className: 'sub' }, 'Multipliers λ of this model'), ui.mult)),
-    h(
-      'p',
-      { className: 'help' },
-      'Drag the target or an obstacle; drag an obstacle’s rim to resize it; click anywhere to move the target. Keys on the canvas: ',
-      kbd('Tab'), ' selects, arrows move (', kbd('Shift'), ' faster), ', kbd('+'), '/', kbd('−'), ' resize, ',
-      kbd('Delete'), ' removes, ', kbd('A'), ' adds.',
-    ),
+    (ui.multBox = h('details', { className: 'fold mult-box' }, h('summary', { className: 'sub' }, 'Multipliers λ of this model'), ui.mult)),
+    (ui.helpBox = h(
+      'details',
+      { className: 'fold help-box' },
+      h('summary', { className: 'sub' }, 'How to use it'),
+      h(
+        'p',
+        { className: 'help' },
+        'Drag the target or an obstacle; drag an obstacle’s rim to resize it; click anywhere to move the target. Keys on the canvas: ',
+        kbd('Tab'), ' selects, arrows move (', kbd('Shift'), ' faster), ', kbd('+'), '/', kbd('−'), ' resize, ',
+        kbd('Delete'), ' removes, ', kbd('A'), ' adds.',
+      ),
+    )),
   );
   root.append(h('div', { className: 'wrap' }, h('div', { className: 'grid' }, stage, panel)));
   return ui;

@@ -14,11 +14,18 @@ const CSS = `
 @container (min-width: 760px) { .grid { grid-template-columns: minmax(0, 1fr) 320px; } .readout-box { order: 0; } }
 /* Medium (a book's 750 px column): the panel beside the canvas, narrower, the readout first, so
    the element is about as tall as its panel rather than canvas + panel. */
-@container (min-width: 640px) and (max-width: 759.98px) { .grid { grid-template-columns: minmax(0, 1fr) 280px; gap: 10px; } .readouts, .row > button { font-size: 12px; } }
+@container (min-width: 640px) and (max-width: 759.98px) {
+  .grid { grid-template-columns: minmax(0, 1fr) 300px; gap: 10px; }
+  .wrap .panel { gap: 6px; }
+  .readouts, .row > button { font-size: 12px; }
+  /* Each readout's name above its value, which then has the panel's whole width. */
+  .wrap .readouts { grid-template-columns: 1fr; row-gap: 0; }
+  .wrap .readouts dd { margin-bottom: 4px; }
+}
 /* Between phone and medium: the panel under the canvas, its controls in two columns. */
 @container (min-width: 540px) and (max-width: 639.98px) {
   .wrap .panel { display: grid; grid-template-columns: 1fr 1fr; column-gap: 14px; align-content: start; }
-  .wrap .panel > .readout-box, .wrap .panel > .mult-box, .wrap .panel > .help { grid-column: 1 / -1; }
+  .wrap .panel > .readout-box, .wrap .panel > .fold { grid-column: 1 / -1; }
   .wrap .mult { grid-template-columns: repeat(2, auto 1fr auto); column-gap: 10px; }
 }
 .stage { position: relative; min-width: 0; }
@@ -78,7 +85,7 @@ input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
 .mult .bar i { display: block; height: 100%; background: #6366f1; }
 .mult .none { grid-column: 1 / -1; color: #64748b; }
 /* The multipliers fold away (unfolded from the start where the element is wide: ik-demo.js). */
-details.mult-box > summary { cursor: pointer; padding: 12px 0; min-height: 44px; box-sizing: border-box; }
+details.fold > summary { cursor: pointer; padding: 12px 0; min-height: 44px; box-sizing: border-box; }
 details.mult-box > .mult { margin-top: 4px; }
 .help { margin: 0; font-size: 12px; color: #64748b; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
