@@ -19,6 +19,7 @@ const { check, failures } = checker();
 const require = createRequire(import.meta.url);
 const AXE = require.resolve('axe-core/axe.min.js');
 const AXE_VERSION = require('axe-core/package.json').version;
+const README_IFRAME_HEIGHT = 1060; // the README's <iframe> snippet
 async function violationsOf(page) {
   const seen = [];
   await page.exposeFunction('__cspViolation', (v) => seen.push(v));
@@ -43,6 +44,18 @@ async function main() {
       await page.goto(`${H}/control.html`);
       await waitFor(page, () => window.__violations?.length > 0);
       check(seen.length > 0, `negative control: an inline style on a host page is reported (${seen[0]})`);
+      await page.close();
+    }
+    // dist/ ships the iframe page: it loads from the dist origin and reads its URL parameters.
+    {
+      const page = await browser.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${D}/embed.html?task=p-jl&refine=1&goal=1.5,1`);
+      await waitReady(page, 'ik-demo', 'ours/p-jl');
+      const d = await data(page);
+      check(d.refined === 'true' && d.goalX === '1.5000' && problems.length === 0,
+        `dist/embed.html: ready (${d.model}), its URL parameters applied (refined ${d.refined}, goal ${d.goalX}, ${d.goalY}), ${problems.length} errors`);
       await page.close();
     }
     for (const [name, url, mode] of [
@@ -242,6 +255,17 @@ async function main() {
       const lastH = heights.at(-1);
       check(heights.length > 0 && lastH[0] && lastH[1] === inner, `the iframe page posts its height to the host: ${heights.map((x) => x[1]).join(' → ')} px (its document: ${inner} px)`);
       await context.close();
+      // The README's iframe snippet (900 wide, 1060 tall, heatmap and refine) holds the page.
+      for (const q of ['', '?controls=none', '?task=p-jl-4d&model=ours&heatmap=1&refine=1&goal=1.5,1']) {
+        const p = await browser.newPage({ viewport: { width: 900, height: 900 } });
+        await p.goto(`${url}embed.html${q}`);
+        await waitReady(p, 'ik-demo');
+        await p.waitForTimeout(300);
+        const hgt = await p.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
+        if (q.includes('refine')) check(hgt <= README_IFRAME_HEIGHT, `embed.html${q} at 900 × 900: ${hgt} px tall, within the README snippet's ${README_IFRAME_HEIGHT}`);
+        else console.log(`embed.html${q} at 900 × 900: ${hgt} px tall`);
+        await p.close();
+      }
     } finally {
       child.kill();
     }

@@ -38,7 +38,7 @@ export function buildPanel(root) {
   ui.netKey.hidden = true;
   ui.heatKey = swatch('ramp', 'error 1 mm → 10 cm+ (goal placed there)');
   ui.heatKey.hidden = true;
-  const legend = h(
+  const legend = (ui.legend = h(
     'div',
     { className: 'legend' },
     swatch('target', 'target (drag it)'),
@@ -49,7 +49,7 @@ export function buildPanel(root) {
     ui.ghostKey,
     ui.netKey,
     ui.heatKey,
-  );
+  ));
   const stage = h('div', { className: 'stage' }, ui.canvas, ui.status, ui.verdict, legend, ui.notice, ui.live);
 
   const select = (name) => h('select', { name });
@@ -93,7 +93,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Task ', ui.task)),
     row(h('label', {}, 'Model ', ui.model)),
     row(h('label', {}, 'Compare with (dashed purple arm) ', ui.compare)),
-    row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow),
+    (ui.checksRow = row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow)),
     row(ui.add, ui.remove),
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h(
@@ -103,15 +103,19 @@ export function buildPanel(root) {
       readouts,
       (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),
     ),
-    h('p', { className: 'sub' }, 'Multipliers λ of this model'),
-    ui.mult,
-    h(
-      'p',
-      { className: 'help' },
-      'Drag the target or an obstacle; drag an obstacle’s rim to resize it; click anywhere to move the target. Keys on the canvas: ',
-      kbd('Tab'), ' selects, arrows move (', kbd('Shift'), ' faster), ', kbd('+'), '/', kbd('−'), ' resize, ',
-      kbd('Delete'), ' removes, ', kbd('A'), ' adds.',
-    ),
+    (ui.multBox = h('details', { className: 'fold mult-box' }, h('summary', { className: 'sub' }, 'Multipliers λ of this model'), ui.mult)),
+    (ui.helpBox = h(
+      'details',
+      { className: 'fold help-box' },
+      h('summary', { className: 'sub' }, 'How to use it'),
+      h(
+        'p',
+        { className: 'help' },
+        'Drag the target or an obstacle; drag an obstacle’s rim to resize it; click anywhere to move the target. Keys on the canvas: ',
+        kbd('Tab'), ' selects, arrows move (', kbd('Shift'), ' faster), ', kbd('+'), '/', kbd('−'), ' resize, ',
+        kbd('Delete'), ' removes, ', kbd('A'), ' adds.',
+      ),
+    )),
   );
   root.append(h('div', { className: 'wrap' }, h('div', { className: 'grid' }, stage, panel)));
   return ui;
