@@ -45,6 +45,6 @@ pub use path::{
     joint_change, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
-pub use refine::{mirrored, refine, RefineOptions, Refined, Start, HOME_POSE};
+pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};
 pub use solver::{Solution, Solver, MAX_OUTPUT_ANGLE};
 pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

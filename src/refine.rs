@@ -206,11 +206,30 @@ pub fn refine(
     for &v in starts.iter().flatten() {
         finite("refinement start angle", v)?;
     }
-    refine_starts(task, arm, problem, starts.len(), |k| starts[k], options)
+    refine_starts(
+        task,
+        arm,
+        problem,
+        starts.len(),
+        |k| starts[k],
+        options,
+        &mut |_| {},
+    )
+}
+
+/// One Levenberg–Marquardt iterate, as [`refine_starts`] reports them to its observer: the
+/// start being refined (`Start::Given(k)` for the caller's start `k`, or a restart), the
+/// angles (the projected start itself, then every accepted step) and their end-effector error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Iterate {
+    pub start: Start,
+    pub theta: [f32; DOF],
+    pub error_m: f32,
 }
 
 /// [`refine`] over `count` starts made on demand by `start(k)` (finite, checked by the
-/// caller), so that starts never needed are never made.
+/// caller), so that starts never needed are never made. `visit` sees every iterate of every
+/// start tried, in order (a no-op closure costs nothing).
 pub(crate) fn refine_starts(
     task: &Task,
     arm: &Arm,
@@ -218,6 +237,7 @@ pub(crate) fn refine_starts(
     count: usize,
     start: impl Fn(usize) -> [f32; DOF],
     options: &RefineOptions,
+    visit: &mut impl FnMut(Iterate),
 ) -> Result<Refined> {
     options.check()?;
     if count == 0 && options.restarts == 0 {
@@ -245,13 +265,19 @@ pub(crate) fn refine_starts(
             });
             (lm.random_start(rng), options.restart_iterations)
         };
-        let (theta, iterations, converged) = lm.run(theta, budget);
-        used += iterations;
         let from = if k < count {
             Start::Given(k)
         } else {
             Start::Restart(k - count)
         };
+        let (theta, iterations, converged) = lm.run(theta, budget, &mut |theta, error_m| {
+            visit(Iterate {
+                start: from,
+                theta: *theta,
+                error_m,
+            })
+        });
+        used += iterations;
         if converged {
             return Ok(lm.result(theta, used, from));
         }
@@ -288,16 +314,25 @@ struct Lm<'a> {
 /// θ already succeeds (with the obstacle margin halved as slack).
 struct Linearized {
     cost: f64,
+    /// End-effector error (m).
+    error: f32,
     normal: [[f64; DOF]; DOF],
     gradient: [f64; DOF],
     converged: bool,
 }
 
 impl Lm<'_> {
-    /// Refines one start: `(θ, iterations used, converged)`.
-    fn run(&self, start: [f32; DOF], budget: usize) -> ([f32; DOF], usize, bool) {
+    /// Refines one start: `(θ, iterations used, converged)`; `visit` sees the projected start
+    /// and every accepted iterate with its end-effector error.
+    fn run(
+        &self,
+        start: [f32; DOF],
+        budget: usize,
+        visit: &mut impl FnMut(&[f32; DOF], f32),
+    ) -> ([f32; DOF], usize, bool) {
         let mut theta = self.project(start);
         let mut here = self.linearize(&theta);
+        visit(&theta, here.error);
         let mut lambda = f64::from(self.options.damping);
         for it in 0..budget {
             if here.converged {
@@ -312,6 +347,7 @@ impl Lm<'_> {
             if there.cost < here.cost {
                 theta = candidate;
                 here = there;
+                visit(&theta, here.error);
                 lambda = (lambda * 0.3).max(MIN_DAMPING);
             } else {
                 lambda *= 10.0;
@@ -429,6 +465,7 @@ impl Lm<'_> {
         }
         Linearized {
             cost,
+            error,
             normal,
             gradient,
             converged: outside && error < self.options.tolerance_m,

@@ -10,7 +10,7 @@ use crate::encoding::{decode, encode, INPUT_DIM};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
 use crate::metrics::Outcome;
-use crate::refine::{mirrored, refine_starts, RefineOptions, Refined, Start};
+use crate::refine::{mirrored, refine_starts, Iterate, RefineOptions, Refined, Start};
 use crate::task::{Problem, Task, TaskId};
 
 /// A solved problem: the angles, where they put the arm, and how well they do.
@@ -194,7 +194,7 @@ impl Solver {
         problems
             .iter()
             .zip(raw.chunks_exact(outputs))
-            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options))
+            .map(|(problem, hyps)| self.refine_hypotheses(problem, hyps, options, &mut |_| {}))
             .collect()
     }
 
@@ -212,15 +212,32 @@ impl Solver {
             &mut heap[..]
         };
         self.forward_raw_into(&row, hyps)?;
-        self.refine_hypotheses(problem, hyps, options)
+        self.refine_hypotheses(problem, hyps, options, &mut |_| {})
     }
 
-    /// Refines one problem's raw network outputs (`heads × DOF` angles).
+    /// [`Solver::solve_refined`] that also returns every Levenberg–Marquardt iterate of every
+    /// start it tried, in order (each start named as in [`Refined::start`]): what a page shows
+    /// when it steps through a refinement.
+    pub fn refine_iterates(
+        &self,
+        problem: &Problem,
+        options: &RefineOptions,
+    ) -> Result<(Refined, Vec<Iterate>)> {
+        let row = encode(self.task(), problem)?;
+        let hyps = self.forward_raw(&row)?;
+        let mut iterates = Vec::new();
+        let r = self.refine_hypotheses(problem, &hyps, options, &mut |i| iterates.push(i))?;
+        Ok((r, iterates))
+    }
+
+    /// Refines one problem's raw network outputs (`heads × DOF` angles); `visit` sees every
+    /// iterate, its start named as the result's is.
     fn refine_hypotheses(
         &self,
         problem: &Problem,
         hyps: &[f32],
         options: &RefineOptions,
+        visit: &mut impl FnMut(Iterate),
     ) -> Result<Refined> {
         // `hyps` come from `forward_raw`/`forward_raw_into`, which refuse non-finite outputs.
         let heads = hyps.len() / DOF;
@@ -242,14 +259,27 @@ impl Solver {
                 mirrored(&head(ranked(k - heads)), problem.goal)
             }
         };
-        let mut r = refine_starts(self.task(), self.arm(), problem, 2 * heads, start, options)?;
-        if let Start::Given(k) = r.start {
-            r.start = if k < heads {
-                Start::Hypothesis(ranked(k))
-            } else {
-                Start::Mirror(ranked(k - heads))
-            };
-        }
+        // The caller's start k is a hypothesis (the k-th best) or the mirror of one.
+        let named = |s: Start| match s {
+            Start::Given(k) if k < heads => Start::Hypothesis(ranked(k)),
+            Start::Given(k) => Start::Mirror(ranked(k - heads)),
+            other => other,
+        };
+        let mut r = refine_starts(
+            self.task(),
+            self.arm(),
+            problem,
+            2 * heads,
+            start,
+            options,
+            &mut |i: Iterate| {
+                visit(Iterate {
+                    start: named(i.start),
+                    ..i
+                })
+            },
+        )?;
+        r.start = named(r.start);
         r.head = Some(ranked(0));
         Ok(r)
     }

@@ -131,6 +131,36 @@ impl Solver {
         ))
     }
 
+    /// [`Solver::solve_refined`] step by step: every Levenberg–Marquardt iterate of every start
+    /// it tried (the network's hypotheses best first, their mirrors, then restarts), in order,
+    /// with the joint points and error of each, and the start each belongs to.
+    #[wasm_bindgen(js_name = refineSteps)]
+    pub fn refine_steps(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+    ) -> Result<RefineSteps, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let (r, iterates) = self
+            .inner
+            .refine_iterates(&problem, &RefineOptions::default())
+            .map_err(js)?;
+        let arm = self.inner.arm();
+        Ok(RefineSteps {
+            theta: iterates.iter().flat_map(|i| i.theta).collect(),
+            points: iterates
+                .iter()
+                .flat_map(|i| arm.joint_positions(&i.theta))
+                .flat_map(|p| [p.x, p.y])
+                .collect(),
+            errors: iterates.iter().map(|i| i.error_m).collect(),
+            starts: iterates.iter().map(|i| i.start.to_string()).collect(),
+            success: r.success,
+            chosen: r.start.to_string(),
+        })
+    }
+
     /// End-effector error (metres) of the network's solution for every goal of an `nx × ny` grid
     /// over `[xmin, xmax] × [ymin, ymax]` (cell centres, row-major from `ymin`), in one batch.
     #[wasm_bindgen(js_name = errorGrid)]
@@ -873,5 +903,64 @@ impl Path {
     #[wasm_bindgen(getter)]
     pub fn violated(&self) -> Vec<u8> {
         self.violated.clone()
+    }
+}
+
+/// A refinement step by step ([`Solver::refine_steps`]): per iterate the angles, joint points,
+/// end-effector error and the start it belongs to.
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct RefineSteps {
+    theta: Vec<f32>,
+    points: Vec<f32>,
+    errors: Vec<f32>,
+    starts: Vec<String>,
+    success: bool,
+    chosen: String,
+}
+
+#[wasm_bindgen]
+impl RefineSteps {
+    /// How many iterates (each start's projected pose, then every accepted step).
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> usize {
+        self.errors.len()
+    }
+
+    /// `n × 3` relative joint angles (radians).
+    #[wasm_bindgen(getter)]
+    pub fn theta(&self) -> Vec<f32> {
+        self.theta.clone()
+    }
+
+    /// `n × 6`: p1, p2 and the end effector of each iterate as `x, y` pairs (metres).
+    #[wasm_bindgen(getter)]
+    pub fn points(&self) -> Vec<f32> {
+        self.points.clone()
+    }
+
+    /// Per iterate, the end-effector error (metres).
+    #[wasm_bindgen(getter)]
+    pub fn errors(&self) -> Vec<f32> {
+        self.errors.clone()
+    }
+
+    /// Per iterate, the start it refines, readable (`hypothesis 2`, `mirror of hypothesis 2`,
+    /// `restart 3`).
+    #[wasm_bindgen(getter)]
+    pub fn starts(&self) -> Vec<String> {
+        self.starts.clone()
+    }
+
+    /// Whether the refinement succeeded (within its tolerance, nothing violated).
+    #[wasm_bindgen(getter)]
+    pub fn success(&self) -> bool {
+        self.success
+    }
+
+    /// The start of the returned answer (the last one tried, or the best when none succeeded).
+    #[wasm_bindgen(getter)]
+    pub fn chosen(&self) -> String {
+        self.chosen.clone()
     }
 }

@@ -315,6 +315,57 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
     }
 }
 
+#[test]
+fn refinement_steps_end_where_solve_refined_does() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let instances = task.task().sample_many(&Arm::default(), 30, 5);
+        for i in &instances {
+            let triples: Vec<f32> = i
+                .problem
+                .obstacles
+                .iter()
+                .filter(|o| o.dynamic)
+                .flat_map(|o| [o.circle.center.x, o.circle.center.y, o.circle.radius])
+                .collect();
+            let (x, y) = (i.problem.goal.x, i.problem.goal.y);
+            let refined = s.solve_refined(x, y, &triples).unwrap();
+            let steps = s.refine_steps(x, y, &triples).unwrap();
+            let n = steps.length();
+            assert!(n >= 1, "{task}");
+            assert_eq!(steps.theta().len(), DOF * n);
+            assert_eq!(steps.points().len(), 2 * DOF * n);
+            assert_eq!(steps.starts().len(), n);
+            // A success is feasible and within a millimetre.
+            assert!(
+                !steps.success() || (refined.feasible() && refined.error() < 1e-3),
+                "{task}"
+            );
+            // The answer is the last iterate of its start, and has its error.
+            let chosen = steps.chosen();
+            assert_eq!(Some(chosen.clone()), refined.start(), "{task}");
+            let last = (0..n).rev().find(|&k| steps.starts()[k] == chosen).unwrap();
+            assert_eq!(
+                &steps.theta()[DOF * last..DOF * last + DOF],
+                &refined.theta()[..],
+                "{task}: {chosen}"
+            );
+            assert_eq!(steps.errors()[last], refined.error(), "{task}: {chosen}");
+            // Points are the forward kinematics of each iterate, from the core.
+            let arm = Arm::default();
+            for k in 0..n {
+                let t: [f32; DOF] = steps.theta()[DOF * k..DOF * k + DOF].try_into().unwrap();
+                let p = arm.joint_positions(&t);
+                assert_eq!(steps.points()[6 * k + 4], p[2].x);
+                assert!(steps.errors()[k].is_finite());
+            }
+        }
+    }
+    // Bad input is a JS error, as for solveRefined.
+    let s = solver(TaskId::PJl4d);
+    assert!(s.refine_steps(f32::NAN, 1.0, &[]).is_err());
+}
+
 /// The largest difference of `a` from the expected `b`, as `q` measures it.
 /// `crossings` and `linkCollision` of `s` agree with the core's segment geometry as JS calls it.
 fn check_crossings(s: &Solver, sol: &Solution, circles: &[f32]) {

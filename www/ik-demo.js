@@ -32,6 +32,7 @@ import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
 import { renderFrame, renderModel, writeHooks } from './ik/readout.js';
 import { Scene } from './ik/scene.js';
+import { renderSteps, stepsOf } from './ik/steps.js';
 import { stylesheet } from './ik/styles.js';
 import { Viewport } from './ik/viewport.js';
 
@@ -157,6 +158,14 @@ export class IkDemo extends Base {
     ui.compare.addEventListener('change', () => this.setAttribute('compare', ui.compare.value));
     ui.heatmap.addEventListener('change', () => this.toggleAttribute('heatmap', ui.heatmap.checked));
     ui.refine.addEventListener('change', () => this.toggleAttribute('refine', ui.refine.checked));
+    ui.steps.toggle.addEventListener('change', () => {
+      this.stepIndex = null; // the last iterate first
+      this.schedule();
+    });
+    ui.steps.range.addEventListener('input', () => {
+      this.stepIndex = Number(ui.steps.range.value);
+      this.schedule();
+    });
     ui.add.addEventListener('click', () => scene.add() && this.changed(true));
     ui.remove.addEventListener('click', () => scene.removeSelected() && this.changed(true));
     ui.radius.addEventListener('input', () => scene.setRadius(Number(ui.radius.value)) && this.changed(true));
@@ -313,13 +322,19 @@ export class IkDemo extends Base {
       const last = this.lastModels === models ? this : {};
       Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
       this.lastModels = models;
+      // Step by step (refining only): the same refinement from scratch, with every iterate.
+      this.steps = this.refining && this.ui.steps.toggle.checked ? stepsOf(primary.solver, scene.goal, scene.obstacles()) : null;
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
     }
     const { facts } = primary;
     const vp = this.viewport();
+    const stepIndex = renderSteps(this.ui.steps, this.steps, this.stepIndex);
+    this.ui.steps.row.hidden = !this.refining; // steps exist only when refining
     drawFrame(this.ctx, vp, this.ui.canvas.width / vp.size, {
+      steps: this.steps,
+      stepIndex,
       ...facts,
       scene,
       sol: this.sol,
@@ -344,6 +359,13 @@ export class IkDemo extends Base {
     });
     if (said !== this.said) this.ui.live.textContent = this.said = said; // polite, and only on a change
     writeHooks(this.dataset, { sol: this.sol, netSol: this.netSol, ghostSol: this.ghostSol, scene, timed: this.timed });
+    if (this.steps) {
+      this.dataset.refineSteps = String(this.steps.n);
+      this.dataset.stepError = this.steps.errors[stepIndex].toFixed(6);
+    } else {
+      delete this.dataset.refineSteps;
+      delete this.dataset.stepError;
+    }
     if (this.readyPending) {
       this.readyPending = false;
       this.dataset.state = 'ready';

@@ -291,6 +291,18 @@ async function demo(browser, url) {
     const START = /^((hypothesis|mirror of hypothesis|restart) \d+|the previous pose)$/;
     const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
     check(START.test(r.start) && headText.endsWith(`refined from ${r.start}`), `the refinement start is named apart: "${headText}"`);
+    // Refinement step by step: the iterates of the same refinement, the last one the answer.
+    await page.locator('ik-demo input[name=steps]').check();
+    check(await eventually(page, () => Number(document.querySelector('ik-demo').dataset.refineSteps) >= 1), 'steps on: the element reports the refinement\'s iterates');
+    const st = await data(page, EL);
+    check(Math.abs(Number(st.stepError) - Number(st.error)) < 1e-5, `the last iterate is the answer: error ${st.stepError} m = ${st.error} m (${st.refineSteps} iterates)`);
+    await page.locator('ik-demo input[name=step]').fill('0');
+    check(await eventually(page, () => document.querySelector('ik-demo').dataset.stepError !== undefined && Number(document.querySelector('ik-demo').shadowRoot.querySelector('input[name=step]').value) === 0), 'the slider shows the first iterate');
+    const first = await data(page, EL);
+    const stepWords = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('.step-text').textContent);
+    check(/before any step: error/.test(stepWords), `the first iterate is the start before any step: "${stepWords}" (error ${first.stepError} m)`);
+    await page.locator('ik-demo input[name=steps]').uncheck();
+    check(await eventually(page, () => document.querySelector('ik-demo').dataset.refineSteps === undefined), 'steps off: no iterates reported');
     // The compact model (the fast refinement start): a cruder network answer, refined the same way.
     await select(page, 'model', 'compact');
     await waitReady(page, EL, 'compact/p-jl-4d');

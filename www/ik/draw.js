@@ -45,6 +45,8 @@ export function drawFrame(ctx, vp, dpr, f) {
     if (sel && f.focused) focusRing(ctx, vp.x(x), vp.y(y), vp.px(r) + 6);
   });
 
+  // Refinement step by step: every iterate up to the one shown, faint, under the main arm.
+  if (f.steps) iterates(ctx, vp, f.steps, f.stepIndex);
   // The main arm, then the comparison arms over it, thin and dashed, so both stay visible.
   arm(ctx, vp, sol, null, f.jointLimit);
   if (f.netSol) arm(ctx, vp, f.netSol, COLOURS.network);
@@ -76,6 +78,23 @@ function union(ctx, vp, circles, outline) {
   ctx.fill(path);
   const [cx, cy] = [circles[0], circles[1]].map((v, i) => (i ? vp.y(v) : vp.x(v)));
   label(ctx, 'shelf', cx, cy + 4, '#334155', 'center');
+}
+
+/** Iterates `0..=shown` of a refinement (`steps.points`: 6 per iterate, from wasm): faint, the shown one orange. */
+function iterates(ctx, vp, steps, shown) {
+  ctx.lineCap = 'round';
+  for (let k = 0; k <= shown; k++) {
+    const P = steps.points.subarray(6 * k, 6 * k + 6);
+    const last = k === shown;
+    ctx.strokeStyle = last ? 'rgba(234,88,12,0.9)' : 'rgba(100,116,139,0.28)';
+    ctx.lineWidth = last ? 3 : 2;
+    ctx.setLineDash(last ? [6, 4] : []);
+    ctx.beginPath();
+    ctx.moveTo(vp.x(0), vp.y(0));
+    for (let j = 0; j < 3; j++) ctx.lineTo(vp.x(P[2 * j]), vp.y(P[2 * j + 1]));
+    ctx.stroke();
+  }
+  ctx.setLineDash([]);
 }
 
 function label(ctx, text, x, y, colour, align) {

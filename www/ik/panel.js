@@ -1,6 +1,7 @@
 // The element's shadow DOM, built with createElement: labels and options are text nodes, so no
 // value (attribute, URL parameter, file, error message) is ever parsed as markup.
 import { MAX_R, MIN_R } from './names.js';
+import { buildSteps } from './steps.js';
 
 /** `h('label', { className: 'check' }, 'text', child)`: properties are assigned, children appended as nodes or text. */
 export function h(tag, props = {}, ...children) {
@@ -94,6 +95,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Model ', ui.model)),
     row(h('label', {}, 'Compare with (dashed purple arm) ', ui.compare)),
     row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow),
+    (ui.steps = buildSteps()).root,
     row(ui.add, ui.remove),
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h(

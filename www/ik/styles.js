@@ -15,7 +15,7 @@ const CSS = `
 /* Medium (a book's 750 px column): the panel under the canvas, its controls in two columns. */
 @container (min-width: 540px) and (max-width: 759.98px) {
   .wrap .panel { display: grid; grid-template-columns: 1fr 1fr; column-gap: 14px; align-content: start; }
-  .wrap .panel > .readout-box, .wrap .panel > .sub, .wrap .panel > .mult, .wrap .panel > .help { grid-column: 1 / -1; }
+  .wrap .panel > .readout-box, .wrap .panel > .sub, .wrap .panel > .mult, .wrap .panel > .help, .wrap .panel > .steps-part { grid-column: 1 / -1; }
   .wrap .mult { grid-template-columns: repeat(2, auto 1fr auto); column-gap: 10px; }
 }
 .stage { position: relative; min-width: 0; }
@@ -64,6 +64,8 @@ input[type=checkbox] { width: 20px; height: 20px; margin: 0; }
 .mult .bar i { display: block; height: 100%; background: #6366f1; }
 .mult .none { grid-column: 1 / -1; color: #64748b; }
 .help { margin: 0; font-size: 12px; color: #64748b; }
+.steps input[type=range] { width: 100%; }
+.step-text { margin: 2px 0; font-variant-numeric: tabular-nums; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
   padding: 0 3px; background: #fff; }
 .legend { display: flex; flex-wrap: wrap; gap: 4px 14px; font-size: 12px; color: inherit; margin-top: 6px; justify-content: center; }
