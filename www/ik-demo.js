@@ -8,6 +8,7 @@
 // paper-checkpoints), compare (a second model drawn as a ghost arm, or none), heatmap (present =
 // on), refine (present = network + numerical refinement, with the network-only arm drawn too),
 // controls ("none" hides the panel), goal ("x,y" metres), obstacles ("x,y,r;x,y,r" metres),
+// path (circle | eight | line | none: the target follows that path, ik/pathmode.js),
 // origins (the model origins offered, space-separated), models (base URL of the model folders,
 // set by the embedding page; default ./models/ next to this file), wasm (URL of ldl_ik_bg.wasm;
 // default next to this file; the first element on a page decides for all). Unknown values are
@@ -19,9 +20,13 @@
 // data-error (metres), data-feasible, data-collision, data-obstacle-hits, data-theta,
 // data-obstacles, data-heads, data-head, data-start (when refined), data-heatmap-count,
 // data-notice, data-solve-us (µs per solve, from a timed batch), data-heat-mode (worker | main),
-// data-load-error; methods toClient(x, y) (metres to client pixels) and frameTimes() (ms of work
-// per frame).
+// data-load-error; in path mode (ik/pathmode.js) data-path (the shape), data-path-waypoints,
+// data-path-at, data-path-jumps (steps > 0.5 rad), data-path-unavoidable, data-path-violated,
+// data-path-largest (rad), data-path-ms, data-path-solves (solvePath calls so far),
+// data-path-plotted, data-path-playing, and data-hypotheses (arms drawn faintly); methods
+// toClient(x, y) (metres to client pixels) and frameTimes() (ms of work per frame).
 import { drawFrame } from './ik/draw.js';
+import { drawOverlay } from './ik/overlay.js';
 import { HeatMap } from './ik/heatmap.js';
 import { wireCanvas } from './ik/input.js';
 import { PACKED } from './ik/build.js';
@@ -31,6 +36,7 @@ import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from '
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
 import { renderFrame, renderModel, writeHooks } from './ik/readout.js';
+import { PathMode } from './ik/pathmode.js';
 import { Scene } from './ik/scene.js';
 import { renderSteps, stepsOf } from './ik/steps.js';
 import { stylesheet } from './ik/styles.js';
@@ -39,18 +45,20 @@ import { Viewport } from './ik/viewport.js';
 export { ORIGINS, TASKS, applyUrlParams };
 
 const WORK_KEPT = 2000; // frame times kept for frameTimes()
+const UNFOLDED_PX = 1000; // from this element width the multipliers and the help start unfolded (the project page; not a book or a 900 px iframe)
 
 // Without a DOM (Node, server-side rendering) the class extends a stand-in and is not defined.
 const Base = globalThis.HTMLElement ?? class {};
 
 export class IkDemo extends Base {
-  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'wasm', 'goal', 'obstacles', 'origins'];
+  static observedAttributes = ['task', 'model', 'compare', 'heatmap', 'refine', 'models', 'wasm', 'goal', 'obstacles', 'origins', 'path'];
 
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });
     root.adoptedStyleSheets = [stylesheet()];
     this.ui = buildPanel(root);
+    this.path = new PathMode(this); // the path mode and the hypotheses toggle (ik/pathmode.js)
     this.ctx = this.ui.canvas.getContext('2d');
     this.vp = new Viewport(VIEW);
     this.scene = new Scene();
@@ -78,7 +86,7 @@ export class IkDemo extends Base {
   }
 
   connectedCallback() {
-    this.readSettings(true);
+    if (this.readSettings(true).path) this.path.setShape(this.settings.path);
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this.ui.canvas);
     this.scheduleReload();
@@ -99,7 +107,8 @@ export class IkDemo extends Base {
       this.ui.refine.checked = newValue !== null;
       this.timed = null; // the last batch timed the other kind of solve
       this.changed(false);
-    } else if (name === 'goal' || name === 'obstacles') {
+    } else if (name === 'path') this.path.setShape(this.readSettings().path ?? 'none');
+    else if (name === 'goal' || name === 'obstacles') {
       this.readSettings(true);
       this.changed(true);
     } else this.scheduleReload();
@@ -303,6 +312,12 @@ export class IkDemo extends Base {
     const c = this.ui.canvas;
     const css = c.getBoundingClientRect().width;
     const px = Math.round(css * (window.devicePixelRatio || 1));
+    // The multipliers and the help start open where the element is wide (panel beside a large
+    // canvas), folded elsewhere (a book's column, a phone), so the element stays compact there.
+    if (css > 0 && this.foldsSet === undefined) {
+      this.foldsSet = this.getBoundingClientRect().width >= UNFOLDED_PX;
+      this.ui.multBox.open = this.ui.helpBox.open = this.foldsSet;
+    }
     if (css > 0 && (c.width !== px || this.cssSize !== css)) {
       c.width = c.height = px;
       this.cssSize = css;
@@ -315,15 +330,29 @@ export class IkDemo extends Base {
     if (!this.primary || !this.cssSize) return;
     if (Math.round(this.cssSize * (window.devicePixelRatio || 1)) !== this.ui.canvas.width) this.resize(); // zoom
     const t0 = performance.now();
-    const { scene, primary, ghost } = this;
+    const { primary, ghost, path } = this;
+    let { scene } = this;
+    let view = null;
     try {
-      // The last frame's poses carry over while the models and the refine setting stay.
-      const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
-      const last = this.lastModels === models ? this : {};
-      Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
-      this.lastModels = models;
-      // Step by step (refining only): the same refinement from scratch, with every iterate.
-      this.steps = this.refining && this.ui.steps.toggle.checked ? stepsOf(primary.solver, scene.goal, scene.obstacles()) : null;
+      // Path mode: the whole path solved in one call when it changed, the arm at its waypoint.
+      if (path.active) {
+        path.update(primary, this.refining, scene);
+        if (path.advance(t0)) this.schedule();
+        view = path.view(primary.solver, scene);
+      }
+      if (view) {
+        scene = Object.create(scene, { goal: { value: view.goal }, dynamic: { value: view.dynamic } });
+        Object.assign(this, { sol: view.sol, netSol: null, ghostSol: null });
+        this.lastModels = '';
+      } else {
+        // The last frame's poses carry over while the models and the refine setting stay.
+        const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
+        const last = this.lastModels === models ? this : {};
+        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
+        this.lastModels = models;
+      }
+      // Step by step (refining, not in path mode): the same refinement from scratch, every iterate.
+      this.steps = !view && this.refining && this.ui.steps.toggle.checked ? stepsOf(primary.solver, scene.goal, scene.obstacles()) : null;
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
@@ -332,6 +361,7 @@ export class IkDemo extends Base {
     const vp = this.viewport();
     const stepIndex = renderSteps(this.ui.steps, this.steps, this.stepIndex);
     this.ui.steps.row.hidden = !this.refining; // steps exist only when refining
+    const overlay = path.overlay(primary.solver, scene.goal, new Float32Array(scene.dynamic.flat()), view ? -1 : this.sol.head);
     drawFrame(this.ctx, vp, this.ui.canvas.width / vp.size, {
       steps: this.steps,
       stepIndex,
@@ -340,8 +370,10 @@ export class IkDemo extends Base {
       sol: this.sol,
       netSol: this.netSol,
       ghostSol: this.ghostSol,
-      heatImage: this.hasAttribute('heatmap') ? this.heatImage : null,
+      // The heat map is for the obstacles where they were placed: not while they move along a path.
+      heatImage: this.hasAttribute('heatmap') && !view?.moving ? this.heatImage : null,
       focused: this.shadowRoot.activeElement === this.ui.canvas,
+      overlay: (ctx, v) => drawOverlay(ctx, v, overlay),
     });
     const said = renderFrame(this.ui, {
       sol: this.sol,
@@ -357,6 +389,7 @@ export class IkDemo extends Base {
       compactAlone: primary.origin === 'compact' && !this.refining,
       radiusFocused: this.shadowRoot.activeElement === this.ui.radius,
     });
+    path.render(this.ui);
     if (said !== this.said) this.ui.live.textContent = this.said = said; // polite, and only on a change
     writeHooks(this.dataset, { sol: this.sol, netSol: this.netSol, ghostSol: this.ghostSol, scene, timed: this.timed });
     if (this.steps) {
@@ -366,6 +399,7 @@ export class IkDemo extends Base {
       delete this.dataset.refineSteps;
       delete this.dataset.stepError;
     }
+    path.writeFrameHooks();
     if (this.readyPending) {
       this.readyPending = false;
       this.dataset.state = 'ready';

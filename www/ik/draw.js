@@ -7,7 +7,7 @@ const COLOURS = { network: '100,116,139', ghost: '124,58,237' };
 
 /**
  * Draws a frame. `f`: `{ reach, statics, sceneCircles (x,y,r triples), jointLimit, scene, sol,
- * netSol, ghostSol, heatImage, focused }`; `sol.obstacleHits` has one 0/1 per obstacle, static
+ * netSol, ghostSol, heatImage, focused, overlay }`; `sol.obstacleHits` has one 0/1 per obstacle, static
  * ones first; `sol.crossings` 3 flags (links) per circle: static, movable, then the scene's.
  */
 export function drawFrame(ctx, vp, dpr, f) {
@@ -44,6 +44,8 @@ export function drawFrame(ctx, vp, dpr, f) {
     label(ctx, `${k + 1}`, vp.x(x), vp.y(y) + 4, '#1d4ed8', 'center');
     if (sel && f.focused) focusRing(ctx, vp.x(x), vp.y(y), vp.px(r) + 6);
   });
+
+  if (f.overlay) f.overlay(ctx, vp); // under the arms: a path, a stroke, faint hypotheses (ik/overlay.js)
 
   // Refinement step by step: every iterate up to the one shown, faint, under the main arm.
   if (f.steps) iterates(ctx, vp, f.steps, f.stepIndex);
