@@ -25,7 +25,7 @@ const CSS = `
 /* Between phone and medium: the panel under the canvas, its controls in two columns. */
 @container (min-width: 540px) and (max-width: 639.98px) {
   .wrap .panel { display: grid; grid-template-columns: 1fr 1fr; column-gap: 14px; align-content: start; }
-  .wrap .panel > .readout-box, .wrap .panel > .fold { grid-column: 1 / -1; }
+  .wrap .panel > .readout-box, .wrap .panel > .fold, .wrap .panel > .steps-part { grid-column: 1 / -1; }
   .wrap .mult { grid-template-columns: repeat(2, auto 1fr auto); column-gap: 10px; }
 }
 .stage { position: relative; min-width: 0; }
@@ -88,6 +88,8 @@ input[type=checkbox] { width: 24px; height: 24px; margin: 0; flex: none; }
 details.fold > summary { cursor: pointer; padding: 12px 0; min-height: 44px; box-sizing: border-box; }
 details.mult-box > .mult { margin-top: 4px; }
 .help { margin: 0; font-size: 12px; color: #64748b; }
+.steps input[type=range] { width: 100%; }
+.step-text { margin: 2px 0; font-variant-numeric: tabular-nums; }
 kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bottom-width: 2px; border-radius: 4px;
   padding: 0 3px; background: #fff; }
 .legend { display: flex; flex-wrap: wrap; gap: 4px 14px; font-size: 12px; color: inherit; margin-top: 6px; justify-content: center; }
