@@ -41,6 +41,9 @@ async function runEngine(name, hosts) {
       const before = await settled(s, STATE);
       const canvas = await s.shadowElement('ik-demo', 'canvas');
       await s.sendKeys(canvas, KEYS.ArrowLeft.repeat(3));
+      // The keys reach the element's frame loop asynchronously (a loaded machine can take more
+      // than settled()'s 100 ms): wait until the target moved, or 5 s, then for it to settle.
+      await waitFor(s, `return Number(document.querySelector('ik-demo').dataset.goalX) !== ${before.goalX};`, 5000, 'the target to move').catch(() => {});
       const after = await settled(s, STATE);
       check(name, before.mode === mode, `host on ${where}: heat map computed ${before.mode === 'worker' ? 'in a worker' : 'on the main thread'} (expected ${mode})`);
       check(name, Math.abs(before.goalX - after.goalX - 0.06) < 1e-4 && after.hostKeys === 0,
