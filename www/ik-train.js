@@ -24,6 +24,11 @@ figcaption { font-size: 12px; color: #444; }
 .swatch { display: inline-block; width: 10px; height: 3px; margin-right: 3px; vertical-align: middle; }
 .status { font-size: 12px; color: #444; min-height: 1.4em; }
 .status.error { color: #dc2626; }
+@media (prefers-color-scheme: dark) {
+  figcaption, .status, label, .legend { color: #cbd5e1; }
+  input, select, button { background: #1e293b; color: #e2e8f0; border-color: #475569; }
+  .status.error { color: #f87171; }
+}
 `;
 
 let sheet = null;
