@@ -4,7 +4,6 @@
 // Inside an iframe it also tells the host page its height, whenever it changes:
 //   { type: 'ldl-ik:height', height } (CSS px), posted to the parent (the README has the host's side).
 import { applyUrlParams } from './ik-demo.js';
-import './ik-train.js';
 
 applyUrlParams(document.querySelector('ik-demo'));
 
