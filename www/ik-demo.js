@@ -259,7 +259,14 @@ export class IkDemo extends Base {
     const w = await ensureWasm(this.loadOptions().wasmUrl);
     const solver = w.glue.Solver.fromBytes(bytes, undefined);
     const old = this.primary;
-    const facts = { reach: solver.reach, statics: solver.staticObstacles, jointLimit: solver.jointLimit, heads: solver.heads };
+    const facts = {
+      reach: solver.reach,
+      statics: solver.staticObstacles,
+      sceneCircles: solver.scene,
+      collisionModel: solver.collisionModel,
+      jointLimit: solver.jointLimit,
+      heads: solver.heads,
+    };
     // A key per file, so the heat map's worker takes each new network (data-model stays the name).
     this.trainedVersion = (this.trainedVersion ?? 0) + 1;
     this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}@${this.trainedVersion}` };
