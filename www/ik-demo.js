@@ -211,15 +211,7 @@ export class IkDemo extends Base {
       if (token !== this.loadToken) return;
       const previousTask = this.primary?.solver.task;
       const { solver } = p;
-      // The model's fixed facts, read once rather than through wasm getters every frame.
-      const facts = {
-        reach: solver.reach,
-        statics: solver.staticObstacles,
-        sceneCircles: solver.scene,
-        collisionModel: solver.collisionModel,
-        jointLimit: solver.jointLimit,
-        heads: solver.heads,
-      };
+      const facts = factsOf(solver);
       this.primary = { ...p, facts, origin, module: w.module, key: `${origin}/${task}` };
       this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
       if (previousTask !== task) this.scene.resetFor(p.solver.maxDynamicObstacles);
@@ -259,14 +251,7 @@ export class IkDemo extends Base {
     const w = await ensureWasm(this.loadOptions().wasmUrl);
     const solver = w.glue.Solver.fromBytes(bytes, undefined);
     const old = this.primary;
-    const facts = {
-      reach: solver.reach,
-      statics: solver.staticObstacles,
-      sceneCircles: solver.scene,
-      collisionModel: solver.collisionModel,
-      jointLimit: solver.jointLimit,
-      heads: solver.heads,
-    };
+    const facts = factsOf(solver);
     // A key per file, so the heat map's worker takes each new network (data-model stays the name).
     this.trainedVersion = (this.trainedVersion ?? 0) + 1;
     this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}@${this.trainedVersion}` };
@@ -434,6 +419,18 @@ export class IkDemo extends Base {
     this.work.push(performance.now() - t0);
     if (this.work.length > WORK_KEPT) this.work.splice(0, WORK_KEPT / 2);
   }
+}
+
+/** A model's fixed facts, read once rather than through wasm getters every frame. */
+function factsOf(solver) {
+  return {
+    reach: solver.reach,
+    statics: solver.staticObstacles,
+    sceneCircles: solver.scene,
+    collisionModel: solver.collisionModel,
+    jointLimit: solver.jointLimit,
+    heads: solver.heads,
+  };
 }
 
 if (globalThis.customElements && !customElements.get('ik-demo')) customElements.define('ik-demo', IkDemo);

@@ -71,7 +71,9 @@ run('train', async (browser, url) => {
   check(Number((await state(page)).steps) === s1, `pause stops the steps (at ${s1})`);
   await click(page, 'Single step');
   await page.waitForFunction((s) => Number(document.querySelector('ik-train').dataset.steps) > s, s1, { timeout: 20000 });
-  check(true, 'single step takes one chunk');
+  await page.waitForTimeout(800);
+  const s2 = Number((await state(page)).steps);
+  check(s2 - s1 === 25, `single step takes one chunk of 25 steps and stops (${s1} → ${s2})`);
   await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
   await page.locator('.card.train').screenshot({ path: `${OUT}/train-panel.png` });
 
