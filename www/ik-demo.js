@@ -30,6 +30,7 @@ import { drawOverlay } from './ik/overlay.js';
 import { HeatMap } from './ik/heatmap.js';
 import { wireCanvas } from './ik/input.js';
 import { PACKED } from './ik/build.js';
+import { KeptModels, isKeptId } from './ik/kept.js';
 import { ensureWasm, loadModel, solveFrame } from './ik/models.js';
 import { timeWhenRested } from './ik/timing.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
@@ -62,7 +63,13 @@ export class IkDemo extends Base {
     this.ctx = this.ui.canvas.getContext('2d');
     this.vp = new Viewport(VIEW);
     this.scene = new Scene();
-    this.primary = null; // { solver, bytes, key }
+    this.primary = null; // { solver, bytes, key, name, origin, owned }
+    // What drives the arm: null (the committed model the attributes name), 'live' (the Train
+    // panel's network as it trains) or a kept network's id. The selector lists all three kinds.
+    this.choice = null;
+    this.live = null; // { bytes, task, steps }: the Train panel's latest network
+    this.kept = new KeptModels(); // "use this model": trained networks kept for the session
+    this.version = 0; // makes each network from bytes its own key (the heat map's worker reloads)
     this.ghost = null; // { solver, key, label }
     this.sol = this.netSol = this.ghostSol = null;
     this.timed = null; // { us, n, ms } of the last timed batch
@@ -102,6 +109,12 @@ export class IkDemo extends Base {
 
   attributeChangedCallback(name, oldValue, newValue) {
     if (!this.isConnected || oldValue === newValue) return;
+    if (name === 'task' && this.adopting) {
+      // The network shown is of this task already (adoptTask): only the panel follows.
+      this.readSettings();
+      this.fillSelects();
+      return;
+    }
     if (name === 'heatmap') this.setHeatmap(newValue !== null);
     else if (name === 'refine') {
       this.ui.refine.checked = newValue !== null;
@@ -162,8 +175,11 @@ export class IkDemo extends Base {
 
   wire() {
     const { ui, scene } = this;
-    ui.task.addEventListener('change', () => this.setAttribute('task', ui.task.value));
-    ui.model.addEventListener('change', () => this.setAttribute('model', ui.model.value));
+    ui.task.addEventListener('change', () => {
+      this.choice = null; // a trained network belongs to its task
+      this.setAttribute('task', ui.task.value);
+    });
+    ui.model.addEventListener('change', () => this.choose(ui.model.value));
     ui.compare.addEventListener('change', () => this.setAttribute('compare', ui.compare.value));
     ui.heatmap.addEventListener('change', () => this.toggleAttribute('heatmap', ui.heatmap.checked));
     ui.refine.addEventListener('change', () => this.toggleAttribute('refine', ui.refine.checked));
@@ -185,7 +201,10 @@ export class IkDemo extends Base {
     const { ui, settings: s } = this;
     const origins = s.origins.map(originById);
     fillSelect(ui.task, TASKS, s.task);
-    fillSelect(ui.model, origins, s.origin);
+    const trained = this.kept.options();
+    if (this.live) trained.unshift({ id: 'live', label: `training now: ${this.live.task}` });
+    const chosen = trained.some((o) => o.id === this.choice) ? this.choice : s.origin;
+    fillSelect(ui.model, [...origins, ...trained], chosen);
     fillSelect(ui.compare, [{ id: 'none', label: 'nothing' }, ...origins.filter((o) => o.id !== s.origin)], s.compare ?? 'none');
     ui.heatmap.checked = this.hasAttribute('heatmap');
     ui.refine.checked = this.hasAttribute('refine');
@@ -202,28 +221,23 @@ export class IkDemo extends Base {
     this.dataset.state = 'loading';
     if (!hadModel) this.showStatus(`Loading the ${originLabel(origin)} model for ${task}…`);
     const opts = this.loadOptions();
+    const chosen = this.chosen();
+    if (!chosen) this.choice = null;
     try {
       const [p, g, w] = await Promise.all([
-        loadModel(this.modelUrl(origin), task, opts),
+        chosen ? this.fromBytes(chosen.bytes) : loadModel(this.modelUrl(origin), task, opts),
         compare ? loadModel(this.modelUrl(compare), task, opts) : null,
         ensureWasm(opts.wasmUrl),
       ]);
       if (token !== this.loadToken) return;
-      const previousTask = this.primary?.solver.task;
-      const { solver } = p;
-      const facts = factsOf(solver);
-      this.primary = { ...p, facts, origin, module: w.module, key: `${origin}/${task}` };
       this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
-      if (previousTask !== task) this.scene.resetFor(p.solver.maxDynamicObstacles);
+      this.setPrimary(p, chosen ? chosen.origin : origin, w.module);
       this.timed = null;
       this.warmUp(p.solver);
       this.showStatus(null);
       this.setNotice('load', '');
       delete this.dataset.loadError;
-      Object.assign(this.dataset, { model: this.primary.key, task, heads: String(p.solver.heads) });
-      renderModel(this.ui, p.solver, this.ghost);
       this.heatImage = null;
-      if (this.hasAttribute('heatmap')) this.setHeatmap(true);
       this.readyPending = true; // 'ready' once a frame with this model has been drawn
       this.changed(true);
     } catch (err) {
@@ -232,9 +246,9 @@ export class IkDemo extends Base {
       this.dataset.loadError = text;
       if (hadModel) {
         // The model shown before stays loaded and usable; the selects show it again.
-        this.setNotice('load', `${text}; still showing ${this.primary.key}`);
+        this.setNotice('load', `${text}; still showing ${this.primary.name}`);
         this.ui.task.value = this.primary.solver.task;
-        this.ui.model.value = this.primary.origin;
+        this.ui.model.value = this.primary.origin === 'trained' ? 'live' : this.primary.origin;
         this.dataset.state = 'ready';
       } else {
         this.dataset.state = 'error';
@@ -243,24 +257,101 @@ export class IkDemo extends Base {
     }
   }
 
-  /**
-   * Shows the model file `bytes` (the Train panel's network, ik-train.js) on the arm and heat map
-   * until the next selection; `label` names its origin in data-model.
-   */
-  async useModelBytes(bytes, label = 'trained') {
+  /** A solver of its own (freed when replaced) from a model file's bytes. */
+  async fromBytes(bytes) {
     const w = await ensureWasm(this.loadOptions().wasmUrl);
-    const solver = w.glue.Solver.fromBytes(bytes, undefined);
+    return { solver: w.glue.Solver.fromBytes(bytes, undefined), bytes, owned: true };
+  }
+
+  /**
+   * Makes `p` (`{ solver, bytes, owned }`) the arm's model, named `origin` (a committed origin,
+   * 'trained' or a kept id): the readouts, the test hooks, the heat map and the scene follow.
+   */
+  setPrimary(p, origin, module) {
     const old = this.primary;
-    const facts = factsOf(solver);
-    // A key per file, so the heat map's worker takes each new network (data-model stays the name).
-    this.trainedVersion = (this.trainedVersion ?? 0) + 1;
-    this.primary = { solver, bytes, facts, origin: label, module: w.module, key: `${label}/${solver.task}@${this.trainedVersion}` };
+    const { solver } = p;
+    const name = `${origin}/${solver.task}`;
+    // A key per network from bytes, so the heat map's worker takes each one (data-model stays the name).
+    const key = p.owned ? `${name}@${++this.version}` : name;
+    this.primary = { ...p, facts: factsOf(solver), origin, name, module, key };
     if (old?.solver.task !== solver.task) this.scene.resetFor(solver.maxDynamicObstacles);
-    if (old?.origin === label) old.solver.free(); // only our own: the loaded models are cached
-    Object.assign(this.dataset, { model: `${label}/${solver.task}`, heads: String(solver.heads) });
+    if (old?.owned && old.solver !== solver) old.solver.free(); // only our own: the loaded models are cached
+    Object.assign(this.dataset, { model: name, task: solver.task, heads: String(solver.heads) });
     renderModel(this.ui, solver, this.ghost);
     if (this.hasAttribute('heatmap')) this.setHeatmap(true);
+  }
+
+  /** The trained network the selection names, if it is of the current task: `{ bytes, origin }`. */
+  chosen() {
+    const src = this.choice === 'live' ? this.live : isKeptId(this.choice) ? this.kept.get(this.choice) : null;
+    return src && src.task === this.settings.task ? { bytes: src.bytes, origin: this.choice === 'live' ? 'trained' : this.choice } : null;
+  }
+
+  /** The selector picked `id`: a committed origin, the training network or a kept one. */
+  choose(id) {
+    if (id === 'live' || isKeptId(id)) {
+      const src = id === 'live' ? this.live : this.kept.get(id);
+      if (!src) return;
+      this.choice = id;
+      this.show(src.bytes, id === 'live' ? 'trained' : id).catch((err) => this.setNotice('load', `${err?.message ?? err}`));
+      return;
+    }
+    const wasTrained = this.choice !== null;
+    this.choice = null;
+    if (this.getAttribute('model') !== id) this.setAttribute('model', id);
+    else if (wasTrained) this.scheduleReload(); // the same attribute: back to its model
+  }
+
+  /** Sets the task attribute to that of the network shown, without loading that task's model. */
+  adoptTask(task) {
+    if (task === this.settings.task) return;
+    this.adopting = true;
+    try {
+      this.setAttribute('task', task);
+    } finally {
+      this.adopting = false;
+    }
+  }
+
+  /** Shows the model file `bytes` on the arm now (a newer selection or load wins). */
+  async show(bytes, origin) {
+    const token = ++this.loadToken;
+    const w = await ensureWasm(this.loadOptions().wasmUrl);
+    if (token !== this.loadToken) return;
+    const p = await this.fromBytes(bytes);
+    this.adoptTask(p.solver.task);
+    this.setPrimary(p, origin, w.module);
+    this.fillSelects();
+    this.dataset.state = 'ready';
     this.changed(true);
+  }
+
+  /**
+   * The Train panel's latest network (a model file, `steps` trained): drives the arm while the
+   * selector is on "training now"; `follow` puts it there (the panel's Start and Single step).
+   */
+  async offerTrained(bytes, steps, follow = false) {
+    const solver = (await this.fromBytes(bytes)).solver;
+    const task = solver.task;
+    solver.free();
+    const first = !this.live;
+    this.live = { bytes, task, steps };
+    if (follow) this.choice = 'live';
+    if (this.choice === 'live') await this.show(bytes, 'trained');
+    else if (first) this.fillSelects();
+  }
+
+  /**
+   * "Use this model": keeps the model file `bytes` (`steps` trained) in the selector for the
+   * session (the oldest dropped past KEPT_MAX) and shows it; resolves to its label.
+   */
+  async keepModel(bytes, steps) {
+    const p = await this.fromBytes(bytes); // a file that does not load is not kept
+    const entry = this.kept.add(bytes, p.solver.task, steps);
+    p.solver.free();
+    this.choice = entry.id;
+    await this.show(entry.bytes, entry.id);
+    return entry.label;
   }
 
   /** A few untimed solves, so the readout does not show the first calls' one-off costs. */

@@ -77,6 +77,7 @@ export class IkTrain extends Base {
       pause: el('button', { type: 'button', text: 'Pause' }),
       step: el('button', { type: 'button', text: 'Single step' }),
       reset: el('button', { type: 'button', text: 'Reset' }),
+      keep: el('button', { type: 'button', text: 'Use this model', disabled: true, title: 'keep this network in the model selector above (for this session)' }),
       status: el('div', { className: 'status' }),
       canvases: {},
       legends: {},
@@ -91,7 +92,7 @@ export class IkTrain extends Base {
       el('label', { text: 'Recipe' }, [u.recipe]),
       el('label', { text: 'Learning rate' }, [u.lr]),
       el('label', { text: 'Dual step η' }, [u.dual]),
-      u.start, u.pause, u.step, u.reset,
+      u.start, u.pause, u.step, u.reset, u.keep,
     ]);
     const plots = el('div', { className: 'plots' });
     for (const p of PLOTS) {
@@ -106,7 +107,13 @@ export class IkTrain extends Base {
     this.dataset.state = 'idle';
     u.start.addEventListener('click', () => this.start());
     u.pause.addEventListener('click', () => this.post({ type: 'pause' }, 'paused'));
-    u.step.addEventListener('click', () => this.ensureRun().then((ok) => ok && this.post({ type: 'step' }, 'paused')));
+    u.step.addEventListener('click', () =>
+      this.ensureRun().then((ok) => {
+        this.followNext = ok;
+        if (ok) this.post({ type: 'step' }, 'paused');
+      }),
+    );
+    u.keep.addEventListener('click', () => this.post({ type: 'keep' }));
     u.reset.addEventListener('click', () => this.reset());
   }
 
@@ -157,6 +164,7 @@ export class IkTrain extends Base {
     this.spawn();
     this.hist = new History();
     Object.assign(this.dataset, { records: '0', steps: '0' });
+    this.ui.keep.disabled = true;
     this.draw();
     this.status('Drawing the training instances…');
     this.dataset.state = 'idle';
@@ -171,7 +179,9 @@ export class IkTrain extends Base {
   }
 
   async start() {
-    if (await this.ensureRun()) this.post({ type: 'run' }, 'running');
+    if (!(await this.ensureRun())) return;
+    this.followNext = true; // the arm follows the training again from its next network
+    this.post({ type: 'run' }, 'running');
   }
 
   receive(msg) {
@@ -195,7 +205,16 @@ export class IkTrain extends Base {
         });
       }
     } else if (msg.type === 'model') {
-      this.demo()?.useModelBytes?.(new Uint8Array(msg.bytes), 'trained').catch((err) => this.status(`the arm could not use the network: ${err?.message ?? err}`, true));
+      const demo = this.demo();
+      const bytes = new Uint8Array(msg.bytes);
+      const failed = (err) => this.status(`the arm could not use the network: ${err?.message ?? err}`, true);
+      if (msg.keep) {
+        demo?.keepModel?.(bytes, msg.steps).then((label) => this.status(`Kept “${label}” in the model selector above.`), failed);
+      } else {
+        this.ui.keep.disabled = false;
+        demo?.offerTrained?.(bytes, msg.steps, this.followNext).catch(failed);
+        this.followNext = false;
+      }
     } else if (msg.type === 'error') {
       this.status(msg.message, true);
       this.dataset.state = 'error';

@@ -2,8 +2,9 @@
 // thread) stepped in chunks, so the page never trains on its main thread. Messages in:
 //   { type: 'reset', task, settings }   a fresh run (the Trainer's own checks; errors come back)
 //   { type: 'run' } | { type: 'pause' } | { type: 'step' }   go on, stop, one chunk
-// Messages out: { type: 'reset', names }, { type: 'metrics', m }, { type: 'model', bytes, steps }
-// (the ArrayBuffer transferred), { type: 'error', message }.
+//   { type: 'keep' }   the network as it is now, for "use this model" (answered with keep: true)
+// Messages out: { type: 'reset', names }, { type: 'metrics', m }, { type: 'model', bytes, steps,
+// keep } (the ArrayBuffer transferred), { type: 'error', message }.
 import init, { Trainer } from './pkg/ldl_ik_train.js';
 
 const CHUNK = 25; // steps per chunk: ~0.3 s at the default size, so pause answers at once
@@ -20,9 +21,9 @@ function chunk() {
   if (++chunks % MODEL_EVERY === 0) sendModel();
 }
 
-function sendModel() {
+function sendModel(keep = false) {
   const bytes = trainer.modelBytes();
-  self.postMessage({ type: 'model', bytes: bytes.buffer, steps: trainer.steps }, [bytes.buffer]);
+  self.postMessage({ type: 'model', bytes: bytes.buffer, steps: trainer.steps, keep }, [bytes.buffer]);
 }
 
 function loop() {
@@ -57,6 +58,9 @@ self.onmessage = async (event) => {
     } else if (msg.type === 'pause') {
       running = false;
       if (trainer) sendModel();
+    } else if (msg.type === 'keep') {
+      if (!trainer) throw new Error('no network yet: start or step first');
+      sendModel(true);
     } else if (msg.type === 'step') {
       if (!trainer) throw new Error('no run: reset first');
       running = false;

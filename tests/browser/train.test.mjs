@@ -6,7 +6,8 @@
 // with our recipe for TRAIN_SECONDS, and checks: records arrive; a violated constraint's
 // multiplier rises while its violation rate falls; the arm shows the network being trained
 // (data-model "trained/p-jl") and moves; the main thread's work per frame stays small while
-// the worker trains (p99 printed); pause stops the steps; then the paper's signed ascent runs
+// the worker trains (p99 printed); pause stops the steps; "use this model" keeps the network in
+// the demo's model selector, selectable again after a committed model; then the paper's signed ascent runs
 // (its multipliers printed: in a minute they have not collapsed yet); bad settings give a text
 // notice, not a run. Fails on any console error, page error or failed request.
 import { OUT, checker, run, waitReady, watch } from './common.mjs';
@@ -74,6 +75,39 @@ run('train', async (browser, url) => {
   await page.waitForTimeout(800);
   const s2 = Number((await state(page)).steps);
   check(s2 - s1 === 25, `single step takes one chunk of 25 steps and stops (${s1} → ${s2})`);
+
+  // "Use this model": the paused network joins the demo's model selector; a committed model can
+  // be selected again, and the kept one after it; the arm follows each (same goal, other angles).
+  const demoState = () => page.evaluate(() => {
+    const d = document.querySelector('ik-demo');
+    const sel = d.shadowRoot.querySelector('select[name=model]');
+    return { ...d.dataset, selected: sel.selectedOptions[0]?.textContent, value: sel.value, options: [...sel.options].map((o) => o.textContent) };
+  });
+  const choose = (value) => page.evaluate((value) => {
+    const sel = document.querySelector('ik-demo').shadowRoot.querySelector('select[name=model]');
+    sel.value = value;
+    sel.dispatchEvent(new Event('change'));
+  }, value);
+  const settled = (model) => page.waitForFunction((model) => {
+    const d = document.querySelector('ik-demo');
+    return d.dataset.state === 'ready' && d.dataset.model === model;
+  }, model, { timeout: 30000 }).then(() => page.waitForTimeout(300));
+  await click(page, 'Use this model');
+  await page.waitForFunction(() => /^kept-/.test(document.querySelector('ik-demo').dataset.model ?? ''), null, { timeout: 30000 });
+  await page.waitForTimeout(300);
+  const kept = await demoState();
+  const label = `trained here: p-jl, ${s2.toLocaleString('en')} steps`;
+  check(kept.selected === label && kept.options.includes(label), `"use this model" adds and selects “${kept.selected}” (options: ${kept.options.join(' | ')})`);
+  await choose('ours');
+  await settled('ours/p-jl');
+  const ours = await demoState();
+  check(ours.selected === 'ours' && ours.goalX === kept.goalX && ours.goalY === kept.goalY, `a committed model can be selected again (data-model ${ours.model}, same goal ${ours.goalX},${ours.goalY})`);
+  check(ours.theta !== kept.theta, `the arm follows the selection: kept θ ${kept.theta} vs ours θ ${ours.theta}`);
+  console.log(`     reach error at the same goal: kept network ${(Number(kept.error) * 100).toFixed(2)} cm, ours ${(Number(ours.error) * 100).toFixed(2)} cm`);
+  await choose(kept.value);
+  await settled(kept.model);
+  const back = await demoState();
+  check(back.theta === kept.theta && back.selected === label, `and back to the kept network (θ ${back.theta})`);
   await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
   await page.locator('.card.train').screenshot({ path: `${OUT}/train-panel.png` });
 
