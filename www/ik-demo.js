@@ -35,7 +35,7 @@ import { ensureWasm, loadModel, solveFrame } from './ik/models.js';
 import { timeWhenRested } from './ik/timing.js';
 import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
 import { buildPanel, fillSelect } from './ik/panel.js';
-import { applyUrlParams, modelUrl, readAttributes } from './ik/params.js';
+import { applyUrlParams, modelUrl, modelsBase, readAttributes } from './ik/params.js';
 import { renderFrame, renderModel, writeHooks } from './ik/readout.js';
 import { PathMode } from './ik/pathmode.js';
 import { Scene } from './ik/scene.js';
@@ -167,6 +167,11 @@ export class IkDemo extends Base {
     return modelUrl(this.getAttribute('models'), new URL('./models/', import.meta.url).href, origin, this.task, document.baseURI);
   }
 
+  /** The folder every model file of this element comes from (a URL ending in `/`). */
+  modelsBase() {
+    return modelsBase(this.getAttribute('models'), new URL('./models/', import.meta.url).href, document.baseURI);
+  }
+
   /** How model files load: dist/'s packed twins for its own models, else a fetch (ik/build.js). */
   loadOptions() {
     const wasm = this.getAttribute('wasm');
@@ -203,7 +208,9 @@ export class IkDemo extends Base {
     fillSelect(ui.task, TASKS, s.task);
     const trained = this.kept.options();
     if (this.live) trained.unshift({ id: 'live', label: `training now: ${this.live.task}` });
-    const chosen = trained.some((o) => o.id === this.choice) ? this.choice : s.origin;
+    if (this.replay?.label) trained.unshift({ id: 'replay', label: `replay of ours: ${this.replay.label}` });
+    const shown = this.replay?.label ? 'replay' : this.choice;
+    const chosen = trained.some((o) => o.id === shown) ? shown : s.origin;
     fillSelect(ui.model, [...origins, ...trained], chosen);
     fillSelect(ui.compare, [{ id: 'none', label: 'nothing' }, ...origins.filter((o) => o.id !== s.origin)], s.compare ?? 'none');
     ui.heatmap.checked = this.hasAttribute('heatmap');
@@ -216,6 +223,12 @@ export class IkDemo extends Base {
 
   async reload() {
     const token = ++this.loadToken;
+    if (this.replay) {
+      // A reload (another task, model or compare) ends a replay; the panel is told.
+      const { onEnd } = this.replay;
+      this.replay = null;
+      onEnd?.();
+    }
     const { task, origin, compare } = this.settings;
     const hadModel = !!this.primary;
     this.dataset.state = 'loading';
@@ -289,6 +302,13 @@ export class IkDemo extends Base {
 
   /** The selector picked `id`: a committed origin, the training network or a kept one. */
   choose(id) {
+    if (id === 'replay') return;
+    if (this.replay) {
+      // Another model picked while replaying: the replay ends, the panel is told.
+      const { onEnd } = this.replay;
+      this.replay = null;
+      onEnd?.();
+    }
     if (id === 'live' || isKeptId(id)) {
       const src = id === 'live' ? this.live : this.kept.get(id);
       if (!src) return;
@@ -337,8 +357,41 @@ export class IkDemo extends Base {
     const first = !this.live;
     this.live = { bytes, task, steps };
     if (follow) this.choice = 'live';
+    if (this.replay) return; // a replay drives the arm until it ends
     if (this.choice === 'live') await this.show(bytes, 'trained');
     else if (first) this.fillSelects();
+  }
+
+  /**
+   * Replay (train-replay.js): shows the snapshot file at `url` (resolved and checked by the
+   * panel, params.js replayFileUrl; loaded once, then cached), the network at `iteration` of
+   * our committed run, until endReplay() or another selection; `onEnd` is called if a selection
+   * or a reload ends it. Resolves to the snapshot's constraint names, or null when a later call
+   * overtook it.
+   */
+  async showSnapshot(url, iteration, onEnd) {
+    const token = ++this.loadToken;
+    const opts = this.loadOptions();
+    const [p, w] = await Promise.all([loadModel(url, undefined, { wasmUrl: opts.wasmUrl }), ensureWasm(opts.wasmUrl)]);
+    if (token !== this.loadToken) return null;
+    this.replay ??= { task: this.settings.task };
+    Object.assign(this.replay, { label: `${p.solver.task} at iteration ${iteration}`, onEnd });
+    this.adoptTask(p.solver.task);
+    this.setPrimary(p, `replay@${iteration}`, w.module);
+    this.fillSelects();
+    this.dataset.state = 'ready';
+    this.changed(true);
+    return p.solver.constraintNames;
+  }
+
+  /** Leaves a replay: the arm goes back to the model selected before (of the task before). */
+  endReplay() {
+    const r = this.replay;
+    if (!r) return;
+    this.replay = null;
+    ++this.loadToken; // a snapshot still loading is not shown
+    if (r.task !== this.settings.task) this.setAttribute('task', r.task);
+    else this.scheduleReload();
   }
 
   /**

@@ -4,10 +4,12 @@
 // id of that element; default the first on the page). Everything heavy is in the worker.
 //
 // Test hooks: data-state (idle | ready | running | paused | error), data-steps, data-records,
-// data-error; method history() (the records so far, see ik/train-history.js).
+// data-error; method history() (the records so far, see ik/train-history.js); the replay's
+// (ik/train-replay.js: "Replay the committed run" of the panel's task).
 import { History, RECIPES, trainSettings } from './ik/train-history.js';
-import { drawPlot, seriesColour } from './ik/train-plot.js';
+import { PLOTS, drawPlot, seriesColour } from './ik/train-plot.js';
 import { TASKS } from './ik/names.js';
+import { ReplayView } from './ik/train-replay.js';
 
 const Base = globalThis.HTMLElement ?? class {};
 
@@ -16,6 +18,13 @@ const CSS = `
 .controls { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; margin-bottom: 10px; }
 label { display: flex; flex-direction: column; font-size: 12px; gap: 2px; }
 input { width: 6em; }
+button, select, input { min-height: 44px; box-sizing: border-box; }
+.replay { margin-top: 16px; border-top: 1px solid #cbd5e1; padding-top: 8px; }
+.replay h3 { font-size: 15px; margin: 0 0 4px; }
+.replay .why, .replay-line, .replay-snap { font-size: 12px; color: #444; margin: 4px 0; }
+.replay-head { margin: 6px 0 2px; font-weight: 600; }
+.replay label.slider { flex-direction: row; align-items: center; gap: 8px; font-size: 13px; }
+.replay input[type=range] { width: 100%; flex: 1; }
 .plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(260px, 1fr)); gap: 12px; }
 figure { margin: 0; }
 canvas { width: 100%; height: 140px; display: block; }
@@ -25,7 +34,7 @@ figcaption { font-size: 12px; color: #444; }
 .status { font-size: 12px; color: #444; min-height: 1.4em; }
 .status.error { color: #dc2626; }
 @media (prefers-color-scheme: dark) {
-  figcaption, .status, label, .legend { color: #cbd5e1; }
+  figcaption, .status, label, .legend, .replay .why, .replay-line, .replay-snap { color: #cbd5e1; }
   input, select, button { background: #1e293b; color: #e2e8f0; border-color: #475569; }
   .status.error { color: #f87171; }
 }
@@ -56,12 +65,6 @@ function select(options, value) {
   return s;
 }
 
-const PLOTS = [
-  { key: 'loss', title: 'Training loss (log scale)', log: true, why: 'The Lagrangian the gradient steps lower: the distance to the target plus λ times each penalty.' },
-  { key: 'errCm', title: 'Mean end-effector error (cm, validation, log scale)', log: true, why: 'How far the hand misses, on instances the steps never see.' },
-  { key: 'violationPct', title: 'Violation rate per constraint (%, log scale)', log: true, why: 'Violations fall as λ rises: each rise makes breaking that rule cost more in the loss, so the steps push the network away from it.' },
-  { key: 'multipliers', title: 'Multipliers λ per constraint', fromZero: false, why: 'λ rises while its constraint is violated on the validation set (dual ascent). With the paper’s signed ascent λ moves by the signed sum of the penalties, which is negative once a rule is kept with room to spare: λ then falls and can collapse to 0.' },
-];
 
 export class IkTrain extends Base {
   constructor() {
@@ -101,7 +104,9 @@ export class IkTrain extends Base {
       u.legends[p.key] = el('div', { className: 'legend' });
       plots.append(el('figure', {}, [el('figcaption', { text: p.title }), c, u.legends[p.key], el('figcaption', { text: p.why })]));
     }
-    root.append(controls, u.status, plots);
+    this.replay = new ReplayView(this, el, () => this.demo());
+    root.append(controls, u.status, plots, this.replay.root);
+    u.task.addEventListener('change', () => this.replay.on && this.replay.leave());
     this.hist = new History();
     this.worker = null;
     this.dataset.state = 'idle';
@@ -126,6 +131,11 @@ export class IkTrain extends Base {
   history() {
     const h = this.hist;
     return { names: h.names, steps: h.steps, loss: h.loss, errCm: h.errCm, violationPct: h.violationPct, multipliers: h.multipliers };
+  }
+
+  /** The panel's task (the Train and the Replay sections'). */
+  task() {
+    return this.ui.task.value;
   }
 
   demo() {

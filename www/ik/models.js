@@ -36,14 +36,15 @@ export function ensureWasm(wasmUrl) {
   return wasm;
 }
 
-async function fetchBytes(url, what) {
+/** The bytes at `url`; a failure says whether `what` is missing (HTTP 404) or unreachable. */
+export async function fetchBytes(url, what) {
   let res;
   try {
     res = await fetch(url);
   } catch (err) {
     throw new Error(`could not load ${what} from ${url}: ${err?.message ?? err}`);
   }
-  if (res.status === 404) throw new Error(`${what} is not there (HTTP 404): ${url}`);
+  if (res.status === 404) throw Object.assign(new Error(`${what} is not there (HTTP 404): ${url}`), { status: 404 });
   if (!res.ok) throw new Error(`could not load ${what} (HTTP ${res.status}): ${url}`);
   return new Uint8Array(await res.arrayBuffer());
 }

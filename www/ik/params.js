@@ -84,11 +84,43 @@ export function readAttributes(get) {
 export function modelUrl(models, fallback, origin, task, baseURI) {
   if (!originById(origin)) throw new Error(`unknown model origin ${quote(origin)}`);
   if (!taskById(task)) throw new Error(`unknown task ${quote(task)}`);
+  return new URL(`${origin}/${task}.safetensors`, modelsBase(models, fallback, baseURI)).href;
+}
+
+/** The folder every model file comes from (see modelUrl), as a URL ending in `/`. */
+export function modelsBase(models, fallback, baseURI) {
   const base = new URL(models || fallback, baseURI);
   if (!base.pathname.endsWith('/')) base.pathname += '/';
   base.search = '';
   base.hash = '';
-  return new URL(`${origin}/${task}.safetensors`, base).href;
+  return base;
+}
+
+/** Where the replay index of our committed `task` model is (www/models/ours/replay/<task>.json). */
+export function replayIndexUrl(base, task) {
+  if (!taskById(task)) throw new Error(`unknown task ${quote(task)}`);
+  return new URL(`ours/replay/${task}.json`, base).href;
+}
+
+/**
+ * A file named inside a replay index (untrusted text), resolved against the index's URL: only
+ * a `.safetensors` or `.jsonl` file in the same folder tree as the models (same origin, under
+ * `base`); anything else throws, naming the value.
+ */
+export function replayFileUrl(file, indexUrl, base) {
+  if (typeof file !== 'string' || file === '') throw new Error(`a replay file name must be a non-empty string, found ${quote(file)}`);
+  let url;
+  try {
+    url = new URL(file, indexUrl);
+  } catch {
+    throw new Error(`replay file ${quote(file)} is not a URL`);
+  }
+  const b = new URL(base);
+  if (url.origin !== b.origin || !url.pathname.startsWith(b.pathname) || url.search || url.hash) {
+    throw new Error(`replay file ${quote(file)} is outside the models folder; refused`);
+  }
+  if (!/\.(safetensors|jsonl)$/.test(url.pathname)) throw new Error(`replay file ${quote(file)} is not a .safetensors or .jsonl file; refused`);
+  return url.href;
 }
 
 const URL_VALUES = {

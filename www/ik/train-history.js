@@ -70,12 +70,12 @@ export class History {
 /**
  * Canvas points of series over `xs`, in a `w × h` box with `pad` px margins: shared y range from 0
  * (`fromZero: false`: from the smallest value; `log`: log10 over positive values) to the largest
- * value. Non-finite values are skipped.
+ * value. Non-finite values are skipped. `px(x)`: the canvas x of an abscissa (a cursor's).
  */
 export function scaleSeries(xs, series, w, h, { log = false, pad = 4, fromZero = true } = {}) {
   const f = log ? (v) => (v > 0 ? Math.log10(v) : NaN) : (v) => v;
   const all = series.flat().map(f).filter(Number.isFinite);
-  if (xs.length === 0 || all.length === 0) return { lines: series.map(() => []), lo: 0, hi: 1 };
+  if (xs.length === 0 || all.length === 0) return { lines: series.map(() => []), lo: 0, hi: 1, px: () => NaN };
   let lo = log || !fromZero ? Math.min(...all) : Math.min(0, ...all);
   let hi = Math.max(...all);
   if (hi - lo < 1e-9) hi = lo + 1;
@@ -88,5 +88,5 @@ export function scaleSeries(xs, series, w, h, { log = false, pad = 4, fromZero =
       return Number.isFinite(y) ? [[px(xs[i]), py(y)]] : [];
     }),
   );
-  return { lines, lo: log ? 10 ** lo : lo, hi: log ? 10 ** hi : hi };
+  return { lines, lo: log ? 10 ** lo : lo, hi: log ? 10 ** hi : hi, px };
 }
