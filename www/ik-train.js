@@ -13,6 +13,14 @@ import { ReplayView } from './ik/train-replay.js';
 
 const Base = globalThis.HTMLElement ?? class {};
 
+/**
+ * The page's dual step for the paper's recipe: 100× the paper's 1e-4. Its signed sum over 4,000
+ * validation instances moves λ by ~0.002 per iteration at 1e-4, so in a minute's 40 iterations
+ * nothing visible happens; at 1e-2 the collapse of λ takes a few iterations (tests/browser/train.test.mjs).
+ */
+export const PAPER_PAGE_DUAL_STEP = '1e-2';
+const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute instead of hours; type 1e-4 for the paper’s own.';
+
 const CSS = `
 :host { display: block; font: 14px/1.4 system-ui, sans-serif; }
 .controls { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; margin-bottom: 10px; }
@@ -32,9 +40,10 @@ figcaption { font-size: 12px; color: #444; }
 .legend { display: flex; flex-wrap: wrap; gap: 4px 10px; font-size: 11px; }
 .swatch { display: inline-block; width: 10px; height: 3px; margin-right: 3px; vertical-align: middle; }
 .status { font-size: 12px; color: #444; min-height: 1.4em; }
+.note { font-size: 12px; color: #444; margin: 0 0 6px; }
 .status.error { color: #dc2626; }
 @media (prefers-color-scheme: dark) {
-  figcaption, .status, label, .legend, .replay .why, .replay-line, .replay-snap { color: #cbd5e1; }
+  figcaption, .status, .note, label, .legend, .replay .why, .replay-line, .replay-snap { color: #cbd5e1; }
   input, select, button { background: #1e293b; color: #e2e8f0; border-color: #475569; }
   .status.error { color: #f87171; }
 }
@@ -82,13 +91,16 @@ export class IkTrain extends Base {
       reset: el('button', { type: 'button', text: 'Reset' }),
       keep: el('button', { type: 'button', text: 'Use this model', disabled: true, title: 'keep this network in the model selector above (for this session)' }),
       status: el('div', { className: 'status' }),
+      dualNote: el('p', { className: 'note', text: PAPER_DUAL_NOTE, hidden: true }),
       canvases: {},
       legends: {},
     };
     const u = this.ui;
     u.recipe.addEventListener('change', () => {
-      // The recipes' own defaults, so switching shows what each really uses.
-      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', '1e-4'] : ['1e-3', '1'];
+      // The recipes' own defaults, so switching shows what each really uses; except the paper's
+      // dual step, 1e-4, which moves λ too slowly to see here (PAPER_DUAL_NOTE).
+      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', PAPER_PAGE_DUAL_STEP] : ['1e-3', '1'];
+      u.dualNote.hidden = u.recipe.value !== 'paper';
     });
     const controls = el('div', { className: 'controls' }, [
       el('label', { text: 'Task' }, [u.task]),
@@ -105,7 +117,7 @@ export class IkTrain extends Base {
       plots.append(el('figure', {}, [el('figcaption', { text: p.title }), c, u.legends[p.key], el('figcaption', { text: p.why })]));
     }
     this.replay = new ReplayView(this, el, () => this.demo());
-    root.append(controls, u.status, plots, this.replay.root);
+    root.append(controls, u.dualNote, u.status, plots, this.replay.root);
     u.task.addEventListener('change', () => this.replay.on && this.replay.leave());
     this.hist = new History();
     this.worker = null;

@@ -7,9 +7,10 @@
 // multiplier rises while its violation rate falls; the arm shows the network being trained
 // (data-model "trained/p-jl") and moves; the main thread's work per frame stays small while
 // the worker trains (p99 printed); pause stops the steps; "use this model" keeps the network in
-// the demo's model selector, selectable again after a committed model; then the paper's signed ascent runs
-// (its multipliers printed: in a minute they have not collapsed yet); bad settings give a text
-// notice, not a run. Fails on any console error, page error or failed request.
+// the demo's model selector, selectable again after a committed model; then the paper's signed
+// ascent on p-jl-1s (the page's dual step for it, 1e-2): a violated constraint's λ rises while
+// others collapse to exactly 0 with their constraint still violated (printed); bad settings give
+// a text notice, not a run. Fails on any console error, page error or failed request.
 import { OUT, checker, run, waitReady, watch } from './common.mjs';
 
 const TRAIN_SECONDS = Number(process.env.TRAIN_SECONDS ?? 20);
@@ -111,17 +112,39 @@ run('train', async (browser, url) => {
   await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
   await page.locator('.card.train').screenshot({ path: `${OUT}/train-panel.png` });
 
-  // The paper's signed ascent: once the limits are kept with room to spare, their λ falls.
+  // The paper's signed ascent on P + JL + 1S, with the page's defaults for that recipe: a
+  // violated constraint's λ rises, and others collapse to 0 while some instances still break
+  // them (the satisfied majority's bonuses outweigh the violations in the signed sum).
+  await setField(page, 0, 'p-jl-1s');
   await setField(page, 1, 'paper');
+  const fields = await page.evaluate(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('input')].slice(0, 2).map((f) => f.value));
+  console.log(`     paper's recipe in the page: learning rate ${fields[0]}, dual step ${fields[1]}`);
   await click(page, 'Reset');
   await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
+  const t0 = Date.now();
   await click(page, 'Start');
-  await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 5, null, { timeout: 60000 });
+  // Until a multiplier that started at λ0 = 1 is at 0 and another has risen past 2 (or 40 s).
+  await page.waitForFunction(() => {
+    const h = document.querySelector('ik-train').history();
+    const n = h.steps.length;
+    return n > 0 && h.multipliers.some((s) => s[n - 1] === 0) && h.multipliers.some((s) => s[n - 1] >= 2);
+  }, null, { timeout: 40000, polling: 500 }).catch(() => {});
   await click(page, 'Pause');
+  const seconds = (Date.now() - t0) / 1000;
   const p = await history(page);
-  const m = p.multipliers.slice(1).map((s) => s[s.length - 1]);
-  console.log(`     paper's recipe after ${p.steps[p.steps.length - 1]} steps: joint-limit λ ${m.map((v) => v.toFixed(4)).join(', ')}`);
-  check(p.steps.length > 0 && m.every(Number.isFinite), "the paper's recipe trains (its multipliers printed above)");
+  const pn = p.steps.length;
+  const rowsP = p.names.map((name, j) => {
+    const lam = p.multipliers[j];
+    const v = p.violationPct[j];
+    return { name, max: Math.max(...lam), last: lam[pn - 1], violatedAtEnd: Math.max(...v.slice(-8)) };
+  });
+  console.log(`     paper's recipe, ${p.steps[pn - 1]} steps in ${seconds.toFixed(1)} s:`);
+  for (const r of rowsP) console.log(`       ${r.name}: λ max ${r.max.toFixed(3)}, final ${r.last.toFixed(3)}; violations in the last 8 records up to ${r.violatedAtEnd.toFixed(2)} %`);
+  const collapsed = rowsP.filter((r) => r.max >= 1 && r.last === 0);
+  check(collapsed.length > 0, `with the signed sum, multipliers collapse to exactly 0: ${collapsed.map((r) => `${r.name} (max ${r.max.toFixed(2)})`).join(', ') || 'none'}`);
+  check(collapsed.some((r) => r.violatedAtEnd > 0), 'and one of them while its constraint is still violated on the validation set');
+  check(rowsP.slice(1).some((r) => r.max >= 2), `while a violated constraint's λ rises (${rowsP.slice(1).filter((r) => r.max >= 2).map((r) => r.name).join(', ')})`);
+  await page.locator('.card.train').screenshot({ path: `${OUT}/train-paper.png` });
 
   // Bad settings: a text notice, no run.
   await setField(page, 2, '-1');

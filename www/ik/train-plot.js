@@ -18,7 +18,7 @@ export const PLOTS = [
     key: 'multipliers',
     title: 'Multipliers λ per constraint',
     fromZero: false,
-    why: 'λ rises while its constraint is violated on the validation set (dual ascent). The paper’s signed ascent moves λ by the sum of the signed penalties over the validation set: the many instances that keep a rule with room to spare add small negative bonuses that outweigh the few that break it, so λ falls, often to 0, while the rule is still broken.',
+    why: 'λ rises while its constraint is violated on the validation set (dual ascent). The paper’s signed ascent moves λ by the sum of the signed penalties over the validation set: the many instances that keep a rule with room to spare add small negative bonuses that outweigh the few that break it, so λ falls, often to 0, while the rule is still broken (try the paper’s recipe on P + JL + 1S: the λ of p2 and the hand fall to 0 while some instances still put them in the obstacle).',
   },
 ];
 
