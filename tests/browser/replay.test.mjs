@@ -82,7 +82,7 @@ run('replay', async (browser, url) => {
   await page.keyboard.press('ArrowRight');
   await page.waitForFunction(() => document.querySelector('ik-train').dataset.replayIteration === '1');
   const b = await panel(page);
-  check(b.head.startsWith(`iteration 1 of ${log.length} (step ${log[0].step.toLocaleString('en')}): mean error ${log[0].err_cm_mean.toFixed(2)} cm`), `ArrowRight: iteration 1's logged numbers: ${b.head}`);
+  check(b.head.startsWith(`iteration 1 of ${log.length} (step ${log[0].step.toLocaleString('en')}): mean error ${log[0].pos_err_cm_mean.toFixed(2)} cm`), `ArrowRight: iteration 1's logged numbers: ${b.head}`);
   check(b.lambda.includes(log[0].multipliers[1].toPrecision(4)), `and its multipliers: ${b.lambda}`);
 
   // The end: the committed model.
@@ -92,7 +92,7 @@ run('replay', async (browser, url) => {
   const c = await panel(page);
   check(c.slider === String(log.length) && c.snap === `network at iteration ${last} of ${log.length}: the committed model`, `End: “${c.snap}”`);
   const rowN = log[log.length - 1];
-  check(c.head.includes(`mean error ${rowN.err_cm_mean.toFixed(2)} cm`), `the last line's numbers: ${c.head}`);
+  check(c.head.includes(`mean error ${rowN.pos_err_cm_mean.toFixed(2)} cm`), `the last line's numbers: ${c.head}`);
   check(a.demo.goalX === c.demo.goalX && a.demo.goalY === c.demo.goalY, `the same goal (${a.demo.goalX}, ${a.demo.goalY})`);
   const e0 = Number(a.demo.error) * 100;
   const eN = Number(c.demo.error) * 100;

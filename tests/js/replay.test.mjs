@@ -6,10 +6,10 @@ import { test } from 'node:test';
 import { iterationText, parseIndex, parseLog, snapshotAt, snapshotText } from '../../www/ik/replay.js';
 import { modelsBase, replayFileUrl, replayIndexUrl } from '../../www/ik/params.js';
 
-const line = (o) => JSON.stringify({ iteration: 1, step: 200, elapsed_s: 8.2, lr: 0.001, loss: 0.77, multipliers: [1, 1, 1.004], err_cm_mean: 43.4, err_cm_median: 38.7, jl_pct: 0.5, collision_pct: null, violation_pct: [99.8, 0, 0.4], ...o });
+const line = (o) => JSON.stringify({ iteration: 1, step: 200, elapsed_s: 8.2, lr: 0.001, loss: 0.77, multipliers: [1, 1, 1.004], pos_err_cm_mean: 43.4, pos_err_cm_median: 38.7, jl_violation_pct: 0.5, collision_pct: null, violation_pct: [99.8, 0, 0.4], ...o });
 
 test('log: series over iterations; every committed log parses', () => {
-  const log = parseLog(`${line({})}\n${line({ iteration: 2, step: 400, multipliers: [1, 1.5, 2], err_cm_mean: 11 })}\n`);
+  const log = parseLog(`${line({})}\n${line({ iteration: 2, step: 400, multipliers: [1, 1.5, 2], pos_err_cm_mean: 11 })}\n`);
   assert.deepEqual(log.iterations, [1, 2]);
   assert.deepEqual(log.errCm, [43.4, 11]);
   assert.deepEqual(log.multipliers[2], [1.004, 2]);
@@ -28,8 +28,8 @@ test('log: missing, non-finite or out-of-order fields are errors naming line and
     ['[1,2]', 'not a JSON object'],
     [line({ loss: undefined }), 'loss is missing'],
     [line({ loss: 'NaN' }), 'loss must be a finite number'],
-    [line({ err_cm_mean: null }), 'err_cm_mean must be a finite number'],
-    [line({ jl_pct: '1' }), 'jl_pct must be a finite number'],
+    [line({ pos_err_cm_mean: null }), 'pos_err_cm_mean must be a finite number'],
+    [line({ jl_violation_pct: '1' }), 'jl_violation_pct must be a finite number'],
     [line({ multipliers: [1, null, 1] }), 'multipliers[1]'],
     [line({ multipliers: [] }), 'multipliers must be a non-empty array'],
     [line({ violation_pct: [1, 2] }), '3 multipliers but 2 violation rates'],
@@ -79,7 +79,7 @@ test('snapshot at an iteration: the latest at or before it; the text says which 
 });
 
 test('iteration text: the numbers of that line, named; iteration 0 is before training', () => {
-  const log = parseLog(`${line({})}\n${line({ iteration: 2, step: 400, err_cm_mean: 11.234 })}`);
+  const log = parseLog(`${line({})}\n${line({ iteration: 2, step: 400, pos_err_cm_mean: 11.234 })}`);
   const t = iterationText(log, 2, ['position', 'joint 1 limit', 'joint 2 limit']);
   assert.match(t.head, /^iteration 2 of 2 \(step 400\): mean error 11\.23 cm/);
   assert.equal(t.violations, 'violations: position 99.8 % · joint 1 limit 0.00 % · joint 2 limit 0.40 %');
