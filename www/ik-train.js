@@ -7,7 +7,7 @@
 // data-error; method history() (the records so far, see ik/train-history.js); the replay's
 // (ik/train-replay.js: "Replay the committed run" of the panel's task).
 import { History, RECIPES, trainSettings } from './ik/train-history.js';
-import { PLOTS, drawPlot, seriesColour } from './ik/train-plot.js';
+import { PLOTS, drawPlot, fillLegend } from './ik/train-plot.js';
 import { TASKS } from './ik/names.js';
 import { ReplayView } from './ik/train-replay.js';
 
@@ -19,7 +19,7 @@ const Base = globalThis.HTMLElement ?? class {};
  * nothing visible happens; at 1e-2 the collapse of λ takes a few iterations (tests/browser/train.test.mjs).
  */
 export const PAPER_PAGE_DUAL_STEP = '1e-2';
-const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute instead of hours; type 1e-4 for the paper’s own.';
+const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute: at 1e-4 a λ falls by about 0.002 per iteration, some 500 iterations from 1 to 0 (the paper ran 400). Type 1e-4 for the paper’s own.';
 
 const CSS = `
 :host { display: block; font: 14px/1.4 system-ui, sans-serif; }
@@ -247,13 +247,8 @@ export class IkTrain extends Base {
   draw() {
     const h = this.hist;
     for (const p of PLOTS) {
-      const series = p.key === 'loss' || p.key === 'errCm' ? [h[p.key]] : h[p.key];
-      drawPlot(this.ui.canvases[p.key], h.steps, series, { log: p.log, fromZero: p.fromZero ?? true });
-      const legend = this.ui.legends[p.key];
-      if (series.length > 1 && legend.childElementCount !== h.names.length) {
-        legend.replaceChildren(...h.names.map((n) => el('span', {}, [el('span', { className: 'swatch' }), n])));
-        [...legend.children].forEach((s, j) => (s.firstChild.style.background = seriesColour(j)));
-      }
+      drawPlot(this.ui.canvases[p.key], h.steps, p.series(h), { log: p.log, fromZero: p.fromZero ?? true, colourFrom: p.first ?? 0 });
+      fillLegend(this.ui.legends[p.key], p, h.names);
     }
   }
 }

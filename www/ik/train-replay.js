@@ -10,7 +10,7 @@
 import { fetchBytes } from './models.js';
 import { replayFileUrl, replayIndexUrl } from './params.js';
 import { iterationText, parseIndex, parseLog, snapshotAt, snapshotText } from './replay.js';
-import { PLOTS, drawPlot, seriesColour } from './train-plot.js';
+import { PLOTS, drawPlot, fillLegend } from './train-plot.js';
 
 const text = async (url, what) => new TextDecoder().decode(await fetchBytes(url, what));
 
@@ -149,21 +149,10 @@ export class ReplayView {
 
   draw() {
     const { log, ui: u } = this;
-    const names = this.names ?? [];
+    const cursor = this.iteration >= 1 ? this.iteration : log.iterations[0];
     for (const p of PLOTS) {
-      const series = p.key === 'loss' || p.key === 'errCm' ? [log[p.key]] : log[p.key];
-      drawPlot(u.canvases[p.key], log.iterations, series, { log: p.log, fromZero: p.fromZero ?? true, cursor: this.iteration >= 1 ? this.iteration : log.iterations[0] });
-      const legend = u.legends[p.key];
-      if (series.length > 1 && names.length && legend.childElementCount !== names.length) {
-        legend.replaceChildren(...names.map((n, j) => {
-          const sw = document.createElement('span');
-          sw.className = 'swatch';
-          sw.style.background = seriesColour(j);
-          const s = document.createElement('span');
-          s.append(sw, n);
-          return s;
-        }));
-      }
+      drawPlot(u.canvases[p.key], log.iterations, p.series(log), { log: p.log, fromZero: p.fromZero ?? true, cursor, colourFrom: p.first ?? 0 });
+      if (this.names) fillLegend(u.legends[p.key], p, this.names);
     }
   }
 
