@@ -11,6 +11,9 @@
 // one (printed); the numbers follow the log's line at the cursor; the heat map follows the
 // snapshot; leaving the replay gives the arm back to the selected model; axe-core finds no
 // violation with the replay open, light and dark; no console error, page error or failed request.
+// Then, with answers made up by the test (page.route): a task without an index says "no
+// snapshots for this task" and plots its log; an index naming files on another origin or
+// outside the models folder is refused before any request.
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
@@ -133,4 +136,41 @@ run('replay', async (browser, url) => {
   const z = await panel(page);
   check(z.replay === 'off' && z.demo.model === before, `leaving the replay gives the arm back to ${before} (data-model ${z.demo.model}, selector “${z.selected}”)`);
   check(problems.length === 0, `no console errors or failed requests${problems.length ? `: ${problems.join('; ')}` : ''}`);
+
+  // A task without an index (answered 404 here): said in words, its log still plotted, the arm
+  // untouched. A hostile index: files outside the models folder are refused before any request.
+  const page2 = await browser.newPage({ viewport: { width: 1280, height: 1800 } });
+  const problems2 = [];
+  watch(page2, problems2);
+  const foreign = [];
+  page2.on('request', (r) => !r.url().startsWith(url) && foreign.push(r.url()));
+  await page2.route('**/models/ours/replay/p.json', (r) => r.fulfill({ status: 404, body: 'not here' }));
+  const hostile = { ...index, task: 'p-jl-1s', log: 'https://evil.example/log.jsonl', snapshots: [{ iteration: 0, step: 0, file: '../../../../etc/passwd.safetensors' }] };
+  await page2.route('**/models/ours/replay/p-jl-1s.json', (r) => r.fulfill({ status: 200, contentType: 'application/json', body: JSON.stringify(hostile) }));
+  await page2.goto(`${url}/index.html`);
+  await waitReady(page2, 'ik-demo');
+  const openFor = async (task) => {
+    await page2.evaluate((task) => {
+      const t = document.querySelector('ik-train');
+      const s = t.shadowRoot.querySelector('select');
+      s.value = task;
+      s.dispatchEvent(new Event('change'));
+      [...t.shadowRoot.querySelectorAll('button')].find((b) => /^(Replay the committed run|Leave replay)$/.test(b.textContent)).click();
+    }, task);
+    await page2.waitForFunction(() => ['on', 'error'].includes(document.querySelector('ik-train').dataset.replay), null, { timeout: 30000 });
+    return page2.evaluate(() => {
+      const t = document.querySelector('ik-train');
+      return { ...t.dataset, status: t.shadowRoot.querySelector('.replay .status').textContent, snap: t.shadowRoot.querySelector('.replay-snap').textContent, model: document.querySelector('ik-demo').dataset.model };
+    });
+  };
+  const none = await openFor('p');
+  check(none.replay === 'on' && /no snapshots for this task/.test(none.status) && none.replaySnapshot === 'none' && none.model === 'ours/p-jl-4d-arm', `no index for p: “${none.status}”, the arm stays on ${none.model}`);
+  await page2.evaluate(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Leave replay').click());
+  const bad = await openFor('p-jl-1s');
+  check(bad.replay === 'error' && /outside the models folder; refused/.test(bad.replayError ?? ''), `a hostile index is refused: ${bad.replayError}`);
+  check(foreign.length === 0, `no request left the page's origin (${foreign.length})`);
+  // The made-up 404 shows up twice: as the response and as Chromium's console line for it.
+  const unexpected = problems2.filter((t) => !t.includes('/models/ours/replay/p.json') && t !== 'console error: Failed to load resource: the server responded with a status of 404 (Not Found)');
+  check(problems2.length - unexpected.length === 2, `the made-up 404 seen once (as a response and its console line: ${problems2.length - unexpected.length})`);
+  check(unexpected.length === 0, `no other console errors or failed requests${unexpected.length ? `: ${unexpected.join('; ')}` : ''}`);
 }, failures);
