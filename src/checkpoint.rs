@@ -267,17 +267,13 @@ impl Model {
 
         let mut tensors = HashMap::new();
         for (name, view) in st.tensors() {
-            if view.dtype() != Dtype::F32 {
+            let Some(precision) = Precision::of(view.dtype()) else {
                 return Err(Error::DtypeMismatch {
                     tensor: name,
                     found: format!("{:?}", view.dtype()),
                 });
-            }
-            let values: Vec<f32> = view
-                .data()
-                .chunks_exact(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                .collect();
+            };
+            let values = precision.decode(view.data());
             if let Some(index) = values.iter().position(|v| !v.is_finite()) {
                 return Err(Error::NonFiniteWeight {
                     tensor: name,
@@ -384,12 +380,33 @@ impl Model {
 
     /// Serialises named f32 tensors and `meta` into a model file, with its checksum.
     pub fn to_bytes(meta: &ModelMeta, tensors: &[(String, Tensor)]) -> Result<Vec<u8>> {
+        Self::to_bytes_as(meta, tensors, Precision::F32)
+    }
+
+    /// [`Model::to_bytes`] with the tensors stored at `precision` (F16: half the size, for the
+    /// replay's snapshots); a finite value that the rounding would make infinite is
+    /// [`Error::NonFiniteWeight`] (non-finite values are written as they are: loading refuses them).
+    pub fn to_bytes_as(
+        meta: &ModelMeta,
+        tensors: &[(String, Tensor)],
+        precision: Precision,
+    ) -> Result<Vec<u8>> {
         let views = tensors
             .iter()
             .map(|(name, t)| {
                 let shape = t.dims().to_vec();
                 let values = t.flatten_all()?.to_dtype(DType::F32)?.to_vec1::<f32>()?;
-                Ok((name.clone(), F32View::new(shape, &values)))
+                let view = EncodedView::new(precision, shape, &values);
+                let rounded = precision.decode(&view.bytes);
+                if let Some(index) =
+                    (0..values.len()).find(|&i| values[i].is_finite() && !rounded[i].is_finite())
+                {
+                    return Err(Error::NonFiniteWeight {
+                        tensor: name.clone(),
+                        index,
+                    });
+                }
+                Ok((name.clone(), view))
             })
             .collect::<Result<Vec<_>>>()?;
         let json = serde_json::to_string(meta).map_err(|e| Error::BadMetadata {
@@ -399,7 +416,14 @@ impl Model {
             Some(&json),
             views
                 .iter()
-                .map(|(n, v)| (n.as_str(), Dtype::F32, v.shape(), v.bytes.as_slice()))
+                .map(|(n, v)| {
+                    (
+                        n.as_str(),
+                        v.precision.dtype(),
+                        v.shape(),
+                        v.bytes.as_slice(),
+                    )
+                })
                 .collect(),
         );
         let info = HashMap::from([
@@ -638,24 +662,78 @@ fn infer_architecture(tensors: &Tensors) -> Result<Architecture> {
     })
 }
 
-/// A little-endian f32 tensor for `safetensors::serialize`.
-struct F32View {
-    shape: Vec<usize>,
-    bytes: Vec<u8>,
+/// How a model file stores its values: F32 (the trained models) or F16 (the replay's weight
+/// snapshots, half the size; loaded back as f32).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Precision {
+    /// IEEE single precision, little-endian.
+    F32,
+    /// IEEE half precision, little-endian.
+    F16,
 }
 
-impl F32View {
-    fn new(shape: Vec<usize>, values: &[f32]) -> Self {
-        Self {
-            shape,
-            bytes: values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+impl Precision {
+    fn of(dtype: Dtype) -> Option<Self> {
+        match dtype {
+            Dtype::F32 => Some(Self::F32),
+            Dtype::F16 => Some(Self::F16),
+            _ => None,
+        }
+    }
+
+    fn dtype(self) -> Dtype {
+        match self {
+            Self::F32 => Dtype::F32,
+            Self::F16 => Dtype::F16,
+        }
+    }
+
+    /// The values of little-endian `bytes` (a trailing partial value is ignored; safetensors
+    /// has checked the length against the shape).
+    fn decode(self, bytes: &[u8]) -> Vec<f32> {
+        match self {
+            Self::F32 => bytes
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect(),
+            Self::F16 => bytes
+                .chunks_exact(2)
+                .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
+                .collect(),
+        }
+    }
+
+    fn encode(self, values: &[f32]) -> Vec<u8> {
+        match self {
+            Self::F32 => values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+            Self::F16 => values
+                .iter()
+                .flat_map(|v| half::f16::from_f32(*v).to_le_bytes())
+                .collect(),
         }
     }
 }
 
-impl View for F32View {
+/// A little-endian tensor for `safetensors::serialize`.
+struct EncodedView {
+    precision: Precision,
+    shape: Vec<usize>,
+    bytes: Vec<u8>,
+}
+
+impl EncodedView {
+    fn new(precision: Precision, shape: Vec<usize>, values: &[f32]) -> Self {
+        Self {
+            precision,
+            shape,
+            bytes: precision.encode(values),
+        }
+    }
+}
+
+impl View for EncodedView {
     fn dtype(&self) -> Dtype {
-        Dtype::F32
+        self.precision.dtype()
     }
     fn shape(&self) -> &[usize] {
         &self.shape

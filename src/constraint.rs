@@ -321,6 +321,19 @@ pub const VIOLATION_WEIGHT: f32 = 10.0;
 /// How bad a hypothesis is: end-effector error (m) plus weighted violation amounts, the
 /// score that picks a head ([`Solver`](crate::Solver)) and the best failed refinement start.
 pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> f32 {
+    score_and_success(task, arm, theta, problem, 0.0).0
+}
+
+/// [`selection_score`] and whether the pose succeeds within `reach_m` (error below it, no
+/// constraint violated: what [`crate::Outcome::success`] says), from one evaluation of its
+/// points and constraints. The path solver scores every candidate of every waypoint with it.
+pub fn score_and_success(
+    task: &Task,
+    arm: &Arm,
+    theta: &[f32; DOF],
+    problem: &Problem,
+    reach_m: f32,
+) -> (f32, bool) {
     let points = arm.joint_positions(theta);
     let joints = task
         .joint_limit()
@@ -331,10 +344,13 @@ pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Pro
             .clearances(&points, task.link_radius, circle)
             .map(|c| -c)
     });
-    score_of(
-        (points[DOF - 1] - problem.goal).length(),
-        joints.chain(obstacles),
-    )
+    let error_m = (points[DOF - 1] - problem.goal).length();
+    let mut violated = false;
+    let score = score_of(
+        error_m,
+        joints.chain(obstacles).inspect(|&v| violated |= v > 0.0),
+    );
+    (score, error_m < reach_m && !violated)
 }
 
 /// The selection score from its parts: `error_m + VIOLATION_WEIGHT · Σ max(0, v)` over the

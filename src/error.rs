@@ -67,7 +67,7 @@ pub enum Error {
     },
 
     /// A tensor of the wrong element type.
-    #[error("tensor {tensor:?}: expected dtype F32, found {found}")]
+    #[error("tensor {tensor:?}: expected dtype F32 or F16, found {found}")]
     DtypeMismatch { tensor: String, found: String },
 
     /// A weight that is NaN or infinite.

@@ -23,8 +23,8 @@ pub mod web;
 
 pub use arm::{Arm, DOF};
 pub use checkpoint::{
-    dims_bytes, field_digest, Integrity, Model, ModelMeta, CHECKSUM_KEY, ENCODING, FORMAT,
-    LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
+    dims_bytes, field_digest, Integrity, Model, ModelMeta, Precision, CHECKSUM_KEY, ENCODING,
+    FORMAT, LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
 };
 pub use collision::{
     closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,

@@ -17,7 +17,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{Arm, DOF};
-use crate::constraint::selection_score;
+use crate::constraint::score_and_success;
 use crate::encoding::{encode, INPUT_DIM};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -53,6 +53,18 @@ pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
             d.min(TAU - d)
         })
         .fold(0.0, f32::max)
+}
+
+/// `a` (radians, in [-3π, 3π]: the difference of two angles in [-π, π]) moved into [-π, π] by
+/// one turn at most.
+fn wrap_angle(a: f32) -> f32 {
+    if a > PI {
+        a - TAU
+    } else if a < -PI {
+        a + TAU
+    } else {
+        a
+    }
 }
 
 /// One waypoint of a solved path.
@@ -195,50 +207,56 @@ pub fn solve_path(
     let raw = solver.forward_raw(&rows)?;
     let outputs = raw.len() / waypoints.len();
 
-    // Candidates and their node costs, waypoint by waypoint.
+    // Candidates and their node costs, waypoint by waypoint (one evaluation each).
     let mut cands = Vec::with_capacity(waypoints.len());
-    let mut node = Vec::with_capacity(waypoints.len());
+    let mut node = Vec::with_capacity(waypoints.len() * 2 * outputs / DOF);
     for (problem, hyps) in waypoints.iter().zip(raw.chunks_exact(outputs)) {
         let c = candidates(hyps, problem.goal);
-        node.push(
-            c.iter()
-                .map(|(theta, _, _)| {
-                    let outcome = Outcome::of(task, arm, theta, problem);
-                    let score = selection_score(task, arm, theta, problem);
-                    let infeasible = !outcome.violations.none() || outcome.error_m >= REACH_M;
-                    SCORE_WEIGHT * score + if infeasible { INFEASIBLE_COST } else { 0.0 }
-                })
-                .collect::<Vec<f32>>(),
-        );
+        node.extend(c.iter().map(|(theta, _, _)| {
+            let (score, success) = score_and_success(task, arm, theta, problem, REACH_M);
+            SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
+        }));
         cands.push(c);
     }
 
-    // Forward pass of the dynamic programme: cost[t][c] and the argmin predecessor.
+    // Forward pass of the dynamic programme: cost[c] at waypoint t and the argmin predecessor,
+    // over angles wrapped once into [-π, π] so that each edge is a few subtractions.
     let k = cands[0].len();
+    let wrapped: Vec<[f32; DOF]> = cands
+        .iter()
+        .flatten()
+        .map(|(theta, _, _)| theta.map(|a| (a + PI).rem_euclid(TAU) - PI))
+        .collect();
     let edge = |a: &[f32; DOF], b: &[f32; DOF]| {
-        let d = joint_change(a, b);
+        let d = (0..DOF)
+            .map(|j| wrap_angle(b[j] - a[j]).abs())
+            .fold(0.0, f32::max);
         d + if d > JUMP_RAD { JUMP_COST } else { 0.0 }
     };
-    let mut cost = node[0].clone();
-    let mut from = vec![vec![0usize; k]; waypoints.len()];
+    let mut cost = node[..k].to_vec();
+    let mut next = vec![0.0f32; k];
+    let mut from = vec![0usize; waypoints.len() * k];
     for t in 1..waypoints.len() {
-        let mut next = vec![f32::INFINITY; k];
+        let (before, now) = (&wrapped[(t - 1) * k..t * k], &wrapped[t * k..(t + 1) * k]);
         for c in 0..k {
-            let (best, arg) = (0..k)
-                .map(|p| (cost[p] + edge(&cands[t - 1][p].0, &cands[t][c].0), p))
-                .min_by(|a, b| a.0.total_cmp(&b.0))
-                .expect("invariant: a model has at least one head");
-            next[c] = best + node[t][c];
-            from[t][c] = arg;
+            let (mut best, mut arg) = (f32::INFINITY, 0);
+            for p in 0..k {
+                let v = cost[p] + edge(&before[p], &now[c]);
+                if v < best {
+                    (best, arg) = (v, p);
+                }
+            }
+            next[c] = best + node[t * k + c];
+            from[t * k + c] = arg;
         }
-        cost = next;
+        std::mem::swap(&mut cost, &mut next);
     }
     let mut chosen = vec![0usize; waypoints.len()];
     chosen[waypoints.len() - 1] = (0..k)
         .min_by(|&a, &b| cost[a].total_cmp(&cost[b]))
         .expect("invariant: a model has at least one head");
     for t in (1..waypoints.len()).rev() {
-        chosen[t - 1] = from[t][chosen[t]];
+        chosen[t - 1] = from[t * k + chosen[t]];
     }
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());

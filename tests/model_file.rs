@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use ldl_ik::{
-    Architecture, CollisionModel, Constraints, Error, Integrity, Mlp, Model, ModelMeta, Solver,
-    TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
+    Architecture, CollisionModel, Constraints, Error, Integrity, Mlp, Model, ModelMeta, Precision,
+    Solver, TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
 };
 
 type Named = Vec<(String, Tensor)>;
@@ -601,4 +601,48 @@ fn a_non_finite_network_output_is_an_error_never_an_answer() {
     let row = ldl_ik::encode(&task, &problem).unwrap();
     assert!(is_non_finite(solver.forward(&row).unwrap_err()));
     assert!(is_non_finite(solver.forward_raw(&row).unwrap_err()));
+}
+
+#[test]
+fn f16_files_load_as_f32_at_half_the_size_and_overflow_is_refused() {
+    let (meta, tensors) = fresh(TaskId::PJl4d);
+    let full = bytes_of(&meta, &tensors);
+    let half = Model::to_bytes_as(&meta, &tensors, Precision::F16).unwrap();
+    assert!(half.len() < full.len(), "{} vs {}", half.len(), full.len());
+    let model = Model::from_bytes(&half, None).unwrap();
+    assert_eq!(model.integrity(), Integrity::Verified);
+    assert_eq!(model.meta, meta);
+    // Every weight is its f32 value rounded to f16 (relative error ≤ 2^-11, or the f16 subnormal step).
+    let solver32 = Solver::new(Model::from_bytes(&full, None).unwrap());
+    let solver16 = Solver::new(model);
+    let p = ldl_ik::Problem {
+        goal: glam::Vec2::new(0.8, 0.4),
+        obstacles: Vec::new(),
+    };
+    let (a, b) = (solver32.solve(&p).unwrap(), solver16.solve(&p).unwrap());
+    let worst = a
+        .theta
+        .iter()
+        .zip(&b.theta)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
+    assert!(
+        worst > 0.0 && worst < 1e-2,
+        "f16 vs f32 angles differ by {worst}"
+    );
+
+    // A value past f16's range (65504) does not become infinity in a file.
+    let mut big = tensors.clone();
+    big[0].1 = (big[0].1.clone() * 1e6).unwrap();
+    let err = Model::to_bytes_as(&meta, &big, Precision::F16).unwrap_err();
+    assert!(matches!(err, Error::NonFiniteWeight { .. }), "{err}");
+
+    // BF16 is not a model file's dtype.
+    let bad = edit_header(&half, |h| {
+        h["fc1.weight"]["dtype"] = "BF16".into();
+    });
+    assert!(matches!(
+        Model::from_bytes(&bad, None).unwrap_err(),
+        Error::DtypeMismatch { .. } | Error::ChecksumMismatch { .. }
+    ));
 }

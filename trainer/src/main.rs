@@ -7,6 +7,7 @@ mod path_bench;
 mod plot;
 mod report;
 mod seal;
+mod snapshots;
 mod solve;
 mod train;
 
@@ -44,6 +45,9 @@ enum Command {
     Report(report::Args),
     /// Redraws a training run's SVG plot from its metrics log.
     Plot(plot::Args),
+    /// Re-runs a committed model's training to write the network at a few iterations (F16
+    /// files and an index, for the page's replay), checked against the run's metrics log.
+    Snapshots(snapshots::Args),
     /// Adds the checksum to `ldl-ik/1` model files (metadata only; tensors byte-identical).
     Seal(seal::Args),
 }
@@ -85,5 +89,6 @@ fn main() -> Result<()> {
         Command::Plot(args) => plot::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Seal(args) => seal::run(&args),
+        Command::Snapshots(args) => snapshots::run(&args),
     }
 }

@@ -269,6 +269,38 @@ impl State {
     }
 }
 
+/// Dual iteration `it` (0-based) of a run: its gradient steps (`on_step` after each), then the
+/// validation and the multiplier update; returns its log record with `elapsed_s` 0 (the
+/// caller's clock).
+pub fn run_iteration(
+    training: &mut Training,
+    it: usize,
+    mut on_step: impl FnMut(),
+) -> Result<Record> {
+    let spi = training.settings().steps_per_iteration;
+    let mut loss_sum = 0.0;
+    let mut lr = training.settings().lr;
+    for _ in 0..spi {
+        let (l, step_lr) = training.step()?;
+        lr = step_lr;
+        loss_sum += l;
+        on_step();
+    }
+    // A weight that turned NaN or infinite stops the run here, before it is checkpointed.
+    let validation = training
+        .end_iteration()
+        .with_context(|| format!("training diverged in iteration {}", it + 1))?;
+    Ok(Record {
+        iteration: it + 1,
+        step: (it + 1) * spi,
+        elapsed_s: 0.0,
+        lr,
+        loss: loss_sum / spi as f64,
+        multipliers: training.lambda.clone(),
+        validation,
+    })
+}
+
 /// Trains one task; returns the summary line.
 fn train_task(
     id: TaskId,
@@ -288,28 +320,9 @@ fn train_task(
     }
 
     for it in state.start..settings.iterations {
-        let mut loss_sum = 0.0;
-        let mut lr = settings.lr;
-        for _ in 0..settings.steps_per_iteration {
-            let (l, step_lr) = state.training.step().with_context(|| format!("{id}"))?;
-            lr = step_lr;
-            loss_sum += l;
-            pb.inc(1);
-        }
-        // A weight that turned NaN or infinite stops the run here, before it is checkpointed.
-        let val = state
-            .training
-            .end_iteration()
-            .with_context(|| format!("{id}: training diverged in iteration {}", it + 1))?;
-        let record = Record {
-            iteration: it + 1,
-            step: (it + 1) * settings.steps_per_iteration,
-            elapsed_s: elapsed(&clock),
-            lr,
-            loss: loss_sum / settings.steps_per_iteration as f64,
-            multipliers: state.training.lambda.clone(),
-            validation: val,
-        };
+        let mut record = run_iteration(&mut state.training, it, || pb.inc(1))
+            .with_context(|| format!("{id}"))?;
+        record.elapsed_s = elapsed(&clock);
         log.append(&record)?;
         pb.set_message(message(&record));
         if (it + 1) % settings.checkpoint_every == 0 || it + 1 == settings.iterations {
