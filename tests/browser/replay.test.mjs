@@ -117,6 +117,19 @@ run('replay', async (browser, url) => {
     const m = await panel(page);
     check(m.snap.startsWith(`network at iteration ${mid.iteration} of ${log.length}`), `iteration ${mid.iteration + 1}: “${m.snap}”`);
   }
+  // Every snapshot in turn at the same goal: the reach error the readout shows (printed).
+  const along = [];
+  for (const snap of index.snapshots) {
+    await page.evaluate((v) => {
+      const s = document.querySelector('ik-train').shadowRoot.querySelector('.replay input[type=range]');
+      s.value = String(v);
+      s.dispatchEvent(new Event('input'));
+    }, snap.iteration);
+    await settledAt(page, String(snap.iteration));
+    const q = await panel(page);
+    along.push(`${snap.iteration}: ${(Number(q.demo.error) * 100).toFixed(2)} cm`);
+  }
+  console.log(`     reach error at (${a.demo.goalX}, ${a.demo.goalY}) by snapshot iteration: ${along.join(', ')}`);
   await page.locator('.card.train').screenshot({ path: `${OUT}/replay-panel.png` });
 
   // axe-core with the replay open, light and dark.

@@ -1,7 +1,7 @@
 // Replay of a committed run, the pure part: the metrics log and the snapshot index checked, the
 // snapshot for an iteration, the text; the guard on the files an index names (params.js).
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, readdirSync } from 'node:fs';
 import { test } from 'node:test';
 import { iterationText, parseIndex, parseLog, snapshotAt, snapshotText } from '../../www/ik/replay.js';
 import { modelsBase, replayFileUrl, replayIndexUrl } from '../../www/ik/params.js';
@@ -97,5 +97,27 @@ test('replay files: resolved against the index, only under the models folder of 
   assert.equal(replayFileUrl('../p-jl.metrics.jsonl', index, base), 'https://host.example/app/models/ours/p-jl.metrics.jsonl');
   for (const bad of ['https://evil.example/app/models/x.safetensors', '//evil.example/x.safetensors', '../../../secret.safetensors', '%2e%2e/%2e%2e/%2e%2e/x.safetensors', 'a.safetensors?x=1', 'a.json', 'javascript:alert(1)', 'data:,x.jsonl', '', 7]) {
     assert.throws(() => replayFileUrl(bad, index, base), /refused|must be|not a URL/, String(bad));
+  }
+});
+
+test('every committed replay index parses, matches its log and names files inside the models folder', () => {
+  const dir = new URL('../../www/models/ours/replay/', import.meta.url);
+  const tasks = readdirSync(dir).filter((f) => f.endsWith('.json')).map((f) => f.slice(0, -5));
+  assert.equal(tasks.length, 9, `replay indexes: ${tasks.join(', ')}`);
+  const base = modelsBase(null, 'https://host.example/models/', 'https://host.example/');
+  for (const task of tasks) {
+    const ix = parseIndex(JSON.parse(readFileSync(new URL(`${task}.json`, dir), 'utf8')), task);
+    const indexUrl = replayIndexUrl(base, task);
+    const logUrl = replayFileUrl(ix.log, indexUrl, base);
+    assert.equal(logUrl, `https://host.example/models/ours/${task}.metrics.jsonl`);
+    const log = parseLog(readFileSync(new URL(`../${task}.metrics.jsonl`, dir), 'utf8'));
+    assert.equal(log.rows.length, ix.iterations, task);
+    assert.equal(ix.snapshots[0].iteration, 0, `${task}: the first snapshot is the untrained network`);
+    assert.equal(ix.snapshots.at(-1).iteration, ix.iterations, `${task}: the last is the committed model`);
+    assert.equal(replayFileUrl(ix.snapshots.at(-1).file, indexUrl, base), `https://host.example/models/ours/${task}.safetensors`);
+    for (const s of ix.snapshots) {
+      const rel = replayFileUrl(s.file, indexUrl, base).slice('https://host.example/models/'.length);
+      assert.ok(readFileSync(new URL(`../../www/models/${rel}`, import.meta.url)).length > 0, `${task}: ${rel}`);
+    }
   }
 });
