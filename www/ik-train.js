@@ -33,7 +33,7 @@ button, select, input { min-height: 44px; box-sizing: border-box; }
 .replay-head { margin: 6px 0 2px; font-weight: 600; }
 .replay label.slider { flex-direction: row; align-items: center; gap: 8px; font-size: 13px; }
 .replay input[type=range] { width: 100%; flex: 1; }
-.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(260px, 1fr)); gap: 12px; }
+.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(200px, 1fr)); gap: 12px; }
 figure { margin: 0; }
 canvas { width: 100%; height: 140px; display: block; }
 figcaption { font-size: 12px; color: #444; }
