@@ -333,12 +333,15 @@ export class IkDemo extends Base {
     }
   }
 
-  /** Shows the model file `bytes` on the arm now (a newer selection or load wins). */
-  async show(bytes, origin) {
+  /** Shows the model file `bytes` on the arm now (a newer selection or load wins); `p`: its solver, if made already. */
+  async show(bytes, origin, p = null) {
     const token = ++this.loadToken;
     const w = await ensureWasm(this.loadOptions().wasmUrl);
-    if (token !== this.loadToken) return;
-    const p = await this.fromBytes(bytes);
+    if (token !== this.loadToken) {
+      p?.solver.free();
+      return;
+    }
+    p ??= await this.fromBytes(bytes);
     this.adoptTask(p.solver.task);
     this.setPrimary(p, origin, w.module);
     this.fillSelects();
@@ -351,15 +354,13 @@ export class IkDemo extends Base {
    * selector is on "training now"; `follow` puts it there (the panel's Start and Single step).
    */
   async offerTrained(bytes, steps, follow = false) {
-    const solver = (await this.fromBytes(bytes)).solver;
-    const task = solver.task;
-    solver.free();
+    const p = await this.fromBytes(bytes);
     const first = !this.live;
-    this.live = { bytes, task, steps };
+    this.live = { bytes, task: p.solver.task, steps };
     if (follow) this.choice = 'live';
-    if (this.replay) return; // a replay drives the arm until it ends
-    if (this.choice === 'live') await this.show(bytes, 'trained');
-    else if (first) this.fillSelects();
+    if (this.choice === 'live' && !this.replay) return this.show(bytes, 'trained', p); // a replay drives the arm until it ends
+    p.solver.free();
+    if (first) this.fillSelects();
   }
 
   /**
@@ -401,9 +402,8 @@ export class IkDemo extends Base {
   async keepModel(bytes, steps) {
     const p = await this.fromBytes(bytes); // a file that does not load is not kept
     const entry = this.kept.add(bytes, p.solver.task, steps);
-    p.solver.free();
     this.choice = entry.id;
-    await this.show(entry.bytes, entry.id);
+    await this.show(entry.bytes, entry.id, p);
     return entry.label;
   }
 

@@ -19,7 +19,7 @@ const Base = globalThis.HTMLElement ?? class {};
  * nothing visible happens; at 1e-2 the collapse of λ takes a few iterations (tests/browser/train.test.mjs).
  */
 export const PAPER_PAGE_DUAL_STEP = '1e-2';
-const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute: at 1e-4 a λ falls by about 0.002 per iteration, some 500 iterations from 1 to 0 (the paper ran 400). Type 1e-4 for the paper’s own.';
+const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute: at 1e-4 a λ falls by about 0.002 per iteration, some 500 iterations from 1 to 0 (the paper ran 400). Type 1e-4 for the paper’s own; with learning rate 5e-4 the network learns fast enough that the joint limits’ λ rise and then fall back too.';
 
 const CSS = `
 :host { display: block; font: 14px/1.4 system-ui, sans-serif; }

@@ -9,8 +9,8 @@
 // the worker trains (p99 printed); pause stops the steps; "use this model" keeps the network in
 // the demo's model selector, selectable again after a committed model; then the paper's signed
 // ascent on p-jl-1s (the page's dual step for it, 1e-2): a violated constraint's λ rises while
-// others collapse to exactly 0 with their constraint still violated (printed); bad settings give
-// a text notice, not a run. Fails on any console error, page error or failed request.
+// others collapse to exactly 0 with their constraint still violated (printed), and at learning
+// rate 5e-4 a joint limit's λ rises and then falls back; bad settings give a text notice, not a run. Fails on any console error, page error or failed request.
 import { OUT, checker, run, waitReady, watch } from './common.mjs';
 
 const TRAIN_SECONDS = Number(process.env.TRAIN_SECONDS ?? 20);
@@ -145,6 +145,31 @@ run('train', async (browser, url) => {
   check(collapsed.some((r) => r.violatedAtEnd > 0), 'and one of them while its constraint is still violated on the validation set');
   check(rowsP.slice(1).some((r) => r.max >= 2), `while a violated constraint's λ rises (${rowsP.slice(1).filter((r) => r.max >= 2).map((r) => r.name).join(', ')})`);
   await page.locator('.card.train').screenshot({ path: `${OUT}/train-paper.png` });
+
+  // The same with the learning rate at 5e-4 (typed into its field): the network learns fast
+  // enough that a violated joint limit's λ rises and then falls back as its violations shrink.
+  await setField(page, 2, '5e-4');
+  await click(page, 'Reset');
+  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
+  const t1 = Date.now();
+  await click(page, 'Start');
+  await page.waitForFunction(() => {
+    const h = document.querySelector('ik-train').history();
+    return h.multipliers.some((s, j) => j > 0 && s.length > 0 && Math.max(...s) >= 2 && s[s.length - 1] <= 0.9 * Math.max(...s));
+  }, null, { timeout: 45000, polling: 500 }).catch(() => {});
+  await click(page, 'Pause');
+  const q = await history(page);
+  const qn = q.steps.length;
+  console.log(`     paper's recipe at learning rate 5e-4, ${q.steps[qn - 1]} steps in ${((Date.now() - t1) / 1000).toFixed(1)} s:`);
+  const risen = q.names.map((name, j) => {
+    const lam = q.multipliers[j];
+    const max = Math.max(...lam);
+    return { name, j, max, at: q.steps[lam.indexOf(max)], last: lam[qn - 1] };
+  }).filter((r) => r.j > 0);
+  for (const r of risen) console.log(`       ${r.name}: λ max ${r.max.toFixed(3)} (step ${r.at}), final ${r.last.toFixed(3)}`);
+  const fell = risen.filter((r) => r.max >= 2 && r.last <= 0.9 * r.max);
+  check(fell.length > 0, `a violated constraint's λ rises, then falls back (≥ 10 % below its peak): ${fell.map((r) => `${r.name} ${r.max.toFixed(2)} → ${r.last.toFixed(2)}`).join(', ') || 'none'}`);
+  check(risen.some((r) => r.max >= 1 && r.last === 0), `and multipliers collapse to 0 (${risen.filter((r) => r.last === 0).map((r) => r.name).join(', ')})`);
 
   // Bad settings: a text notice, no run.
   await setField(page, 2, '-1');
