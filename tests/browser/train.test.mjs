@@ -30,6 +30,20 @@ const setField = (page, index, value) =>
     f.dispatchEvent(new Event('change'));
   }, [index, value]);
 
+/**
+ * A fresh run with the panel's settings, trained until `predicate` holds in the page (or
+ * `timeout` ms), then paused: `{ h (its history), seconds }`. The checks judge `h`, not the wait.
+ */
+async function trainUntil(page, predicate, timeout) {
+  await click(page, 'Reset');
+  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
+  const t0 = Date.now();
+  await click(page, 'Start');
+  await page.waitForFunction(predicate, null, { timeout, polling: 500 }).catch(() => {});
+  await click(page, 'Pause');
+  return { h: await history(page), seconds: (Date.now() - t0) / 1000 };
+}
+
 run('train', async (browser, url) => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 1800 } });
   const problems = [];
@@ -119,19 +133,12 @@ run('train', async (browser, url) => {
   await setField(page, 1, 'paper');
   const fields = await page.evaluate(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('input')].slice(0, 2).map((f) => f.value));
   console.log(`     paper's recipe in the page: learning rate ${fields[0]}, dual step ${fields[1]}`);
-  await click(page, 'Reset');
-  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
-  const t0 = Date.now();
-  await click(page, 'Start');
   // Until a multiplier that started at λ0 = 1 is at 0 and another has risen past 2 (or 40 s).
-  await page.waitForFunction(() => {
+  const { h: p, seconds } = await trainUntil(page, () => {
     const h = document.querySelector('ik-train').history();
     const n = h.steps.length;
     return n > 0 && h.multipliers.some((s) => s[n - 1] === 0) && h.multipliers.some((s) => s[n - 1] >= 2);
-  }, null, { timeout: 40000, polling: 500 }).catch(() => {});
-  await click(page, 'Pause');
-  const seconds = (Date.now() - t0) / 1000;
-  const p = await history(page);
+  }, 40000);
   const pn = p.steps.length;
   const rowsP = p.names.map((name, j) => {
     const lam = p.multipliers[j];
@@ -149,18 +156,12 @@ run('train', async (browser, url) => {
   // The same with the learning rate at 5e-4 (typed into its field): the network learns fast
   // enough that a violated joint limit's λ rises and then falls back as its violations shrink.
   await setField(page, 2, '5e-4');
-  await click(page, 'Reset');
-  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
-  const t1 = Date.now();
-  await click(page, 'Start');
-  await page.waitForFunction(() => {
+  const { h: q, seconds: qs } = await trainUntil(page, () => {
     const h = document.querySelector('ik-train').history();
     return h.multipliers.some((s, j) => j > 0 && s.length > 0 && Math.max(...s) >= 2 && s[s.length - 1] <= 0.9 * Math.max(...s));
-  }, null, { timeout: 45000, polling: 500 }).catch(() => {});
-  await click(page, 'Pause');
-  const q = await history(page);
+  }, 45000);
   const qn = q.steps.length;
-  console.log(`     paper's recipe at learning rate 5e-4, ${q.steps[qn - 1]} steps in ${((Date.now() - t1) / 1000).toFixed(1)} s:`);
+  console.log(`     paper's recipe at learning rate 5e-4, ${q.steps[qn - 1]} steps in ${qs.toFixed(1)} s:`);
   const risen = q.names.map((name, j) => {
     const lam = q.multipliers[j];
     const max = Math.max(...lam);
