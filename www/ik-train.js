@@ -4,28 +4,46 @@
 // id of that element; default the first on the page). Everything heavy is in the worker.
 //
 // Test hooks: data-state (idle | ready | running | paused | error), data-steps, data-records,
-// data-error; method history() (the records so far, see ik/train-history.js).
+// data-error; method history() (the records so far, see ik/train-history.js); the replay's
+// (ik/train-replay.js: "Replay the committed run" of the panel's task).
 import { History, RECIPES, trainSettings } from './ik/train-history.js';
-import { drawPlot, seriesColour } from './ik/train-plot.js';
+import { PLOTS, drawPlot, fillLegend } from './ik/train-plot.js';
 import { TASKS } from './ik/names.js';
+import { ReplayView } from './ik/train-replay.js';
 
 const Base = globalThis.HTMLElement ?? class {};
+
+/**
+ * The page's dual step for the paper's recipe: 100× the paper's 1e-4. Its signed sum over 4,000
+ * validation instances moves λ by ~0.002 per iteration at 1e-4, so in a minute's 40 iterations
+ * nothing visible happens; at 1e-2 the collapse of λ takes a few iterations (tests/browser/train.test.mjs).
+ */
+export const PAPER_PAGE_DUAL_STEP = '1e-2';
+const PAPER_DUAL_NOTE = 'Dual step 1e-2 here, 100× the paper’s 1e-4, so the multipliers move within a minute: at 1e-4 a λ falls by about 0.002 per iteration, some 500 iterations from 1 to 0 (the paper ran 400). Type 1e-4 for the paper’s own; with learning rate 5e-4 the network learns fast enough that the joint limits’ λ rise and then fall back too.';
 
 const CSS = `
 :host { display: block; font: 14px/1.4 system-ui, sans-serif; }
 .controls { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; margin-bottom: 10px; }
 label { display: flex; flex-direction: column; font-size: 12px; gap: 2px; }
 input { width: 6em; }
-.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(260px, 1fr)); gap: 12px; }
+button, select, input { min-height: 44px; box-sizing: border-box; }
+.replay { margin-top: 16px; border-top: 1px solid #cbd5e1; padding-top: 8px; }
+.replay h3 { font-size: 15px; margin: 0 0 4px; }
+.replay .why, .replay-line, .replay-snap { font-size: 12px; color: #444; margin: 4px 0; }
+.replay-head { margin: 6px 0 2px; font-weight: 600; }
+.replay label.slider { flex-direction: row; align-items: center; gap: 8px; font-size: 13px; }
+.replay input[type=range] { width: 100%; flex: 1; }
+.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(200px, 1fr)); gap: 12px; }
 figure { margin: 0; }
 canvas { width: 100%; height: 140px; display: block; }
 figcaption { font-size: 12px; color: #444; }
 .legend { display: flex; flex-wrap: wrap; gap: 4px 10px; font-size: 11px; }
 .swatch { display: inline-block; width: 10px; height: 3px; margin-right: 3px; vertical-align: middle; }
 .status { font-size: 12px; color: #444; min-height: 1.4em; }
+.note { font-size: 12px; color: #444; margin: 0 0 6px; }
 .status.error { color: #dc2626; }
 @media (prefers-color-scheme: dark) {
-  figcaption, .status, label, .legend { color: #cbd5e1; }
+  figcaption, .status, .note, label, .legend, .replay .why, .replay-line, .replay-snap { color: #cbd5e1; }
   input, select, button { background: #1e293b; color: #e2e8f0; border-color: #475569; }
   .status.error { color: #f87171; }
 }
@@ -56,12 +74,6 @@ function select(options, value) {
   return s;
 }
 
-const PLOTS = [
-  { key: 'loss', title: 'Training loss (log scale)', log: true, why: 'The Lagrangian the gradient steps lower: the distance to the target plus λ times each penalty.' },
-  { key: 'errCm', title: 'Mean end-effector error (cm, validation, log scale)', log: true, why: 'How far the hand misses, on instances the steps never see.' },
-  { key: 'violationPct', title: 'Violation rate per constraint (%, log scale)', log: true, why: 'Violations fall as λ rises: each rise makes breaking that rule cost more in the loss, so the steps push the network away from it.' },
-  { key: 'multipliers', title: 'Multipliers λ per constraint', fromZero: false, why: 'λ rises while its constraint is violated on the validation set (dual ascent). With the paper’s signed ascent λ moves by the signed sum of the penalties, which is negative once a rule is kept with room to spare: λ then falls and can collapse to 0.' },
-];
 
 export class IkTrain extends Base {
   constructor() {
@@ -77,21 +89,25 @@ export class IkTrain extends Base {
       pause: el('button', { type: 'button', text: 'Pause' }),
       step: el('button', { type: 'button', text: 'Single step' }),
       reset: el('button', { type: 'button', text: 'Reset' }),
+      keep: el('button', { type: 'button', text: 'Use this model', disabled: true, title: 'keep this network in the model selector above (for this session)' }),
       status: el('div', { className: 'status' }),
+      dualNote: el('p', { className: 'note', text: PAPER_DUAL_NOTE, hidden: true }),
       canvases: {},
       legends: {},
     };
     const u = this.ui;
     u.recipe.addEventListener('change', () => {
-      // The recipes' own defaults, so switching shows what each really uses.
-      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', '1e-4'] : ['1e-3', '1'];
+      // The recipes' own defaults, so switching shows what each really uses; except the paper's
+      // dual step, 1e-4, which moves λ too slowly to see here (PAPER_DUAL_NOTE).
+      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', PAPER_PAGE_DUAL_STEP] : ['1e-3', '1'];
+      u.dualNote.hidden = u.recipe.value !== 'paper';
     });
     const controls = el('div', { className: 'controls' }, [
       el('label', { text: 'Task' }, [u.task]),
       el('label', { text: 'Recipe' }, [u.recipe]),
       el('label', { text: 'Learning rate' }, [u.lr]),
       el('label', { text: 'Dual step η' }, [u.dual]),
-      u.start, u.pause, u.step, u.reset,
+      u.start, u.pause, u.step, u.reset, u.keep,
     ]);
     const plots = el('div', { className: 'plots' });
     for (const p of PLOTS) {
@@ -100,13 +116,21 @@ export class IkTrain extends Base {
       u.legends[p.key] = el('div', { className: 'legend' });
       plots.append(el('figure', {}, [el('figcaption', { text: p.title }), c, u.legends[p.key], el('figcaption', { text: p.why })]));
     }
-    root.append(controls, u.status, plots);
+    this.replay = new ReplayView(this, el, () => this.demo());
+    root.append(controls, u.dualNote, u.status, plots, this.replay.root);
+    u.task.addEventListener('change', () => this.replay.on && this.replay.leave());
     this.hist = new History();
     this.worker = null;
     this.dataset.state = 'idle';
     u.start.addEventListener('click', () => this.start());
     u.pause.addEventListener('click', () => this.post({ type: 'pause' }, 'paused'));
-    u.step.addEventListener('click', () => this.ensureRun().then((ok) => ok && this.post({ type: 'step' }, 'paused')));
+    u.step.addEventListener('click', () =>
+      this.ensureRun().then((ok) => {
+        this.followNext = ok;
+        if (ok) this.post({ type: 'step' }, 'paused');
+      }),
+    );
+    u.keep.addEventListener('click', () => this.post({ type: 'keep' }));
     u.reset.addEventListener('click', () => this.reset());
   }
 
@@ -119,6 +143,11 @@ export class IkTrain extends Base {
   history() {
     const h = this.hist;
     return { names: h.names, steps: h.steps, loss: h.loss, errCm: h.errCm, violationPct: h.violationPct, multipliers: h.multipliers };
+  }
+
+  /** The panel's task (the Train and the Replay sections'). */
+  task() {
+    return this.ui.task.value;
   }
 
   demo() {
@@ -157,6 +186,7 @@ export class IkTrain extends Base {
     this.spawn();
     this.hist = new History();
     Object.assign(this.dataset, { records: '0', steps: '0' });
+    this.ui.keep.disabled = true;
     this.draw();
     this.status('Drawing the training instances…');
     this.dataset.state = 'idle';
@@ -171,7 +201,9 @@ export class IkTrain extends Base {
   }
 
   async start() {
-    if (await this.ensureRun()) this.post({ type: 'run' }, 'running');
+    if (!(await this.ensureRun())) return;
+    this.followNext = true; // the arm follows the training again from its next network
+    this.post({ type: 'run' }, 'running');
   }
 
   receive(msg) {
@@ -195,7 +227,16 @@ export class IkTrain extends Base {
         });
       }
     } else if (msg.type === 'model') {
-      this.demo()?.useModelBytes?.(new Uint8Array(msg.bytes), 'trained').catch((err) => this.status(`the arm could not use the network: ${err?.message ?? err}`, true));
+      const demo = this.demo();
+      const bytes = new Uint8Array(msg.bytes);
+      const failed = (err) => this.status(`the arm could not use the network: ${err?.message ?? err}`, true);
+      if (msg.keep) {
+        demo?.keepModel?.(bytes, msg.steps).then((label) => this.status(`Kept “${label}” in the model selector above.`), failed);
+      } else {
+        this.ui.keep.disabled = false;
+        demo?.offerTrained?.(bytes, msg.steps, this.followNext).catch(failed);
+        this.followNext = false;
+      }
     } else if (msg.type === 'error') {
       this.status(msg.message, true);
       this.dataset.state = 'error';
@@ -206,13 +247,8 @@ export class IkTrain extends Base {
   draw() {
     const h = this.hist;
     for (const p of PLOTS) {
-      const series = p.key === 'loss' || p.key === 'errCm' ? [h[p.key]] : h[p.key];
-      drawPlot(this.ui.canvases[p.key], h.steps, series, { log: p.log, fromZero: p.fromZero ?? true });
-      const legend = this.ui.legends[p.key];
-      if (series.length > 1 && legend.childElementCount !== h.names.length) {
-        legend.replaceChildren(...h.names.map((n) => el('span', {}, [el('span', { className: 'swatch' }), n])));
-        [...legend.children].forEach((s, j) => (s.firstChild.style.background = seriesColour(j)));
-      }
+      drawPlot(this.ui.canvases[p.key], h.steps, p.series(h), { log: p.log, fromZero: p.fromZero ?? true, colourFrom: p.first ?? 0 });
+      fillLegend(this.ui.legends[p.key], p, h.names);
     }
   }
 }

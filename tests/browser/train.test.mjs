@@ -6,9 +6,11 @@
 // with our recipe for TRAIN_SECONDS, and checks: records arrive; a violated constraint's
 // multiplier rises while its violation rate falls; the arm shows the network being trained
 // (data-model "trained/p-jl") and moves; the main thread's work per frame stays small while
-// the worker trains (p99 printed); pause stops the steps; then the paper's signed ascent runs
-// (its multipliers printed: in a minute they have not collapsed yet); bad settings give a text
-// notice, not a run. Fails on any console error, page error or failed request.
+// the worker trains (p99 printed); pause stops the steps; "use this model" keeps the network in
+// the demo's model selector, selectable again after a committed model; then the paper's signed
+// ascent on p-jl-1s (the page's dual step for it, 1e-2): a violated constraint's λ rises while
+// others collapse to exactly 0 with their constraint still violated (printed), and at learning
+// rate 5e-4 a joint limit's λ rises and then falls back; bad settings give a text notice, not a run. Fails on any console error, page error or failed request.
 import { OUT, checker, run, waitReady, watch } from './common.mjs';
 
 const TRAIN_SECONDS = Number(process.env.TRAIN_SECONDS ?? 20);
@@ -27,6 +29,20 @@ const setField = (page, index, value) =>
     f.value = value;
     f.dispatchEvent(new Event('change'));
   }, [index, value]);
+
+/**
+ * A fresh run with the panel's settings, trained until `predicate` holds in the page (or
+ * `timeout` ms), then paused: `{ h (its history), seconds }`. The checks judge `h`, not the wait.
+ */
+async function trainUntil(page, predicate, timeout) {
+  await click(page, 'Reset');
+  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
+  const t0 = Date.now();
+  await click(page, 'Start');
+  await page.waitForFunction(predicate, null, { timeout, polling: 500 }).catch(() => {});
+  await click(page, 'Pause');
+  return { h: await history(page), seconds: (Date.now() - t0) / 1000 };
+}
 
 run('train', async (browser, url) => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 1800 } });
@@ -74,20 +90,87 @@ run('train', async (browser, url) => {
   await page.waitForTimeout(800);
   const s2 = Number((await state(page)).steps);
   check(s2 - s1 === 25, `single step takes one chunk of 25 steps and stops (${s1} → ${s2})`);
+
+  // "Use this model": the paused network joins the demo's model selector; a committed model can
+  // be selected again, and the kept one after it; the arm follows each (same goal, other angles).
+  const demoState = () => page.evaluate(() => {
+    const d = document.querySelector('ik-demo');
+    const sel = d.shadowRoot.querySelector('select[name=model]');
+    return { ...d.dataset, selected: sel.selectedOptions[0]?.textContent, value: sel.value, options: [...sel.options].map((o) => o.textContent) };
+  });
+  const choose = (value) => page.evaluate((value) => {
+    const sel = document.querySelector('ik-demo').shadowRoot.querySelector('select[name=model]');
+    sel.value = value;
+    sel.dispatchEvent(new Event('change'));
+  }, value);
+  const settled = (model) => page.waitForFunction((model) => {
+    const d = document.querySelector('ik-demo');
+    return d.dataset.state === 'ready' && d.dataset.model === model;
+  }, model, { timeout: 30000 }).then(() => page.waitForTimeout(300));
+  await click(page, 'Use this model');
+  await page.waitForFunction(() => /^kept-/.test(document.querySelector('ik-demo').dataset.model ?? ''), null, { timeout: 30000 });
+  await page.waitForTimeout(300);
+  const kept = await demoState();
+  const label = `trained here: p-jl, ${s2.toLocaleString('en')} steps`;
+  check(kept.selected === label && kept.options.includes(label), `"use this model" adds and selects “${kept.selected}” (options: ${kept.options.join(' | ')})`);
+  await choose('ours');
+  await settled('ours/p-jl');
+  const ours = await demoState();
+  check(ours.selected === 'ours' && ours.goalX === kept.goalX && ours.goalY === kept.goalY, `a committed model can be selected again (data-model ${ours.model}, same goal ${ours.goalX},${ours.goalY})`);
+  check(ours.theta !== kept.theta, `the arm follows the selection: kept θ ${kept.theta} vs ours θ ${ours.theta}`);
+  console.log(`     reach error at the same goal: kept network ${(Number(kept.error) * 100).toFixed(2)} cm, ours ${(Number(ours.error) * 100).toFixed(2)} cm`);
+  await choose(kept.value);
+  await settled(kept.model);
+  const back = await demoState();
+  check(back.theta === kept.theta && back.selected === label, `and back to the kept network (θ ${back.theta})`);
   await page.screenshot({ path: `${OUT}/train.png`, fullPage: true });
   await page.locator('.card.train').screenshot({ path: `${OUT}/train-panel.png` });
 
-  // The paper's signed ascent: once the limits are kept with room to spare, their λ falls.
+  // The paper's signed ascent on P + JL + 1S, with the page's defaults for that recipe: a
+  // violated constraint's λ rises, and others collapse to 0 while some instances still break
+  // them (the satisfied majority's bonuses outweigh the violations in the signed sum).
+  await setField(page, 0, 'p-jl-1s');
   await setField(page, 1, 'paper');
-  await click(page, 'Reset');
-  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'ready', null, { timeout: 60000 });
-  await click(page, 'Start');
-  await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 5, null, { timeout: 60000 });
-  await click(page, 'Pause');
-  const p = await history(page);
-  const m = p.multipliers.slice(1).map((s) => s[s.length - 1]);
-  console.log(`     paper's recipe after ${p.steps[p.steps.length - 1]} steps: joint-limit λ ${m.map((v) => v.toFixed(4)).join(', ')}`);
-  check(p.steps.length > 0 && m.every(Number.isFinite), "the paper's recipe trains (its multipliers printed above)");
+  const fields = await page.evaluate(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('input')].slice(0, 2).map((f) => f.value));
+  console.log(`     paper's recipe in the page: learning rate ${fields[0]}, dual step ${fields[1]}`);
+  // Until a multiplier that started at λ0 = 1 is at 0 and another has risen past 2 (or 40 s).
+  const { h: p, seconds } = await trainUntil(page, () => {
+    const h = document.querySelector('ik-train').history();
+    const n = h.steps.length;
+    return n > 0 && h.multipliers.some((s) => s[n - 1] === 0) && h.multipliers.some((s) => s[n - 1] >= 2);
+  }, 40000);
+  const pn = p.steps.length;
+  const rowsP = p.names.map((name, j) => {
+    const lam = p.multipliers[j];
+    const v = p.violationPct[j];
+    return { name, max: Math.max(...lam), last: lam[pn - 1], violatedAtEnd: Math.max(...v.slice(-8)) };
+  });
+  console.log(`     paper's recipe, ${p.steps[pn - 1]} steps in ${seconds.toFixed(1)} s:`);
+  for (const r of rowsP) console.log(`       ${r.name}: λ max ${r.max.toFixed(3)}, final ${r.last.toFixed(3)}; violations in the last 8 records up to ${r.violatedAtEnd.toFixed(2)} %`);
+  const collapsed = rowsP.filter((r) => r.max >= 1 && r.last === 0);
+  check(collapsed.length > 0, `with the signed sum, multipliers collapse to exactly 0: ${collapsed.map((r) => `${r.name} (max ${r.max.toFixed(2)})`).join(', ') || 'none'}`);
+  check(collapsed.some((r) => r.violatedAtEnd > 0), 'and one of them while its constraint is still violated on the validation set');
+  check(rowsP.slice(1).some((r) => r.max >= 2), `while a violated constraint's λ rises (${rowsP.slice(1).filter((r) => r.max >= 2).map((r) => r.name).join(', ')})`);
+  await page.locator('.card.train').screenshot({ path: `${OUT}/train-paper.png` });
+
+  // The same with the learning rate at 5e-4 (typed into its field): the network learns fast
+  // enough that a violated joint limit's λ rises and then falls back as its violations shrink.
+  await setField(page, 2, '5e-4');
+  const { h: q, seconds: qs } = await trainUntil(page, () => {
+    const h = document.querySelector('ik-train').history();
+    return h.multipliers.some((s, j) => j > 0 && s.length > 0 && Math.max(...s) >= 2 && s[s.length - 1] <= 0.9 * Math.max(...s));
+  }, 45000);
+  const qn = q.steps.length;
+  console.log(`     paper's recipe at learning rate 5e-4, ${q.steps[qn - 1]} steps in ${qs.toFixed(1)} s:`);
+  const risen = q.names.map((name, j) => {
+    const lam = q.multipliers[j];
+    const max = Math.max(...lam);
+    return { name, j, max, at: q.steps[lam.indexOf(max)], last: lam[qn - 1] };
+  }).filter((r) => r.j > 0);
+  for (const r of risen) console.log(`       ${r.name}: λ max ${r.max.toFixed(3)} (step ${r.at}), final ${r.last.toFixed(3)}`);
+  const fell = risen.filter((r) => r.max >= 2 && r.last <= 0.9 * r.max);
+  check(fell.length > 0, `a violated constraint's λ rises, then falls back (≥ 10 % below its peak): ${fell.map((r) => `${r.name} ${r.max.toFixed(2)} → ${r.last.toFixed(2)}`).join(', ') || 'none'}`);
+  check(risen.some((r) => r.max >= 1 && r.last === 0), `and multipliers collapse to 0 (${risen.filter((r) => r.last === 0).map((r) => r.name).join(', ')})`);
 
   // Bad settings: a text notice, no run.
   await setField(page, 2, '-1');
