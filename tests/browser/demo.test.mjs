@@ -298,9 +298,11 @@ async function demo(browser, url) {
     check(Math.abs(Number(st.stepError) - Number(st.error)) < 1e-5, `the last iterate is the answer: error ${st.stepError} m = ${st.error} m (${st.refineSteps} iterates)`);
     await page.locator('ik-demo input[name=step]').fill('0');
     check(await eventually(page, () => document.querySelector('ik-demo').dataset.stepError !== undefined && Number(document.querySelector('ik-demo').shadowRoot.querySelector('input[name=step]').value) === 0), 'the slider shows the first iterate');
+    // The text is redrawn on the next frame: wait for it (it never says so if the first iterate is not the start).
+    const saysStart = await eventually(page, () => /before any step: error/.test(document.querySelector('ik-demo').shadowRoot.querySelector('.step-text').textContent));
     const first = await data(page, EL);
     const stepWords = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('.step-text').textContent);
-    check(/before any step: error/.test(stepWords), `the first iterate is the start before any step: "${stepWords}" (error ${first.stepError} m)`);
+    check(saysStart, `the first iterate is the start before any step: "${stepWords}" (error ${first.stepError} m)`);
     await page.locator('ik-demo input[name=steps]').uncheck();
     check(await eventually(page, () => document.querySelector('ik-demo').dataset.refineSteps === undefined), 'steps off: no iterates reported');
     // The compact model (the fast refinement start): a cruder network answer, refined the same way.

@@ -119,7 +119,7 @@ export function snapshotAt(snapshots, iteration) {
   return { index, snapshot: snapshots[index], next: snapshots[index + 1] ?? null, early };
 }
 
-/** Which network drives the arm, in words: "network at iteration 10 of 250; the next snapshot is at 40". */
+/** Which network drives the arm, in words: "network at iteration 10 of 250; the next snapshot is at 50". */
 export function snapshotText({ snapshot, next, early }, total) {
   if (early) return `no snapshot at or before this iteration: network at iteration ${snapshot.iteration} of ${total} (the first snapshot)`;
   const at = `network at iteration ${snapshot.iteration} of ${total}`;
