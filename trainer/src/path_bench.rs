@@ -26,6 +26,9 @@ pub struct Args {
     /// Only this task.
     #[arg(long)]
     pub task: Option<TaskId>,
+    /// Timed solves of each path per method; the fastest counts (1 to 100).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub repeat: u32,
     /// Folder of the models (`<task>.safetensors`).
     #[arg(long, default_value = "www/models/ours")]
     pub models: PathBuf,
@@ -136,11 +139,12 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let tasks: Vec<TaskId> = args.task.map_or(TaskId::ALL.to_vec(), |t| vec![t]);
     println!(
-        "{} paths of {} waypoints per task (seeds {}..{}); reached = error below 1 cm (1 mm refined) and no violation; a jump = a joint moving more than {JUMP_RAD} rad in one step.\n",
+        "{} paths of {} waypoints per task (seeds {}..{}); reached = error below 1 cm (1 mm refined) and no violation; a jump = a joint moving more than {JUMP_RAD} rad in one step; time = the median over paths of the fastest of {} solves, per waypoint.\n",
         args.paths,
         args.waypoints,
         args.seed,
-        args.seed + args.paths as u64
+        args.seed + args.paths as u64,
+        args.repeat
     );
     println!("| task | method | reached | violated | mean error | largest step | steps > {JUMP_RAD} rad | µs per waypoint |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|");
@@ -161,10 +165,16 @@ pub fn run(args: &Args) -> Result<()> {
             let tol = if way.refined() { 1e-3 } else { 1e-2 };
             let mut t = Tally::default();
             for path in &paths {
-                let start = Instant::now();
-                let thetas = way.solve(&solver, path)?;
-                t.times
-                    .push(start.elapsed().as_secs_f64() / path.len() as f64);
+                // The fastest of `repeat` solves of the same path (the answers are identical):
+                // one solve takes well under a millisecond, where this shared machine's noise lives.
+                let mut thetas = Vec::new();
+                let mut fastest = f64::INFINITY;
+                for _ in 0..args.repeat {
+                    let start = Instant::now();
+                    thetas = way.solve(&solver, path)?;
+                    fastest = fastest.min(start.elapsed().as_secs_f64());
+                }
+                t.times.push(fastest / path.len() as f64);
                 for (k, (theta, p)) in thetas.iter().zip(path).enumerate() {
                     let o = ldl_ik::Outcome::of(solver.task(), solver.arm(), theta, p);
                     t.waypoints += 1;
