@@ -131,6 +131,14 @@ run('replay', async (browser, url) => {
   }
   console.log(`     reach error at (${a.demo.goalX}, ${a.demo.goalY}) by snapshot iteration: ${along.join(', ')}`);
   await page.locator('.card.train').screenshot({ path: `${OUT}/replay-panel.png` });
+  // The README's picture: the replay between two snapshots (the arm on iteration 10's network).
+  await page.evaluate(() => {
+    const s = document.querySelector('ik-train').shadowRoot.querySelector('.replay input[type=range]');
+    s.value = '30';
+    s.dispatchEvent(new Event('input'));
+  });
+  await settledAt(page, '10');
+  await page.locator('ik-train section.replay').screenshot({ path: `${OUT}/replay-section.png` });
 
   // axe-core with the replay open, light and dark.
   await page.addScriptTag({ path: AXE });
