@@ -501,10 +501,14 @@ export class IkDemo extends Base {
         Object.assign(this, { sol: view.sol, netSol: null, ghostSol: null });
         this.lastModels = '';
       } else {
-        // The last frame's poses carry over while the models and the refine setting stay.
+        // The last frame's poses carry over while the models and the refine setting stay;
+        // step by step the refined arm is the refinement from scratch whose iterates are shown
+        // (not a warm start from the last frame's pose), so the arm and its steps agree.
+        const stepping = this.refining && this.ui.steps.toggle.checked;
         const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
         const last = this.lastModels === models ? this : {};
-        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, last));
+        const carried = stepping ? { netSol: last.netSol, ghostSol: last.ghostSol } : last;
+        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, carried));
         this.lastModels = models;
       }
       // Step by step (refining, not in path mode): the same refinement from scratch, every iterate.

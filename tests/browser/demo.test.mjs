@@ -296,6 +296,18 @@ async function demo(browser, url) {
     check(await eventually(page, () => Number(document.querySelector('ik-demo').dataset.refineSteps) >= 1), 'steps on: the element reports the refinement\'s iterates');
     const st = await data(page, EL);
     check(Math.abs(Number(st.stepError) - Number(st.error)) < 1e-5, `the last iterate is the answer: error ${st.stepError} m = ${st.error} m (${st.refineSteps} iterates)`);
+    // Moved by the keyboard (frames that would warm-start from the last pose), the arm is still
+    // the refinement whose steps are shown: its last iterate, angle for angle.
+    await page.locator('ik-demo canvas').focus();
+    for (let i = 0; i < 8; i++) await page.keyboard.press('Shift+ArrowLeft');
+    await frames(page);
+    const moved = await page.evaluate(() => {
+      const d = document.querySelector('ik-demo');
+      const step = d.shadowRoot.querySelector('input[name=step]');
+      return { error: d.dataset.error, stepError: d.dataset.stepError, last: Number(step.max), at: Number(step.value) };
+    });
+    check(moved.at === moved.last && Math.abs(Number(moved.stepError) - Number(moved.error)) < 1e-5,
+      `after moving the target the arm is still the refinement shown: error ${moved.error} m = last iterate ${moved.stepError} m (slider at ${moved.at} of ${moved.last})`);
     await page.locator('ik-demo input[name=step]').fill('0');
     check(await eventually(page, () => document.querySelector('ik-demo').dataset.stepError !== undefined && Number(document.querySelector('ik-demo').shadowRoot.querySelector('input[name=step]').value) === 0), 'the slider shows the first iterate');
     // The text is redrawn on the next frame: wait for it (it never says so if the first iterate is not the start).
