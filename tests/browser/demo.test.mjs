@@ -303,11 +303,16 @@ async function demo(browser, url) {
     await frames(page);
     const moved = await page.evaluate(() => {
       const d = document.querySelector('ik-demo');
-      const step = d.shadowRoot.querySelector('input[name=step]');
-      return { error: d.dataset.error, stepError: d.dataset.stepError, last: Number(step.max), at: Number(step.value) };
+      const { steps } = d;
+      const k = steps.n - 1;
+      return {
+        start: d.dataset.start, chosen: steps.chosen, ee: [Number(d.dataset.eeX), Number(d.dataset.eeY)],
+        last: [steps.points[6 * k + 4], steps.points[6 * k + 5]], error: d.dataset.error, stepError: d.dataset.stepError,
+      };
     });
-    check(moved.at === moved.last && Math.abs(Number(moved.stepError) - Number(moved.error)) < 1e-5,
-      `after moving the target the arm is still the refinement shown: error ${moved.error} m = last iterate ${moved.stepError} m (slider at ${moved.at} of ${moved.last})`);
+    const apart = Math.hypot(moved.ee[0] - moved.last[0], moved.ee[1] - moved.last[1]);
+    check(moved.start === moved.chosen && apart < 2e-4 && Math.abs(Number(moved.stepError) - Number(moved.error)) < 1e-5,
+      `after moving the target the arm is the refinement shown: refined from "${moved.start}" (steps kept "${moved.chosen}"), hand ${(apart * 1000).toFixed(3)} mm from the last iterate's, error ${moved.error} m = ${moved.stepError} m`);
     await page.locator('ik-demo input[name=step]').fill('0');
     check(await eventually(page, () => document.querySelector('ik-demo').dataset.stepError !== undefined && Number(document.querySelector('ik-demo').shadowRoot.querySelector('input[name=step]').value) === 0), 'the slider shows the first iterate');
     // The text is redrawn on the next frame: wait for it (it never says so if the first iterate is not the start).
