@@ -102,8 +102,9 @@ run('replay', async (browser, url) => {
   console.log(`     reach error at that goal: ${e0.toFixed(2)} cm with the network at iteration ${first}, ${eN.toFixed(2)} cm at iteration ${last}`);
   check(e0 > 10 && eN < 1, `large at iteration ${first} (${e0.toFixed(2)} cm > 10 cm), small at the end (${eN.toFixed(2)} cm < 1 cm)`);
   check(a.demo.theta !== c.demo.theta, `the arm moved: θ ${a.demo.theta} → ${c.demo.theta}`);
-  await page.waitForFunction((n) => Number(document.querySelector('ik-demo').dataset.heatmapCount ?? 0) > n, heat0, { timeout: 30000 });
-  check(true, 'the heat map was recomputed for the snapshot');
+  const redrawn = await page.waitForFunction((n) => Number(document.querySelector('ik-demo').dataset.heatmapCount ?? 0) > n, heat0, { timeout: 30000 }).then(() => true, () => false);
+  const heat1 = Number(await page.evaluate(() => document.querySelector('ik-demo').dataset.heatmapCount ?? 0));
+  check(redrawn && heat1 > heat0, `the heat map was recomputed for the snapshots (${heat0} → ${heat1} grids)`);
 
   // A snapshot in between, set by value (a drag ends in an input event like this).
   if (index.snapshots.length > 2) {
