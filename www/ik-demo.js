@@ -223,12 +223,7 @@ export class IkDemo extends Base {
 
   async reload() {
     const token = ++this.loadToken;
-    if (this.replay) {
-      // A reload (another task, model or compare) ends a replay; the panel is told.
-      const { onEnd } = this.replay;
-      this.replay = null;
-      onEnd?.();
-    }
+    this.dropReplay(); // a reload (another task, model or compare) ends a replay
     const { task, origin, compare } = this.settings;
     const hadModel = !!this.primary;
     this.dataset.state = 'loading';
@@ -303,12 +298,7 @@ export class IkDemo extends Base {
   /** The selector picked `id`: a committed origin, the training network or a kept one. */
   choose(id) {
     if (id === 'replay') return;
-    if (this.replay) {
-      // Another model picked while replaying: the replay ends, the panel is told.
-      const { onEnd } = this.replay;
-      this.replay = null;
-      onEnd?.();
-    }
+    this.dropReplay(); // another model picked while replaying
     if (id === 'live' || isKeptId(id)) {
       const src = id === 'live' ? this.live : this.kept.get(id);
       if (!src) return;
@@ -342,11 +332,24 @@ export class IkDemo extends Base {
       return;
     }
     p ??= await this.fromBytes(bytes);
+    this.present(p, origin, w.module);
+  }
+
+  /** `p` on the arm now: its task adopted, the selector refilled, the element ready. */
+  present(p, origin, module) {
     this.adoptTask(p.solver.task);
-    this.setPrimary(p, origin, w.module);
+    this.setPrimary(p, origin, module);
     this.fillSelects();
     this.dataset.state = 'ready';
     this.changed(true);
+  }
+
+  /** Ends a replay that a selection or a reload overrides, and tells its panel. */
+  dropReplay() {
+    const r = this.replay;
+    if (!r) return;
+    this.replay = null;
+    r.onEnd?.();
   }
 
   /**
@@ -377,11 +380,7 @@ export class IkDemo extends Base {
     if (token !== this.loadToken) return null;
     this.replay ??= { task: this.settings.task };
     Object.assign(this.replay, { label: `${p.solver.task} at iteration ${iteration}`, onEnd });
-    this.adoptTask(p.solver.task);
-    this.setPrimary(p, `replay@${iteration}`, w.module);
-    this.fillSelects();
-    this.dataset.state = 'ready';
-    this.changed(true);
+    this.present(p, `replay@${iteration}`, w.module);
     return p.solver.constraintNames;
   }
 
