@@ -397,14 +397,17 @@ impl Model {
                 let shape = t.dims().to_vec();
                 let values = t.flatten_all()?.to_dtype(DType::F32)?.to_vec1::<f32>()?;
                 let view = EncodedView::new(precision, shape, &values);
-                let rounded = precision.decode(&view.bytes);
-                if let Some(index) =
-                    (0..values.len()).find(|&i| values[i].is_finite() && !rounded[i].is_finite())
-                {
-                    return Err(Error::NonFiniteWeight {
-                        tensor: name.clone(),
-                        index,
-                    });
+                // Only rounding to F16 can make a finite value infinite.
+                if precision == Precision::F16 {
+                    let rounded = precision.decode(&view.bytes);
+                    if let Some(index) = (0..values.len())
+                        .find(|&i| values[i].is_finite() && !rounded[i].is_finite())
+                    {
+                        return Err(Error::NonFiniteWeight {
+                            tensor: name.clone(),
+                            index,
+                        });
+                    }
                 }
                 Ok((name.clone(), view))
             })
