@@ -9,6 +9,25 @@ use crate::Result;
 /// Number of joints (and links) of the arm.
 pub const DOF: usize = 3;
 
+/// `a` (radians, finite) turned by whole turns into [-π, π]: one definition of "the same angle",
+/// used by the short way round between two poses and by the mirrored pose.
+///
+/// Every angle the crate wraps is within a turn or two of the range (a difference of two
+/// wrapped angles, a network's output), so that case is a comparison and a subtraction; any
+/// other value falls back to the remainder.
+pub(crate) fn wrap_angle(a: f32) -> f32 {
+    use std::f32::consts::{PI, TAU};
+    if (-PI..=PI).contains(&a) {
+        a
+    } else if (PI..=3.0 * PI).contains(&a) {
+        a - TAU
+    } else if (-3.0 * PI..-PI).contains(&a) {
+        a + TAU
+    } else {
+        (a + PI).rem_euclid(TAU) - PI
+    }
+}
+
 /// A planar serial arm with its base at the origin and relative joint angles.
 ///
 /// Joint `j`'s absolute angle is `θ0 + … + θj`; link `j` has length `lengths[j]` metres.
@@ -117,4 +136,33 @@ fn upper_ones(dev: &Device) -> Result<Tensor> {
         }
     }
     Ok(Tensor::new(&u, dev)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f32::consts::{PI, TAU};
+
+    use super::wrap_angle;
+
+    #[test]
+    fn wrap_angle_turns_by_whole_turns_into_the_range() {
+        assert_eq!(wrap_angle(0.25), 0.25);
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(PI + 0.5) - (0.5 - PI)).abs() < 1e-6);
+        assert!((wrap_angle(-PI - 0.5) - (PI - 0.5)).abs() < 1e-6);
+        // Far outside the range: the remainder, a whole number of turns away.
+        for a in [10.0 * PI + 0.3, -7.5 * PI, 1e4] {
+            let w = wrap_angle(a);
+            assert!((-PI..=PI).contains(&w), "{a} wrapped to {w}");
+            let turns = (a - w) / TAU;
+            assert!((turns - turns.round()).abs() < 1e-3, "{a} wrapped to {w}");
+        }
+        // The quick branches agree with the remainder wherever both apply.
+        for i in -3000..=3000 {
+            let a = i as f32 * 3.0 * PI / 3000.0;
+            let slow = (a + PI).rem_euclid(TAU) - PI;
+            let d = (wrap_angle(a) - slow).abs();
+            assert!(d < 1e-5 || (TAU - d).abs() < 1e-5, "{a}: {} vs {slow}", wrap_angle(a));
+        }
+    }
 }

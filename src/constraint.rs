@@ -334,14 +334,25 @@ pub fn score_and_success(
     problem: &Problem,
     reach_m: f32,
 ) -> (f32, bool) {
-    let points = arm.joint_positions(theta);
+    score_and_success_at(task, theta, &arm.joint_positions(theta), problem, reach_m)
+}
+
+/// [`score_and_success`] of `theta` whose joint positions `points` the caller already has
+/// (the path solver reflects a hypothesis's points for its mirrored pose).
+pub(crate) fn score_and_success_at(
+    task: &Task,
+    theta: &[f32; DOF],
+    points: &[Vec2; DOF],
+    problem: &Problem,
+    reach_m: f32,
+) -> (f32, bool) {
     let joints = task
         .joint_limit()
         .into_iter()
         .flat_map(|max| theta.iter().map(move |&t| joint_limit_violation(t, max)));
     let obstacles = task.circles(problem).flat_map(|circle| {
         task.collision
-            .clearances(&points, task.link_radius, circle)
+            .clearances(points, task.link_radius, circle)
             .map(|c| -c)
     });
     let error_m = (points[DOF - 1] - problem.goal).length();

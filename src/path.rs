@@ -16,13 +16,13 @@ use glam::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{Arm, DOF};
-use crate::constraint::score_and_success;
+use crate::arm::{wrap_angle, Arm, DOF};
+use crate::constraint::score_and_success_at;
 use crate::encoding::{encode, INPUT_DIM};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::Circle;
-use crate::refine::{mirrored, refine, RefineOptions, Start};
+use crate::refine::{mirrored, mirrored_about, refine, RefineOptions, Start};
 use crate::solver::{Solution, Solver};
 use crate::task::{Instance, Problem, Task};
 
@@ -48,23 +48,8 @@ const SCORE_WEIGHT: f32 = 10.0;
 pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
     a.iter()
         .zip(b)
-        .map(|(x, y)| {
-            let d = (y - x).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
+        .map(|(x, y)| wrap_angle(y - x).abs())
         .fold(0.0, f32::max)
-}
-
-/// `a` (radians, in [-3π, 3π]: the difference of two angles in [-π, π]) moved into [-π, π] by
-/// one turn at most.
-fn wrap_angle(a: f32) -> f32 {
-    if a > PI {
-        a - TAU
-    } else if a < -PI {
-        a + TAU
-    } else {
-        a
-    }
 }
 
 /// One waypoint of a solved path.
@@ -205,63 +190,44 @@ pub fn solve_path(
         rows.extend_from_slice(&encode(task, p)?);
     }
     let raw = solver.forward_raw(&rows)?;
-    let outputs = raw.len() / waypoints.len();
-
-    // Candidates and their node costs, waypoint by waypoint (one evaluation each).
-    let mut cands = Vec::with_capacity(waypoints.len());
-    let mut node = Vec::with_capacity(waypoints.len() * 2 * outputs / DOF);
-    for (problem, hyps) in waypoints.iter().zip(raw.chunks_exact(outputs)) {
-        let c = candidates(hyps, problem.goal);
-        node.extend(c.iter().map(|(theta, _, _)| {
-            let (score, success) = score_and_success(task, arm, theta, problem, REACH_M);
-            SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
-        }));
-        cands.push(c);
-    }
-
-    // Forward pass of the dynamic programme: cost[c] at waypoint t and the argmin predecessor,
-    // over angles wrapped once into [-π, π] so that each edge is a few subtractions.
-    let k = cands[0].len();
-    let wrapped: Vec<[f32; DOF]> = cands
-        .iter()
-        .flatten()
-        .map(|(theta, _, _)| theta.map(|a| (a + PI).rem_euclid(TAU) - PI))
-        .collect();
-    let edge = |a: &[f32; DOF], b: &[f32; DOF]| {
-        let d = (0..DOF)
-            .map(|j| wrap_angle(b[j] - a[j]).abs())
-            .fold(0.0, f32::max);
-        d + if d > JUMP_RAD { JUMP_COST } else { 0.0 }
+    let n = waypoints.len();
+    let heads = raw.len() / n / DOF;
+    // Candidate c of a waypoint is head c % heads, mirrored when c ≥ heads (`candidates`'
+    // order), each scored once: its node cost.
+    let k = 2 * heads;
+    let mut cands = vec![[0.0f32; DOF]; n * k];
+    let mut node = vec![0.0f32; n * k];
+    let node_cost = |(score, success): (f32, bool)| {
+        SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
     };
-    let mut cost = node[..k].to_vec();
-    let mut next = vec![0.0f32; k];
-    let mut from = vec![0usize; waypoints.len() * k];
-    for t in 1..waypoints.len() {
-        let (before, now) = (&wrapped[(t - 1) * k..t * k], &wrapped[t * k..(t + 1) * k]);
-        for c in 0..k {
-            let (mut best, mut arg) = (f32::INFINITY, 0);
-            for p in 0..k {
-                let v = cost[p] + edge(&before[p], &now[c]);
-                if v < best {
-                    (best, arg) = (v, p);
-                }
+    for (t, (problem, hyps)) in waypoints
+        .iter()
+        .zip(raw.chunks_exact(heads * DOF))
+        .enumerate()
+    {
+        // The mirrored pose's points are the hypothesis's reflected across the base–goal
+        // line (`mirrored`'s axis): no second forward kinematics.
+        let axis = problem.goal.y.atan2(problem.goal.x);
+        let u = problem.goal.normalize_or(Vec2::X);
+        for h in 0..heads {
+            let theta: [f32; DOF] = std::array::from_fn(|j| hyps[h * DOF + j]);
+            let points = arm.joint_positions(&theta);
+            let mirror = mirrored_about(&theta, axis);
+            let reflected = points.map(|q| 2.0 * q.dot(u) * u - q);
+            for (c, theta, points) in [(h, theta, points), (heads + h, mirror, reflected)] {
+                cands[t * k + c] = theta;
+                node[t * k + c] = node_cost(score_and_success_at(
+                    task, &theta, &points, problem, REACH_M,
+                ));
             }
-            next[c] = best + node[t * k + c];
-            from[t * k + c] = arg;
         }
-        std::mem::swap(&mut cost, &mut next);
     }
-    let mut chosen = vec![0usize; waypoints.len()];
-    chosen[waypoints.len() - 1] = (0..k)
-        .min_by(|&a, &b| cost[a].total_cmp(&cost[b]))
-        .expect("invariant: a model has at least one head");
-    for t in (1..waypoints.len()).rev() {
-        chosen[t - 1] = from[t * k + chosen[t]];
-    }
+    let chosen = programme(&cands, &node, k);
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
     for (t, problem) in waypoints.iter().enumerate() {
-        let (theta, head, mirror) = cands[t][chosen[t]];
+        let theta = cands[t * k + chosen[t]];
+        let (head, mirror) = (chosen[t] % heads, chosen[t] >= heads);
         let solution = match refine_with {
             None => solver.solution(theta, problem, head),
             Some(options) => {
@@ -292,6 +258,51 @@ pub fn solve_path(
         s.unavoidable = s.change > JUMP_RAD;
     }
     Ok(steps)
+}
+
+/// The dynamic programme: one candidate per waypoint (`k` candidates each, `node` their costs)
+/// minimising node costs plus joint motion, each jump ([`JUMP_RAD`]) costing [`JUMP_COST`]
+/// more. Angles are wrapped once into [-π, π] and kept one array per joint, and each waypoint
+/// relaxes its `k` candidates from every predecessor at once, so the `k²` edges vectorise; ties
+/// go to the first predecessor.
+fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
+    let n = cands.len() / k;
+    let wrapped: [Vec<f32>; DOF] =
+        std::array::from_fn(|j| cands.iter().map(|t| wrap_angle(t[j])).collect());
+    let mut cost = node[..k].to_vec();
+    let mut best = vec![0.0f32; k];
+    let mut arg = vec![0u32; k];
+    let mut from = vec![0u32; n * k];
+    for t in 1..n {
+        let now: [&[f32]; DOF] = std::array::from_fn(|j| &wrapped[j][t * k..(t + 1) * k]);
+        best.fill(f32::INFINITY);
+        for p in 0..k {
+            let a: [f32; DOF] = std::array::from_fn(|j| wrapped[j][(t - 1) * k + p]);
+            let cp = cost[p];
+            for c in 0..k {
+                let d = (0..DOF)
+                    .map(|j| wrap_angle(now[j][c] - a[j]).abs())
+                    .fold(0.0, f32::max);
+                let v = cp + (d + if d > JUMP_RAD { JUMP_COST } else { 0.0 });
+                if v < best[c] {
+                    best[c] = v;
+                    arg[c] = p as u32;
+                }
+            }
+        }
+        for c in 0..k {
+            cost[c] = best[c] + node[t * k + c];
+            from[t * k + c] = arg[c];
+        }
+    }
+    let mut chosen = vec![0usize; n];
+    chosen[n - 1] = (0..k)
+        .min_by(|&a, &b| cost[a].total_cmp(&cost[b]))
+        .expect("invariant: a model has at least one head");
+    for t in (1..n).rev() {
+        chosen[t - 1] = from[t * k + chosen[t]] as usize;
+    }
+    chosen
 }
 
 /// Removes the jumps left after refinement where a continuous branch exists that the

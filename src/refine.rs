@@ -9,7 +9,6 @@
 //! Points, errors and clearances are f32 through the same forward kinematics and tests as
 //! [`Outcome`], so "converged" here means "succeeds" there; only the 3 × 3 solve is f64.
 
-use std::f32::consts::PI;
 use std::fmt;
 
 use glam::Vec2;
@@ -17,7 +16,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{Arm, DOF};
+use crate::arm::{wrap_angle, Arm, DOF};
 use crate::collision::{closest_fraction, link_segments, CollisionModel};
 use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
@@ -296,9 +295,13 @@ pub(crate) fn refine_starts(
 /// A hypothesis that reaches round the wrong side of an obstacle or into a joint limit often
 /// has a feasible mirror image, which makes it a cheap second start.
 pub fn mirrored(theta: &[f32; DOF], goal: Vec2) -> [f32; DOF] {
-    let axis = goal.y.atan2(goal.x);
-    let base = 2.0 * axis - theta[0];
-    let base = (base + PI).rem_euclid(2.0 * PI) - PI;
+    mirrored_about(theta, goal.y.atan2(goal.x))
+}
+
+/// [`mirrored`] across the line from the base at `axis` radians (the goal's direction), for
+/// callers that mirror several poses towards one goal.
+pub(crate) fn mirrored_about(theta: &[f32; DOF], axis: f32) -> [f32; DOF] {
+    let base = wrap_angle(2.0 * axis - theta[0]);
     std::array::from_fn(|j| if j == 0 { base } else { -theta[j] })
 }
 

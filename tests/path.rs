@@ -46,9 +46,13 @@ fn sampled_paths_are_smooth_and_feasible() {
             assert_eq!(path.len(), WAYPOINTS);
             for i in &path {
                 let o = Outcome::of(&task, &arm, &i.theta, &i.problem);
+                // The outcome in full: this failed once in WebKit only (passing on every
+                // re-run), so a recurrence must say which part of it was off.
                 assert!(
                     o.success(1e-5),
-                    "{id:?} seed {seed}: the drawn pose is not a solution"
+                    "{id:?} seed {seed}: the drawn pose {:?} is not a solution: {o:?} for {:?}",
+                    i.theta,
+                    i.problem
                 );
             }
             for w in path.windows(2) {

@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long)]
     pub task: Option<TaskId>,
     /// Timed solves of each path per method; the fastest counts (1 to 100).
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100))]
     pub repeat: u32,
     /// Folder of the models (`<task>.safetensors`).
     #[arg(long, default_value = "www/models/ours")]
@@ -146,6 +146,7 @@ pub fn run(args: &Args) -> Result<()> {
         args.seed + args.paths as u64,
         args.repeat
     );
+    let mut forward_only = Vec::new();
     println!("| task | method | reached | violated | mean error | largest step | steps > {JUMP_RAD} rad | µs per waypoint |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|");
     for id in tasks {
@@ -161,6 +162,24 @@ pub fn run(args: &Args) -> Result<()> {
                     .collect()
             })
             .collect();
+        // The floor under every method: the network's batched forward pass over a path.
+        let mut times = Vec::with_capacity(paths.len());
+        for path in &paths {
+            let rows = path
+                .iter()
+                .map(|p| ldl_ik::encode(solver.task(), p))
+                .collect::<ldl_ik::Result<Vec<_>>>()?
+                .concat();
+            let mut fastest = f64::INFINITY;
+            for _ in 0..args.repeat {
+                let start = Instant::now();
+                std::hint::black_box(solver.forward_raw(&rows)?);
+                fastest = fastest.min(start.elapsed().as_secs_f64());
+            }
+            times.push(fastest / path.len() as f64);
+        }
+        times.sort_by(f64::total_cmp);
+        forward_only.push((id, times[times.len() / 2]));
         for way in Way::ALL {
             let tol = if way.refined() { 1e-3 } else { 1e-2 };
             let mut t = Tally::default();
@@ -202,6 +221,12 @@ pub fn run(args: &Args) -> Result<()> {
                 1e6 * t.times[t.times.len() / 2]
             );
         }
+    }
+    println!("\nThe network's batched forward pass alone (encoded rows in, hypotheses out), timed the same way:\n");
+    println!("| task | forward pass, µs per waypoint |");
+    println!("|---|---:|");
+    for (id, t) in forward_only {
+        println!("| {} | {:.2} |", id.label(), 1e6 * t);
     }
     Ok(())
 }
