@@ -162,7 +162,11 @@ mod tests {
             let a = i as f32 * 3.0 * PI / 3000.0;
             let slow = (a + PI).rem_euclid(TAU) - PI;
             let d = (wrap_angle(a) - slow).abs();
-            assert!(d < 1e-5 || (TAU - d).abs() < 1e-5, "{a}: {} vs {slow}", wrap_angle(a));
+            assert!(
+                d < 1e-5 || (TAU - d).abs() < 1e-5,
+                "{a}: {} vs {slow}",
+                wrap_angle(a)
+            );
         }
     }
 }

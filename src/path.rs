@@ -307,10 +307,13 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 
 /// Removes the jumps left after refinement where a continuous branch exists that the
 /// network's candidates missed: from the pose before a jump, track forward (each waypoint
-/// refined from the previous tracked pose) until the path rejoins; failing that, track
-/// backward from the pose after the jump until it rejoins or reaches the path's start. A
-/// tracked pose must succeed and move at most [`JUMP_RAD`] from its neighbour; a bridge that
-/// cannot is dropped and the jump stays.
+/// refined from the previous tracked pose) until the path rejoins or ends; failing that, track
+/// backward from the pose after the jump until it rejoins or reaches the path's start; failing
+/// that, take the other side of the arm: mirror the pose after the jump and track that branch
+/// both ways until it rejoins the path or reaches its ends (a path that went round an obstacle
+/// on the wrong side, where only the mirrored branch passes). A tracked pose must succeed and
+/// move at most [`JUMP_RAD`] from its neighbour; a bridge that cannot is dropped and the jump
+/// stays.
 fn bridge_jumps(
     solver: &Solver,
     waypoints: &[Problem],
@@ -318,75 +321,63 @@ fn bridge_jumps(
     options: &RefineOptions,
 ) -> Result<()> {
     let quick = options.without_restarts();
-    let track = |from: [f32; DOF], k: usize, head: usize| -> Result<Option<Solution>> {
+    let refined = |from: [f32; DOF], k: usize| -> Result<Option<[f32; DOF]>> {
         let r = refine(solver.task(), solver.arm(), &waypoints[k], &[from], &quick)?;
-        Ok(
-            (r.success && joint_change(&from, &r.theta) <= JUMP_RAD).then(|| Solution {
-                start: Some(Start::Previous),
-                ..solver.solution(r.theta, &waypoints[k], head)
-            }),
-        )
+        Ok(r.success.then_some(r.theta))
     };
-    let n = steps.len();
-    let mut t = 1;
-    while t < n {
-        if steps[t].change <= JUMP_RAD {
-            t += 1;
-            continue;
-        }
-        // Forward: from t - 1 through t, t + 1, … until within a jump of the path again.
-        let mut forward = Vec::new();
-        let mut pose = steps[t - 1].solution.theta;
-        let mut joined = false;
-        for (k, step) in steps.iter().enumerate().skip(t) {
-            if joint_change(&pose, &step.solution.theta) <= JUMP_RAD && k > t {
-                joined = true;
+    let tracked = |theta: [f32; DOF], k: usize, head: usize| Solution {
+        start: Some(Start::Previous),
+        ..solver.solution(theta, &waypoints[k], head)
+    };
+    // The branch through `pose` over the waypoints `ks` in order, until the path's own pose is
+    // within a jump of the last tracked one (it rejoins) or the waypoints run out; `None` if the
+    // branch is lost on the way.
+    let walk = |mut pose: [f32; DOF],
+                ks: &mut dyn Iterator<Item = usize>,
+                steps: &[PathStep]|
+     -> Result<Option<Vec<(usize, Solution)>>> {
+        let mut out = Vec::new();
+        for k in ks {
+            if joint_change(&pose, &steps[k].solution.theta) <= JUMP_RAD {
                 break;
             }
-            match track(pose, k, step.solution.head)? {
-                Some(s) => {
-                    pose = s.theta;
-                    forward.push(s);
+            match refined(pose, k)? {
+                Some(theta) if joint_change(&pose, &theta) <= JUMP_RAD => {
+                    out.push((k, tracked(theta, k, steps[k].solution.head)));
+                    pose = theta;
                 }
-                None => break,
+                _ => return Ok(None),
             }
         }
-        let forward_ok = joined || t + forward.len() == n;
-        // Backward: from t through t - 1, t - 2, … until within a jump of the path or at 0.
-        let mut backward = Vec::new();
-        if !forward_ok {
-            let mut pose = steps[t].solution.theta;
-            let mut joined = false;
-            for k in (0..t).rev() {
-                if joint_change(&pose, &steps[k].solution.theta) <= JUMP_RAD && k + 1 < t {
-                    joined = true;
-                    break;
+        Ok(Some(out))
+    };
+    let n = steps.len();
+    for t in 1..n {
+        if steps[t].change <= JUMP_RAD {
+            continue;
+        }
+        let mut bridge = walk(steps[t - 1].solution.theta, &mut (t..n), steps)?;
+        if bridge.is_none() {
+            bridge = walk(steps[t].solution.theta, &mut (0..t).rev(), steps)?;
+        }
+        if bridge.is_none() {
+            let mirror = mirrored(&steps[t].solution.theta, waypoints[t].goal);
+            if let Some(seed) = refined(mirror, t)? {
+                let back = walk(seed, &mut (0..t).rev(), steps)?;
+                let ahead = walk(seed, &mut (t + 1..n), steps)?;
+                if let (Some(mut back), Some(ahead)) = (back, ahead) {
+                    back.push((t, tracked(seed, t, steps[t].solution.head)));
+                    back.extend(ahead);
+                    bridge = Some(back);
                 }
-                match track(pose, k, steps[k].solution.head)? {
-                    Some(s) => {
-                        pose = s.theta;
-                        backward.push(s);
-                    }
-                    None => break,
-                }
-            }
-            if !(joined || backward.len() == t) {
-                backward.clear();
             }
         }
-        if forward_ok {
-            for (i, s) in forward.into_iter().enumerate() {
-                steps[t + i].solution = s;
-            }
-        } else {
-            for (i, s) in backward.into_iter().enumerate() {
-                steps[t - 1 - i].solution = s;
-            }
+        for (k, s) in bridge.into_iter().flatten() {
+            steps[k].solution = s;
         }
         for k in 1..n {
             steps[k].change = joint_change(&steps[k - 1].solution.theta, &steps[k].solution.theta);
         }
-        t += 1;
     }
     Ok(())
 }

@@ -145,8 +145,8 @@ pub enum Start {
     Mirror(usize),
     /// Random restart `k` (0-based), tried after every other start failed.
     Restart(usize),
-    /// The previous pose of a drag or a path (`solve_near`, `solve_path`), or its neighbour's
-    /// pose where a path's jump was bridged.
+    /// The previous pose of a drag or a path (`solve_near`, `solve_path`), or, where a path's
+    /// jump was bridged, its neighbour's pose or the mirror of the pose there.
     Previous,
 }
 

@@ -141,7 +141,9 @@ fn paths_jump_less_than_solving_each_waypoint() {
             flips <= each,
             "{id:?}: the programme jumps more ({flips}) than solving each waypoint ({each})"
         );
-        assert!(flips_r <= flips, "{id:?}: refining added jumps");
+        // The target for refined paths, on paths the README's table never sees; before
+        // the mirrored bridge, p-jl-4s kept 3 jumps here and p-jl-1s-arm 2.
+        assert_eq!(flips_r, 0, "{id:?}: refined paths still jump");
         assert!(
             reached_r * 100 >= total_r * 99,
             "{id:?}: refined paths reach {reached_r} of {total_r}"
