@@ -310,8 +310,8 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// refined from the previous tracked pose) until the path rejoins or ends; failing that, track
 /// backward from the pose after the jump until it rejoins or reaches the path's start; failing
 /// that, take the other side of the arm: mirror the pose after the jump and track that branch
-/// both ways until it rejoins the path or reaches its ends (a path that went round an obstacle
-/// on the wrong side, where only the mirrored branch passes). A tracked pose must succeed and
+/// both ways until it rejoins the path or reaches its ends (for where the side of the arm the
+/// path is on, elbow up or down, cannot continue). A tracked pose must succeed and
 /// move at most [`JUMP_RAD`] from its neighbour; a bridge that cannot is dropped and the jump
 /// stays.
 fn bridge_jumps(
