@@ -263,7 +263,7 @@ pub fn solve_path(
 /// The dynamic programme: one candidate per waypoint (`k` candidates each, `node` their costs)
 /// minimising node costs plus joint motion, each jump ([`JUMP_RAD`]) costing [`JUMP_COST`]
 /// more. Angles are wrapped once into [-π, π] and kept one array per joint, and each waypoint
-/// relaxes its `k` candidates from every predecessor at once, so the `k²` edges vectorise; ties
+/// relaxes its `k` candidates from every predecessor at once, a loop over the `k²` edges the compiler can vectorise; ties
 /// go to the first predecessor.
 fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
     let n = cands.len() / k;
