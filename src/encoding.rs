@@ -52,7 +52,8 @@ pub fn encode_batch<'a>(
     task: &Task,
     problems: impl IntoIterator<Item = &'a Problem>,
 ) -> Result<Vec<f32>> {
-    let mut out = Vec::new();
+    let problems = problems.into_iter();
+    let mut out = Vec::with_capacity(problems.size_hint().0 * INPUT_DIM);
     for p in problems {
         out.extend_from_slice(&encode(task, p)?);
     }

@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{wrap_angle, Arm, DOF};
 use crate::constraint::score_and_success_at;
-use crate::encoding::{encode, INPUT_DIM};
+use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::Circle;
@@ -185,10 +185,7 @@ pub fn solve_path(
     }
     let task = solver.task();
     let arm = solver.arm();
-    let mut rows = Vec::with_capacity(waypoints.len() * INPUT_DIM);
-    for p in waypoints {
-        rows.extend_from_slice(&encode(task, p)?);
-    }
+    let rows = encode_batch(task, waypoints)?;
     let raw = solver.forward_raw(&rows)?;
     let n = waypoints.len();
     let heads = raw.len() / n / DOF;

@@ -120,6 +120,26 @@ impl Way {
     }
 }
 
+/// The last of `repeat` runs of `run` (the answers are identical) and the fastest run's
+/// seconds: one solve of a path takes well under a millisecond, where this shared machine's
+/// noise lives.
+fn fastest_of<T>(repeat: u32, mut run: impl FnMut() -> Result<T>) -> Result<(T, f64)> {
+    let mut fastest = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..repeat.max(1) {
+        let start = Instant::now();
+        out = Some(std::hint::black_box(run()?));
+        fastest = fastest.min(start.elapsed().as_secs_f64());
+    }
+    Ok((out.expect("invariant: at least one run"), fastest))
+}
+
+/// The median of per-path times as the table gives it: the upper middle of the sorted times.
+fn middle(mut times: Vec<f64>) -> f64 {
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
 #[derive(Default)]
 struct Tally {
     waypoints: usize,
@@ -165,34 +185,16 @@ pub fn run(args: &Args) -> Result<()> {
         // The floor under every method: the network's batched forward pass over a path.
         let mut times = Vec::with_capacity(paths.len());
         for path in &paths {
-            let rows = path
-                .iter()
-                .map(|p| ldl_ik::encode(solver.task(), p))
-                .collect::<ldl_ik::Result<Vec<_>>>()?
-                .concat();
-            let mut fastest = f64::INFINITY;
-            for _ in 0..args.repeat {
-                let start = Instant::now();
-                std::hint::black_box(solver.forward_raw(&rows)?);
-                fastest = fastest.min(start.elapsed().as_secs_f64());
-            }
+            let rows = ldl_ik::encode_batch(solver.task(), path)?;
+            let (_, fastest) = fastest_of(args.repeat, || Ok(solver.forward_raw(&rows)?))?;
             times.push(fastest / path.len() as f64);
         }
-        times.sort_by(f64::total_cmp);
-        forward_only.push((id, times[times.len() / 2]));
+        forward_only.push((id, middle(times)));
         for way in Way::ALL {
             let tol = if way.refined() { 1e-3 } else { 1e-2 };
             let mut t = Tally::default();
             for path in &paths {
-                // The fastest of `repeat` solves of the same path (the answers are identical):
-                // one solve takes well under a millisecond, where this shared machine's noise lives.
-                let mut thetas = Vec::new();
-                let mut fastest = f64::INFINITY;
-                for _ in 0..args.repeat {
-                    let start = Instant::now();
-                    thetas = way.solve(&solver, path)?;
-                    fastest = fastest.min(start.elapsed().as_secs_f64());
-                }
+                let (thetas, fastest) = fastest_of(args.repeat, || way.solve(&solver, path))?;
                 t.times.push(fastest / path.len() as f64);
                 for (k, (theta, p)) in thetas.iter().zip(path).enumerate() {
                     let o = ldl_ik::Outcome::of(solver.task(), solver.arm(), theta, p);
@@ -207,7 +209,7 @@ pub fn run(args: &Args) -> Result<()> {
                     }
                 }
             }
-            t.times.sort_by(f64::total_cmp);
+            let time = middle(std::mem::take(&mut t.times));
             let pct = |n: usize| 100.0 * n as f64 / t.waypoints as f64;
             println!(
                 "| {} | {} | {:.2} % | {:.2} % | {:.3} mm | {:.2} rad | {} | {:.2} |",
@@ -218,7 +220,7 @@ pub fn run(args: &Args) -> Result<()> {
                 1e3 * t.error_m / t.waypoints as f64,
                 t.largest,
                 t.jumps,
-                1e6 * t.times[t.times.len() / 2]
+                1e6 * time
             );
         }
     }
