@@ -14,7 +14,7 @@ use crate::constraint::Constraints;
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
-use crate::model::{Architecture, Mlp};
+use crate::model::{Architecture, BaseAngle, Mlp};
 use crate::obstacle::Circle;
 use crate::task::{Task, TaskId};
 
@@ -283,7 +283,12 @@ impl Model {
             tensors.insert(name, (view.shape().to_vec(), values));
         }
 
-        let architecture = infer_architecture(&tensors)?;
+        let architecture = Architecture {
+            base_angle: ours
+                .as_ref()
+                .map_or(BaseAngle::Absolute, |m| m.architecture.base_angle),
+            ..infer_architecture(&tensors)?
+        };
         if ours.is_none() {
             check_foreign_metadata(info, &architecture, task_id)?;
         }
@@ -662,6 +667,8 @@ fn infer_architecture(tensors: &Tensors) -> Result<Architecture> {
         depth,
         width,
         heads: rows / crate::DOF,
+        // Not in the tensors: an `ldl-ik` file's metadata names it (see `Model::from_bytes`).
+        base_angle: BaseAngle::Absolute,
     })
 }
 

@@ -18,7 +18,7 @@ use pulp::{Arch, Simd, WithSimd};
 
 use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
-use crate::model::Mlp;
+use crate::model::{BaseAngle, Mlp};
 
 /// Batch rows pushed through all layers together; keeps both activation buffers in L2.
 const CHUNK: usize = 64;
@@ -54,6 +54,10 @@ pub struct Kernel {
     layers: Vec<Layer>,
     /// Widest padded layer output, the activation buffers' row stride.
     stride: usize,
+    /// The network's base-angle frame and hypotheses per row, applied to the last layer's
+    /// outputs as [`Mlp::forward`] does.
+    base_angle: BaseAngle,
+    heads: usize,
     scratch: Mutex<Scratch>,
 }
 
@@ -64,6 +68,8 @@ impl Clone for Kernel {
             lanes: self.lanes,
             layers: self.layers.clone(),
             stride: self.stride,
+            base_angle: self.base_angle,
+            heads: self.heads,
             scratch: Mutex::default(),
         }
     }
@@ -141,11 +147,14 @@ impl Kernel {
             .map(|l| l.panels * lanes)
             .max()
             .expect("invariant: an Mlp has an output layer");
+        let architecture = mlp.architecture();
         Ok(Self {
             arch,
             lanes,
             layers,
             stride,
+            base_angle: architecture.base_angle,
+            heads: architecture.heads,
             scratch: Mutex::default(),
         })
     }
@@ -204,9 +213,10 @@ impl Kernel {
         self.arch.dispatch(Run {
             kernel: self,
             rows,
-            out,
+            out: &mut *out,
             scratch,
         });
+        self.base_angle.apply(rows, out, self.heads);
         Ok(())
     }
 }
@@ -467,7 +477,7 @@ mod tests {
 
     use super::Kernel;
     use crate::encoding::INPUT_DIM;
-    use crate::model::{Architecture, Mlp};
+    use crate::model::{Architecture, BaseAngle, Mlp};
 
     /// Agreement with candle required of every output (radians).
     const TOLERANCE: f32 = 1e-5;
@@ -526,7 +536,7 @@ mod tests {
     }
 
     #[test]
-    fn matches_candle_on_odd_shapes_and_several_heads() {
+    fn matches_candle_on_odd_shapes_several_heads_and_both_base_frames() {
         for (i, (depth, width, heads)) in [
             (1, 1, 1),
             (2, 37, 4),
@@ -542,11 +552,56 @@ mod tests {
                 depth,
                 width,
                 heads,
+                base_angle: if i % 2 == 0 {
+                    BaseAngle::Absolute
+                } else {
+                    BaseAngle::Goal
+                },
             };
             let mlp = fresh(arch, 10 + i as u64);
             let gap = max_gap(&mlp, &random_rows(9, 3));
             assert!(gap <= TOLERANCE, "{arch:?}: max gap {gap}");
         }
+    }
+
+    #[test]
+    fn the_goal_frame_adds_the_goals_direction_to_every_base_angle() {
+        let map = VarMap::new();
+        let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
+        let arch = Architecture {
+            heads: 3,
+            ..Architecture::COMPACT
+        };
+        let absolute = Mlp::new(vb.clone(), arch).unwrap();
+        let goal_arch = Architecture {
+            base_angle: BaseAngle::Goal,
+            ..arch
+        };
+        // The same variables under the other frame.
+        let goal = Mlp::new(vb, goal_arch).unwrap();
+        let mut rows = random_rows(5, 7);
+        // A goal on each side of the atan2 cut and one at the base.
+        rows[..2].copy_from_slice(&[-1.0, 1e-6]);
+        rows[INPUT_DIM..INPUT_DIM + 2].copy_from_slice(&[-1.0, -1e-6]);
+        rows[2 * INPUT_DIM..2 * INPUT_DIM + 2].copy_from_slice(&[0.0, 0.0]);
+        let a = Kernel::from_mlp(&absolute).unwrap().forward(&rows).unwrap();
+        let g = Kernel::from_mlp(&goal).unwrap().forward(&rows).unwrap();
+        for (i, (row, (a, g))) in rows
+            .chunks_exact(INPUT_DIM)
+            .zip(a.chunks_exact(9).zip(g.chunks_exact(9)))
+            .enumerate()
+        {
+            let direction = row[1].atan2(row[0]);
+            for j in 0..9 {
+                let want = if j % 3 == 0 { a[j] + direction } else { a[j] };
+                assert!(
+                    (g[j] - want).abs() <= 1e-6,
+                    "row {i} output {j}: {} vs {want}",
+                    g[j]
+                );
+            }
+        }
+        assert!(max_gap(&goal, &rows) <= TOLERANCE);
     }
 
     #[test]

@@ -40,7 +40,7 @@ pub use encoding::{
 pub use error::{Error, Result};
 pub use kernel::Kernel;
 pub use metrics::{quantile, Outcome, Summary, Violations};
-pub use model::{Architecture, Mlp};
+pub use model::{Architecture, BaseAngle, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use path::{
     joint_change, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS, REACH_M,

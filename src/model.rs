@@ -8,6 +8,65 @@ use crate::arm::DOF;
 use crate::encoding::INPUT_DIM;
 use crate::Result;
 
+/// What the network's first output of each hypothesis means.
+///
+/// Rotating the goal about the base rotates every solution's base angle by the same amount
+/// (task `p`, with no limits and no obstacles, is symmetric under it). In the absolute frame a
+/// network must turn θ0 a whole turn as the goal goes once round the base, which a continuous
+/// function of the goal cannot do: it has a cut where it misses, and the arm flips there. In
+/// the goal frame it outputs θ0 relative to the goal's direction, which has no such cut.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum BaseAngle {
+    /// The output is θ0 itself (the paper's network).
+    #[default]
+    Absolute,
+    /// The output is θ0 − atan2(gy, gx): θ0 = output + the goal's direction.
+    Goal,
+}
+
+impl BaseAngle {
+    /// Its name in model files and on the command line: `absolute` or `goal`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseAngle::Absolute => "absolute",
+            BaseAngle::Goal => "goal",
+        }
+    }
+
+    /// Whether this is the paper's frame (left out of model files, which then read as before).
+    pub fn is_absolute(&self) -> bool {
+        *self == BaseAngle::Absolute
+    }
+
+    /// What is added to each hypothesis's θ0 for the goal `(gx, gy)` (radians, finite for
+    /// finite input; atan2(0, 0) = 0).
+    pub fn offset(self, gx: f32, gy: f32) -> f32 {
+        match self {
+            BaseAngle::Absolute => 0.0,
+            BaseAngle::Goal => gy.atan2(gx),
+        }
+    }
+
+    /// Turns raw outputs (`N × heads × DOF` values for `N` encoded rows) into joint angles,
+    /// in place: the one definition of the frame, used by the training network and the kernel.
+    pub fn apply(self, rows: &[f32], out: &mut [f32], heads: usize) {
+        if self.is_absolute() {
+            return;
+        }
+        for (row, hyps) in rows
+            .chunks_exact(INPUT_DIM)
+            .zip(out.chunks_exact_mut(heads * DOF))
+        {
+            let offset = self.offset(row[0], row[1]);
+            for theta in hyps.chunks_exact_mut(DOF) {
+                theta[0] += offset;
+            }
+        }
+    }
+}
+
 /// The shape of the network; read from the model file, never assumed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Architecture {
@@ -17,6 +76,10 @@ pub struct Architecture {
     pub width: usize,
     /// Hypotheses per input, `DOF` outputs each (the paper: 1).
     pub heads: usize,
+    /// The frame of each hypothesis's base angle (the paper: absolute; files without the
+    /// field are absolute).
+    #[serde(default, skip_serializing_if = "BaseAngle::is_absolute")]
+    pub base_angle: BaseAngle,
 }
 
 impl Architecture {
@@ -25,6 +88,7 @@ impl Architecture {
         depth: 8,
         width: 100,
         heads: 1,
+        base_angle: BaseAngle::Absolute,
     };
 
     /// The compact network that starts refinement (`www/models/compact`): 3 × 16, one head
@@ -33,6 +97,7 @@ impl Architecture {
         depth: 3,
         width: 16,
         heads: 1,
+        base_angle: BaseAngle::Absolute,
     };
 
     /// Outputs per row: `heads × DOF`.
@@ -98,13 +163,25 @@ impl Mlp {
         self.arch
     }
 
-    /// `[N, INPUT_DIM]` rows to `[N, heads × DOF]` angles (radians).
+    /// `[N, INPUT_DIM]` rows to `[N, heads × DOF]` angles (radians), in the frame of
+    /// [`BaseAngle`] resolved (the goal frame's offset is a constant of the input, so its
+    /// gradient is the raw output's).
     pub fn forward(&self, rows: &Tensor) -> Result<Tensor> {
         let mut h = rows.clone();
         for layer in &self.hidden {
             h = layer.forward(&h)?.relu()?;
         }
-        Ok(self.out.forward(&h)?)
+        let out = self.out.forward(&h)?;
+        if self.arch.base_angle.is_absolute() {
+            return Ok(out);
+        }
+        let values = rows.flatten_all()?.to_vec1::<f32>()?;
+        let mut offsets = vec![0f32; out.elem_count()];
+        self.arch
+            .base_angle
+            .apply(&values, &mut offsets, self.arch.heads);
+        let offsets = Tensor::from_vec(offsets, out.shape(), out.device())?;
+        Ok((out + offsets)?)
     }
 
     /// The layers, input to output, for code that lays the weights out differently.

@@ -426,6 +426,19 @@ impl Solver {
         self.inner.model().meta.architecture.width
     }
 
+    /// The frame of the network's base angle: `"absolute"` (the paper's) or `"goal"`
+    /// (relative to the goal's direction).
+    #[wasm_bindgen(getter, js_name = baseAngle)]
+    pub fn base_angle(&self) -> String {
+        self.inner
+            .model()
+            .meta
+            .architecture
+            .base_angle
+            .name()
+            .to_owned()
+    }
+
     /// Trainable parameters of the network.
     #[wasm_bindgen(getter)]
     pub fn parameters(&self) -> usize {

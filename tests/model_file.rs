@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use ldl_ik::{
-    Architecture, CollisionModel, Constraints, Error, Integrity, Mlp, Model, ModelMeta, Precision,
-    Solver, TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
+    encode, Architecture, BaseAngle, CollisionModel, Constraints, Error, Integrity, Mlp, Model,
+    ModelMeta, Precision, Solver, TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
 };
 
 type Named = Vec<(String, Tensor)>;
@@ -17,6 +17,7 @@ fn tiny() -> Architecture {
         depth: 2,
         width: 8,
         heads: 2,
+        base_angle: BaseAngle::Absolute,
     }
 }
 
@@ -645,4 +646,57 @@ fn f16_files_load_as_f32_at_half_the_size_and_overflow_is_refused() {
         Model::from_bytes(&bad, None).unwrap_err(),
         Error::DtypeMismatch { .. } | Error::ChecksumMismatch { .. }
     ));
+}
+
+#[test]
+fn the_base_angle_frame_round_trips_and_an_unknown_frame_is_refused() {
+    let (mut meta, tensors) = fresh(TaskId::P);
+    // The paper's frame is left out of the file, so files written before the field read the same.
+    let json: serde_json::Value = serde_json::to_value(&meta).unwrap();
+    assert!(json["architecture"].get("base_angle").is_none(), "{json}");
+
+    meta.architecture.base_angle = BaseAngle::Goal;
+    let bytes = bytes_of(&meta, &tensors);
+    let model = Model::from_bytes(&bytes, None).unwrap();
+    assert_eq!(model.meta, meta);
+    assert_eq!(model.mlp.architecture().base_angle, BaseAngle::Goal);
+    let json: serde_json::Value = serde_json::to_value(&meta).unwrap();
+    assert_eq!(json["architecture"]["base_angle"], "goal");
+
+    let mut j = json.clone();
+    j["format"] = LEGACY_FORMAT.into();
+    j["architecture"]["base_angle"] = "sideways".into();
+    let err = Model::from_bytes(&with_meta_json(&bytes, &j.to_string()), None).unwrap_err();
+    assert!(matches!(err, Error::BadMetadata { .. }), "{err}");
+
+    // The same weights in the two frames answer differently (by the goal's direction).
+    let solver = |m: Model| Solver::new(m);
+    let goal_frame = solver(model);
+    let mut j = json;
+    j["format"] = LEGACY_FORMAT.into();
+    j["architecture"]
+        .as_object_mut()
+        .unwrap()
+        .remove("base_angle");
+    let absolute =
+        solver(Model::from_bytes(&with_meta_json(&bytes, &j.to_string()), None).unwrap());
+    let task = TaskId::P.task();
+    let row = encode(
+        &task,
+        &task.problem(glam::Vec2::new(0.0, 2.0), &[]).unwrap(),
+    )
+    .unwrap();
+    let (a, g) = (
+        absolute.forward_raw(&row).unwrap(),
+        goal_frame.forward_raw(&row).unwrap(),
+    );
+    assert_eq!(a.len(), 6);
+    for j in 0..6 {
+        let turn = if j % 3 == 0 {
+            std::f32::consts::FRAC_PI_2
+        } else {
+            0.0
+        };
+        assert!((g[j] - a[j] - turn).abs() < 1e-5, "{a:?} {g:?}");
+    }
 }

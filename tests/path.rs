@@ -148,6 +148,16 @@ fn paths_jump_less_than_solving_each_waypoint() {
             reached_r * 100 >= total_r * 99,
             "{id:?}: refined paths reach {reached_r} of {total_r}"
         );
+        // The target for the network alone, on the tasks whose models meet it here: `p` since
+        // its base angle is relative to the goal (its absolute-frame model jumped 3 times and
+        // reached 99.33 %), `p-jl` and `p-jl-1s`. The README's path table has the rest.
+        if matches!(id, TaskId::P | TaskId::PJl | TaskId::PJl1s) {
+            assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
+            assert!(
+                reached * 100 >= total * 99,
+                "{id:?}: the network alone reaches {reached} of {total}"
+            );
+        }
     }
 }
 

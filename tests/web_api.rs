@@ -614,11 +614,12 @@ fn row_limits_are_errors_before_anything_is_allocated() {
 fn a_model_that_overflows_is_an_error_in_every_js_call() {
     use candle_core::{DType, Device, Tensor};
     use candle_nn::{VarBuilder, VarMap};
-    use ldl_ik::{Architecture, Mlp, Model, ModelMeta, MULTIPLIERS};
+    use ldl_ik::{Architecture, BaseAngle, Mlp, Model, ModelMeta, MULTIPLIERS};
     let arch = Architecture {
         depth: 2,
         width: 8,
         heads: 2,
+        base_angle: BaseAngle::Absolute,
     };
     let map = VarMap::new();
     Mlp::new(
@@ -666,4 +667,29 @@ fn a_model_that_overflows_is_an_error_in_every_js_call() {
     );
     let row = committed().cases[0].rows[..INPUT_DIM].to_vec();
     fails_with("forward", s.forward(&rows(&row)), angle);
+}
+
+#[test]
+fn base_angle_names_the_frame_of_the_networks_first_output() {
+    // `p`'s committed model is in the goal frame (its base angle relative to the goal's
+    // direction); the constrained tasks' are absolute, like the paper's.
+    assert_eq!(solver(TaskId::P).base_angle(), "goal");
+    for task in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4dArm] {
+        assert_eq!(solver(task).base_angle(), "absolute", "{task}");
+    }
+    // No cut round the base: goals every 5° on two circles are all reached within 1 cm (the
+    // absolute-frame `p` model missed by more on a sector of them).
+    let p = solver(TaskId::P);
+    for radius in [1.0f32, 2.0] {
+        for k in 0..72 {
+            let a = (k as f32 * 5.0).to_radians();
+            let sol = p.solve(radius * a.cos(), radius * a.sin(), &[]).unwrap();
+            assert!(
+                sol.error() < 0.01,
+                "radius {radius}, {}°: {} m",
+                k * 5,
+                sol.error()
+            );
+        }
+    }
 }

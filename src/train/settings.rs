@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::Architecture;
+use crate::model::{Architecture, BaseAngle};
 use crate::task::TaskId;
 use crate::{Error, Result};
 
@@ -120,6 +120,9 @@ macro_rules! settings {
             /// Hypotheses per input (trained winner-takes-all).
             #[arg(long)]
             pub heads: Option<usize>,
+            /// Frame of the base angle the network outputs (the `ours` preset: `goal` on `p`).
+            #[arg(long, value_enum)]
+            pub base_angle: Option<BaseAngle>,
             $($(#[doc = $doc])* #[arg(long)] pub $field: Option<$ty>,)*
         }
 
@@ -138,6 +141,9 @@ macro_rules! settings {
                 }
                 if let Some(v) = self.heads {
                     s.architecture.heads = v;
+                }
+                if let Some(v) = self.base_angle {
+                    s.architecture.base_angle = v;
                 }
                 s
             }
@@ -226,10 +232,17 @@ impl Settings {
                 preset,
                 // Several heads (winner-takes-all) cut collisions 4x on p-jl-4d; on p, with no
                 // constraint to choose between branches, one head measured better (ablation).
+                // p's base angle is relative to the goal's direction: success@1cm 96.2 → 100 %
+                // and no flips on paths (docs/training).
                 architecture: Architecture {
                     depth: 8,
                     width: 100,
                     heads: if task == TaskId::P { 1 } else { 4 },
+                    base_angle: if task == TaskId::P {
+                        BaseAngle::Goal
+                    } else {
+                        BaseAngle::Absolute
+                    },
                 },
                 batch: 256,
                 lr: 1e-3,

@@ -50,6 +50,8 @@ test('time, other arms and the model line', () => {
   assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
   assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 1, parameters: 73103, baseAngle: 'goal' }), 'P · 8×100, 1 head, base angle relative to the goal, 73,103 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, baseAngle: 'absolute' }), 'P · 3×16, 1 head, 931 weights');
   const arm = { taskLabel: 'P + JL + shelf', depth: 3, width: 16, heads: 1, parameters: 931, collisionModel: 'arm', staticObstacles: [], maxDynamicObstacles: 0, scene: [1, 1, 0.2] };
   assert.equal(modelText(arm), 'P + JL + shelf · 3×16, 1 head, 931 weights · collisions checked along every link');
   assert.match(modelText({ ...arm, collisionModel: 'joints' }), /the paper's check\)$/);

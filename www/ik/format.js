@@ -106,9 +106,13 @@ export const otherText = (s) =>
 
 const CHECKED = { joints: "collisions checked at the joints and hand (the paper's check)", arm: 'collisions checked along every link' };
 
-/** The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights · collisions checked along every link". */
-export const modelText = ({ taskLabel, depth, width, heads, parameters, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
-  const line = `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}, ${parameters.toLocaleString('en')} weights`;
+/**
+ * The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights · collisions checked along every link";
+ * a network whose base angle is relative to the goal's direction (`baseAngle` "goal") says so.
+ */
+export const modelText = ({ taskLabel, depth, width, heads, parameters, baseAngle, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
+  const frame = baseAngle === 'goal' ? ', base angle relative to the goal' : '';
+  const line = `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}${frame}, ${parameters.toLocaleString('en')} weights`;
   // A task without obstacles has no collision model to speak of.
   const obstacles = (staticObstacles?.length ?? 0) + (maxDynamicObstacles ?? 0) + (scene?.length ?? 0) > 0;
   return obstacles && CHECKED[collisionModel] ? `${line} · ${CHECKED[collisionModel]}` : line;
