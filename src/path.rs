@@ -65,15 +65,29 @@ pub struct PathStep {
     pub unavoidable: bool,
 }
 
-/// The network's candidates for one problem: each hypothesis, then each one's mirrored pose.
+/// The network's candidates for one problem, with their points, into `out` (`2 × heads`
+/// slots): each hypothesis, then each one's mirrored pose, so candidate `c` is head
+/// `c % heads`, mirrored when `c ≥ heads`. A mirrored pose's points are its hypothesis's
+/// reflected across the base–goal line (`mirrored`'s axis): no second forward kinematics.
 /// `hyps` come from `Solver::forward_raw`, which has already refused non-finite outputs.
-fn candidates(hyps: &[f32], goal: Vec2) -> Vec<([f32; DOF], usize, bool)> {
+fn candidates_into(arm: &Arm, hyps: &[f32], goal: Vec2, out: &mut [Candidate]) {
     let heads = hyps.len() / DOF;
-    let head = |h: usize| -> [f32; DOF] { std::array::from_fn(|j| hyps[h * DOF + j]) };
-    let mut out: Vec<_> = (0..heads).map(|h| (head(h), h, false)).collect();
-    out.extend((0..heads).map(|h| (mirrored(&head(h), goal), h, true)));
-    out
+    debug_assert_eq!(out.len(), 2 * heads);
+    let axis = goal.y.atan2(goal.x);
+    let u = goal.normalize_or(Vec2::X);
+    for h in 0..heads {
+        let theta: [f32; DOF] = std::array::from_fn(|j| hyps[h * DOF + j]);
+        let points = arm.joint_positions(&theta);
+        out[heads + h] = (
+            mirrored_about(&theta, axis),
+            points.map(|q| 2.0 * q.dot(u) * u - q),
+        );
+        out[h] = (theta, points);
+    }
 }
+
+/// A candidate's angles and its points (p1, p2, end effector).
+type Candidate = ([f32; DOF], [Vec2; DOF]);
 
 fn feasible(outcome: &Outcome, refine: Option<&RefineOptions>) -> bool {
     outcome.success(refine.map_or(REACH_M, |o| o.tolerance_m))
@@ -98,7 +112,9 @@ pub fn solve_near(
     }
     let row = encode(solver.task(), problem)?;
     let hyps = solver.forward_raw(&row)?;
-    let cands = candidates(&hyps, problem.goal);
+    let heads = hyps.len() / DOF;
+    let mut cands = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * heads];
+    candidates_into(solver.arm(), &hyps, problem.goal, &mut cands);
     let mut best: Option<(f32, Solution)> = None;
     let mut consider = |s: Solution| {
         if feasible(&s.outcome, refine_with) {
@@ -110,8 +126,8 @@ pub fn solve_near(
     };
     match refine_with {
         None => {
-            for &(theta, head, _) in &cands {
-                consider(solver.solution(theta, problem, head));
+            for (c, &(theta, _)) in cands.iter().enumerate() {
+                consider(solver.solution(theta, problem, c % heads));
             }
         }
         Some(options) => {
@@ -129,9 +145,10 @@ pub fn solve_near(
                 return Ok(warm);
             }
             consider(warm);
-            for &(theta, head, mirror) in &cands {
+            for (c, &(theta, _)) in cands.iter().enumerate() {
                 let r = refine(task, arm, problem, &[theta], &quick)?;
-                let start = if mirror {
+                let head = c % heads;
+                let start = if c >= heads {
                     Start::Mirror(head)
                 } else {
                     Start::Hypothesis(head)
@@ -189,11 +206,12 @@ pub fn solve_path(
     let raw = solver.forward_raw(&rows)?;
     let n = waypoints.len();
     let heads = raw.len() / n / DOF;
-    // Candidate c of a waypoint is head c % heads, mirrored when c ≥ heads (`candidates`'
+    // Candidate c of a waypoint is head c % heads, mirrored when c ≥ heads (`candidates_into`'s
     // order), each scored once: its node cost.
     let k = 2 * heads;
     let mut cands = vec![[0.0f32; DOF]; n * k];
     let mut node = vec![0.0f32; n * k];
+    let mut one = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
     let node_cost = |(score, success): (f32, bool)| {
         SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
     };
@@ -202,21 +220,11 @@ pub fn solve_path(
         .zip(raw.chunks_exact(heads * DOF))
         .enumerate()
     {
-        // The mirrored pose's points are the hypothesis's reflected across the base–goal
-        // line (`mirrored`'s axis): no second forward kinematics.
-        let axis = problem.goal.y.atan2(problem.goal.x);
-        let u = problem.goal.normalize_or(Vec2::X);
-        for h in 0..heads {
-            let theta: [f32; DOF] = std::array::from_fn(|j| hyps[h * DOF + j]);
-            let points = arm.joint_positions(&theta);
-            let mirror = mirrored_about(&theta, axis);
-            let reflected = points.map(|q| 2.0 * q.dot(u) * u - q);
-            for (c, theta, points) in [(h, theta, points), (heads + h, mirror, reflected)] {
-                cands[t * k + c] = theta;
-                node[t * k + c] = node_cost(score_and_success_at(
-                    task, &theta, &points, problem, REACH_M,
-                ));
-            }
+        candidates_into(arm, hyps, problem.goal, &mut one);
+        for (c, (theta, points)) in one.iter().enumerate() {
+            cands[t * k + c] = *theta;
+            node[t * k + c] =
+                node_cost(score_and_success_at(task, theta, points, problem, REACH_M));
         }
     }
     let chosen = programme(&cands, &node, k);

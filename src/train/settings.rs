@@ -198,6 +198,17 @@ settings! {
     checkpoint_every: usize,
 }
 
+/// Our presets' base-angle frame: relative to the goal on `p`, whose solutions turn with the
+/// goal about the base (no limits, no obstacles); absolute elsewhere, where it measured no
+/// better (docs/training).
+fn base_angle_of(task: TaskId) -> BaseAngle {
+    if task == TaskId::P {
+        BaseAngle::Goal
+    } else {
+        BaseAngle::Absolute
+    }
+}
+
 impl Settings {
     /// The defaults of `preset` for `task`.
     pub fn preset(preset: Preset, task: TaskId) -> Self {
@@ -238,11 +249,7 @@ impl Settings {
                     depth: 8,
                     width: 100,
                     heads: if task == TaskId::P { 1 } else { 4 },
-                    base_angle: if task == TaskId::P {
-                        BaseAngle::Goal
-                    } else {
-                        BaseAngle::Absolute
-                    },
+                    base_angle: base_angle_of(task),
                 },
                 batch: 256,
                 lr: 1e-3,
@@ -279,6 +286,7 @@ impl Settings {
                     } else {
                         1
                     },
+                    base_angle: base_angle_of(task),
                     ..Architecture::COMPACT
                 },
                 ..Self::preset(Preset::Ours, task)
