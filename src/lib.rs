@@ -47,5 +47,5 @@ pub use path::{
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};
-pub use solver::{Solution, Solver, MAX_OUTPUT_ANGLE};
+pub use solver::{Pick, Solution, Solver, MAX_OUTPUT_ANGLE};
 pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

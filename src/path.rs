@@ -23,7 +23,7 @@ use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
 use crate::obstacle::Circle;
 use crate::refine::{mirrored, mirrored_about, refine, RefineOptions, Start};
-use crate::solver::{Solution, Solver};
+use crate::solver::{Pick, Solution, Solver};
 use crate::task::{Instance, Problem, Task};
 
 /// A change of any joint above this (radians) between two waypoints counts as a jump.
@@ -100,7 +100,9 @@ fn feasible(outcome: &Outcome, refine: Option<&RefineOptions>) -> bool {
 /// with the smallest [`joint_change`] from `previous`; with `refine`, every candidate and
 /// `previous` itself are refined first and the feasible results compete the same way. Only when
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
-/// [`Solver::solve_refined`]).
+/// [`Solver::solve_refined`]). The answer's [`Solution::pick`] says which happened
+/// ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`] whether the network alone's
+/// answer is a mirrored pose.
 pub fn solve_near(
     solver: &Solver,
     problem: &Problem,
@@ -120,14 +122,23 @@ pub fn solve_near(
         if feasible(&s.outcome, refine_with) {
             let d = joint_change(previous, &s.theta);
             if best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, s));
+                best = Some((
+                    d,
+                    Solution {
+                        pick: Pick::Nearest,
+                        ..s
+                    },
+                ));
             }
         }
     };
     match refine_with {
         None => {
             for (c, &(theta, _)) in cands.iter().enumerate() {
-                consider(solver.solution(theta, problem, c % heads));
+                consider(Solution {
+                    mirror: c >= heads,
+                    ..solver.solution(theta, problem, c % heads)
+                });
             }
         }
         Some(options) => {
@@ -142,7 +153,10 @@ pub fn solve_near(
             // The common case of a drag: the last pose refines to a feasible one a small step
             // away, and no other candidate can be nearer by more than that step.
             if r.success && joint_change(previous, &r.theta) <= JUMP_RAD / 10.0 {
-                return Ok(warm);
+                return Ok(Solution {
+                    pick: Pick::Nearest,
+                    ..warm
+                });
             }
             consider(warm);
             for (c, &(theta, _)) in cands.iter().enumerate() {
@@ -234,7 +248,10 @@ pub fn solve_path(
         let theta = cands[t * k + chosen[t]];
         let (head, mirror) = (chosen[t] % heads, chosen[t] >= heads);
         let solution = match refine_with {
-            None => solver.solution(theta, problem, head),
+            None => Solution {
+                mirror,
+                ..solver.solution(theta, problem, head)
+            },
             Some(options) => {
                 let start = if mirror {
                     Start::Mirror(head)
@@ -249,7 +266,10 @@ pub fn solve_path(
             .last()
             .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
         steps.push(PathStep {
-            solution,
+            solution: Solution {
+                pick: Pick::Path,
+                ..solution
+            },
             change,
             unavoidable: false,
         });
@@ -332,6 +352,7 @@ fn bridge_jumps(
     };
     let tracked = |theta: [f32; DOF], k: usize, head: usize| Solution {
         start: Some(Start::Previous),
+        pick: Pick::Path,
         ..solver.solution(theta, &waypoints[k], head)
     };
     // The branch through `pose` over the waypoints `ks` in order, until the path's own pose is

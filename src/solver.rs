@@ -28,6 +28,39 @@ pub struct Solution {
     pub hypotheses: usize,
     /// Where refinement started from, if the angles were refined ([`Solver::refined_solution`]).
     pub start: Option<Start>,
+    /// How the candidate was picked: the best score, the feasible one nearest the previous
+    /// pose, or along a path.
+    pub pick: Pick,
+    /// Whether the angles are hypothesis `head`'s mirrored pose rather than the hypothesis
+    /// itself (the network alone; a refined answer says where it started in `start`).
+    pub mirror: bool,
+}
+
+/// How a [`Solution`]'s candidate was picked among the network's hypotheses (and their
+/// mirrored poses, and their refined versions when refining).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pick {
+    /// The lowest selection score (error + violations): [`Solver::solve`], and
+    /// [`solve_near`](crate::solve_near) when no candidate is feasible.
+    Best,
+    /// The feasible candidate nearest to the previous pose ([`solve_near`](crate::solve_near)).
+    Nearest,
+    /// The path's dynamic programme ([`solve_path`](crate::solve_path)).
+    Path,
+    /// No pick: angles the caller gave, scored ([`Solver::solution`]).
+    Given,
+}
+
+impl Pick {
+    /// One word: `best`, `nearest`, `path` or `given`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pick::Best => "best",
+            Pick::Nearest => "nearest",
+            Pick::Path => "path",
+            Pick::Given => "given",
+        }
+    }
 }
 
 /// A loaded model ready to solve its task.
@@ -123,7 +156,10 @@ impl Solver {
             .zip(raw.chunks_exact(heads * DOF))
             .map(|(problem, hyps)| {
                 let (head, theta) = self.best_head(hyps, problem);
-                self.solution(theta, problem, head)
+                Solution {
+                    pick: Pick::Best,
+                    ..self.solution(theta, problem, head)
+                }
             })
             .collect())
     }
@@ -133,7 +169,8 @@ impl Solver {
         Ok(self.solve_batch(std::slice::from_ref(problem))?[0])
     }
 
-    /// Scores given angles on a problem as a [`Solution`].
+    /// Scores given angles on a problem as a [`Solution`] of hypothesis `head` ([`Pick::Given`],
+    /// not mirrored, not refined).
     pub fn solution(&self, theta: [f32; DOF], problem: &Problem, head: usize) -> Solution {
         let arm = self.arm();
         Solution {
@@ -143,6 +180,8 @@ impl Solver {
             head,
             hypotheses: self.model.meta.architecture.heads,
             start: None,
+            pick: Pick::Given,
+            mirror: false,
         }
     }
 
@@ -151,6 +190,7 @@ impl Solver {
     pub fn refined_solution(&self, refined: &Refined, problem: &Problem) -> Solution {
         Solution {
             start: Some(refined.start),
+            pick: Pick::Best,
             ..self.solution(refined.theta, problem, refined.head.unwrap_or(0))
         }
     }

@@ -787,6 +787,22 @@ impl Solution {
         self.inner.hypotheses
     }
 
+    /// How the answer was picked: `best` (the lowest error + violation score: `solve`,
+    /// `solveRefined`, and `solveNear` when nothing is feasible), `nearest` (`solveNear`: the
+    /// feasible candidate nearest the previous pose), `path` or `given` (`pose`).
+    #[wasm_bindgen(getter)]
+    pub fn pick(&self) -> String {
+        self.inner.pick.name().to_owned()
+    }
+
+    /// Whether the network alone's answer is hypothesis `head`'s mirrored pose (the arm
+    /// reflected across the base–goal line), not the hypothesis itself; a refined answer says
+    /// where it started in `start`.
+    #[wasm_bindgen(getter)]
+    pub fn mirror(&self) -> bool {
+        self.inner.mirror
+    }
+
     /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
     /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
     #[wasm_bindgen(getter)]

@@ -6,8 +6,8 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    joint_change, sample_path, solve_near, solve_path, Arm, Error, Outcome, RefineOptions, Solver,
-    TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS,
+    encode, joint_change, mirrored, sample_path, solve_near, solve_path, Arm, Error, Outcome, Pick,
+    RefineOptions, Solution, Solver, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 
 #[macro_use]
@@ -206,6 +206,107 @@ fn solving_near_a_pose_stays_on_its_branch() {
         );
         assert!(near_jumps <= best_jumps);
     }
+}
+
+/// The network's hypothesis `s.head`, or its mirrored pose when `s.mirror`, for `problem`.
+fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f32; DOF] {
+    let raw = solver
+        .forward_raw(&encode(solver.task(), problem).unwrap())
+        .unwrap();
+    let theta: [f32; DOF] = raw[s.head * DOF..][..DOF].try_into().unwrap();
+    if s.mirror {
+        mirrored(&theta, problem.goal)
+    } else {
+        theta
+    }
+}
+
+/// What the page's readout says (its "Hypothesis" row) comes from `pick` and `mirror`: they
+/// must say how each answer was really chosen, and name the candidate whose angles it has.
+#[test]
+fn every_answer_says_how_it_was_picked() {
+    let arm = Arm::default();
+    for id in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4sArm] {
+        let solver = ours(id);
+        let path = sample_path(solver.task(), &arm, WAYPOINTS, 2001);
+        let (mut nearest, mut not_best, mut mirrors) = (0, 0, 0);
+        let mut prev = solver.solve(&path[0].problem).unwrap().theta;
+        for i in &path[1..] {
+            let p = &i.problem;
+            let best = solver.solve(p).unwrap();
+            assert_eq!((best.pick, best.mirror), (Pick::Best, false), "{id:?}");
+            assert_eq!(best.theta, candidate_of(&solver, p, &best), "{id:?}");
+            let s = solve_near(&solver, p, &prev, None).unwrap();
+            assert_eq!(
+                s.theta,
+                candidate_of(&solver, p, &s),
+                "{id:?}: the named candidate"
+            );
+            if s.outcome.success(REACH_M) && s.pick == Pick::Nearest {
+                nearest += 1;
+                not_best += usize::from(s.theta != best.theta);
+                mirrors += usize::from(s.mirror);
+            } else {
+                assert_eq!(
+                    s, best,
+                    "{id:?}: nothing feasible falls back to the best score"
+                );
+            }
+            let r = solve_near(&solver, p, &prev, Some(&RefineOptions::NETWORK)).unwrap();
+            assert!(matches!(r.pick, Pick::Nearest | Pick::Best), "{id:?}");
+            assert!(
+                r.start.is_some() && !r.mirror,
+                "{id:?}: refined, the start says"
+            );
+            prev = s.theta;
+        }
+        report!(
+            "pick {}: {nearest} of {} drag steps nearest the last pose, {not_best} of them not the best-scoring hypothesis, {mirrors} mirrored",
+            id.name(),
+            WAYPOINTS - 1
+        );
+        assert!(
+            nearest > WAYPOINTS / 2,
+            "{id:?}: a drag mostly continues its branch"
+        );
+        let problems: Vec<_> = path.iter().map(|i| i.problem.clone()).collect();
+        let mut path_mirrors = 0;
+        for refine in [None, Some(&RefineOptions::NETWORK)] {
+            for (step, p) in solve_path(&solver, &problems, refine)
+                .unwrap()
+                .iter()
+                .zip(&problems)
+            {
+                assert_eq!(step.solution.pick, Pick::Path, "{id:?}");
+                if refine.is_none() {
+                    let c = candidate_of(&solver, p, &step.solution);
+                    assert_eq!(step.solution.theta, c, "{id:?}: the path's candidate");
+                    path_mirrors += usize::from(step.solution.mirror);
+                }
+            }
+        }
+        report!(
+            "pick {}: the path takes {path_mirrors} mirrored poses",
+            id.name()
+        );
+        let given = solver.solution([0.1, 0.2, 0.3], &problems[0], 0);
+        assert_eq!((given.pick, given.mirror), (Pick::Given, false));
+    }
+    // On `p` (no limits, no obstacles) a reached hypothesis's mirror image reaches too: from a
+    // pose on the mirrored branch, the nearest feasible candidate is that mirror.
+    let solver = ours(TaskId::P);
+    let mut mirrors = 0;
+    for i in solver.task().sample_many(&arm, 50, 7) {
+        let best = solver.solve(&i.problem).unwrap();
+        if best.outcome.success(REACH_M / 2.0) {
+            let previous = mirrored(&best.theta, i.problem.goal);
+            let s = solve_near(&solver, &i.problem, &previous, None).unwrap();
+            assert_eq!((s.pick, s.mirror, s.head), (Pick::Nearest, true, best.head));
+            assert_eq!(s.theta, candidate_of(&solver, &i.problem, &s));
+            mirrors += 1;
+        }
+    }
+    assert!(mirrors > 40, "p reaches most goals: {mirrors} of 50");
 }
 
 #[test]

@@ -296,6 +296,17 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert_eq!(alone.hypotheses(), s.heads(), "{task}");
             assert!(alone.head() < alone.hypotheses(), "{task}");
             assert_eq!(alone.start(), None, "{task}");
+            assert_eq!(
+                (alone.pick().as_str(), alone.mirror()),
+                ("best", false),
+                "{task}"
+            );
+            assert_eq!(refined.pick(), "best", "{task}");
+            let near = s.solve_near(x, y, &triples, &alone.theta(), false).unwrap();
+            if alone.feasible() && alone.error() < 0.01 {
+                assert_eq!(near.pick(), "nearest", "{task}: near its own pose, itself");
+                assert_eq!(near.theta(), alone.theta(), "{task}");
+            }
             // The refined answer keeps the network's choice as its head.
             assert_eq!(refined.head(), alone.head(), "{task}");
             let (kind, index) = (
@@ -378,6 +389,7 @@ fn poses_and_hypotheses_match_the_solution() {
             assert_eq!(pose.link_collision(), alone.link_collision(), "{task}");
             assert_eq!(pose.crossings(), alone.crossings(), "{task}");
             assert_eq!(pose.whole_arm_free(), alone.whole_arm_free(), "{task}");
+            assert_eq!(pose.pick(), "given", "{task}: a pose is scored, not picked");
             let hyps = s.hypothesis_points(x, y, &triples).unwrap();
             assert_eq!(hyps.len(), s.heads() * 2 * DOF, "{task}");
             let chosen = &hyps[alone.head() * 2 * DOF..(alone.head() + 1) * 2 * DOF];

@@ -222,18 +222,28 @@ async function demo(browser, url) {
     let prev = (await data(page, EL)).theta.split(',').map(Number);
     let flips = 0;
     let largest = 0;
+    let nearest = 0;
+    let untrue = 0;
     for (let k = 1; k <= 60; k += 1) {
       const c = await client(page, EL, ...at(k));
       await page.mouse.move(c.x, c.y);
       await frames(page);
-      const theta = (await data(page, EL)).theta.split(',').map(Number);
+      const d = await data(page, EL);
+      const theta = d.theta.split(',').map(Number);
+      // The hypothesis row says how the arm was picked: nearest the last pose while dragging.
+      const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
+      nearest += d.pick === 'nearest' ? 1 : 0;
+      const says = headText.includes('nearest the last pose') ? 'nearest' : headText.includes('lowest error') ? 'best' : '?';
+      untrue += says === (refine ? d.networkPick : d.pick) ? 0 : 1; // the row names the network's pick
       const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
       largest = Math.max(largest, change);
       flips += change > 0.5 ? 1 : 0;
       prev = theta;
     }
     await page.mouse.up();
-    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad`);
+    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose`);
+    check(nearest >= 50, `while dragging the arm is the feasible pose nearest the last one (${nearest} of 60 frames)`);
+    check(untrue === 0, `the hypothesis row says how each frame's arm was picked (${untrue} of 60 frames say otherwise)`);
     // Refined, a continuous feasible answer exists at every step: no flip at all. The network
     // alone flips only where none of its feasible hypotheses continues the branch (the issue
     // measured 35 of 60 before continuity); a regression toward that fails here.

@@ -36,10 +36,17 @@ test('a link through an obstacle is named, never "all satisfied", under either m
   assert.deepEqual(crossingTexts([1, 1, 0, 0, 0, 1], 0, 0), ['links 1, 2 and 3 cross the shelf']);
 });
 
-test('hypothesis: the chosen head of the heads, the refinement start named apart', () => {
+test('hypothesis: the chosen head of the heads, why it was picked, the refinement start named apart', () => {
   assert.equal(hypothesisText(1, 4), '2 of 4 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(1, 2, 'mirror of hypothesis 2'), '2 of 2 (the one with the lowest error + violation score); refined from mirror of hypothesis 2');
   assert.equal(hypothesisText(0, 1, undefined), '1 of 1 (the one with the lowest error + violation score)');
+  // During a drag the core picks the feasible candidate nearest the last pose, possibly a
+  // hypothesis's mirrored pose: the row says so rather than claiming the best score.
+  assert.equal(hypothesisText(2, 4, undefined, 'nearest'), '3 of 4 (the feasible one nearest the last pose)');
+  assert.equal(hypothesisText(2, 4, undefined, 'nearest', true), '3 of 4, mirrored (the feasible one nearest the last pose)');
+  assert.equal(hypothesisText(0, 4, 'the previous pose', 'nearest'), '1 of 4 (the feasible one nearest the last pose); refined from the previous pose');
+  assert.equal(hypothesisText(1, 4, undefined, 'best', false), '2 of 4 (the one with the lowest error + violation score)');
+  assert.equal(hypothesisText(1, 4, undefined, 'given'), '2 of 4', 'no pick: no reason claimed');
 });
 
 test('time, other arms and the model line', () => {

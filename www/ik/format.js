@@ -59,12 +59,23 @@ export function violationText(sol, { nStatic = 0, nDynamic = Infinity, collision
   return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
 }
 
+/** Why the core picked a candidate, by its `Solution.pick`. */
+const PICKED = {
+  best: 'the one with the lowest error + violation score',
+  nearest: 'the feasible one nearest the last pose',
+  path: 'chosen along the path',
+};
+
 /**
  * The hypothesis readout: `head` is the network's chosen hypothesis (0-based, below `heads`);
- * `start` the refinement's start as the core words it ("mirror of hypothesis 2"), when refined.
+ * `start` the refinement's start as the core words it ("mirror of hypothesis 2"), when refined;
+ * `pick` how the core picked it (`Solution.pick`: best score, or nearest the last pose during a
+ * drag) and `mirror` whether the network alone's answer is that hypothesis's mirrored pose.
  */
-export function hypothesisText(head, heads, start) {
-  const chosen = `${head + 1} of ${heads} (the one with the lowest error + violation score)`;
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false) {
+  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}`;
+  const why = PICKED[pick];
+  const chosen = why ? `${which} (${why})` : which;
   return start === undefined ? chosen : `${chosen}; refined from ${start}`;
 }
 

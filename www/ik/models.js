@@ -105,6 +105,8 @@ export function plainSolution(s, head = s.head) {
     feasible: s.feasible,
     head,
     start: s.start,
+    pick: s.pick,
+    mirror: s.mirror,
   };
   s.free();
   return out;

@@ -46,7 +46,8 @@ export function renderFrame(ui, f) {
   // One head has nothing to choose; with refinement the row says where it started. The
   // hypothesis is the network's (netSol), not the refinement's start index.
   ui.headRows.forEach((e) => (e.hidden = f.heads < 2 && !netSol));
-  ui.r.head.textContent = hypothesisText((netSol ?? sol).head, f.heads, sol.start);
+  const network = netSol ?? sol;
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
@@ -96,16 +97,19 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   d.selected = String(scene.selected);
   d.refined = String(!!netSol);
   d.head = String(sol.head);
+  d.pick = String(sol.pick);
   if (netSol) {
     d.start = String(sol.start);
     d.networkEeX = netSol.points[4].toFixed(4);
     d.networkEeY = netSol.points[5].toFixed(4);
     d.networkError = netSol.error.toFixed(5);
+    d.networkPick = String(netSol.pick);
   } else {
     delete d.start;
     delete d.networkEeX;
     delete d.networkEeY;
     delete d.networkError;
+    delete d.networkPick;
   }
   pair(d, 'compare', ghostSol);
 }
