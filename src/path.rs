@@ -89,10 +89,6 @@ fn candidates_into(arm: &Arm, hyps: &[f32], goal: Vec2, out: &mut [Candidate]) {
 /// A candidate's angles and its points (p1, p2, end effector).
 type Candidate = ([f32; DOF], [Vec2; DOF]);
 
-fn feasible(outcome: &Outcome, refine: Option<&RefineOptions>) -> bool {
-    outcome.success(refine.map_or(REACH_M, |o| o.tolerance_m))
-}
-
 /// Solves `problem` preferring the pose nearest to `previous` (radians).
 ///
 /// Among the network's feasible hypotheses and their mirrored poses (feasible: error below
@@ -117,67 +113,97 @@ pub fn solve_near(
     let heads = hyps.len() / DOF;
     let mut cands = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * heads];
     candidates_into(solver.arm(), &hyps, problem.goal, &mut cands);
+    match refine_with {
+        None => Ok(nearest_candidate(solver, problem, previous, &cands)),
+        Some(options) => nearest_refined(solver, problem, previous, &cands, options),
+    }
+}
+
+/// [`solve_near`] without refinement: candidates scored from the points [`candidates_into`]
+/// already has, and only the answer made a [`Solution`]. The fallback is [`Solver::solve`]'s
+/// pick, the first head of least score.
+fn nearest_candidate(
+    solver: &Solver,
+    problem: &Problem,
+    previous: &[f32; DOF],
+    cands: &[Candidate],
+) -> Solution {
+    let heads = cands.len() / 2;
+    // (joint change, candidate) of the nearest feasible one, (score, head) of the best head.
+    let mut near: Option<(f32, usize)> = None;
+    let mut top: Option<(f32, usize)> = None;
+    for (c, (theta, points)) in cands.iter().enumerate() {
+        let (score, success) = score_and_success_at(solver.task(), theta, points, problem, REACH_M);
+        let d = joint_change(previous, theta);
+        if success && near.is_none_or(|(bd, _)| d < bd) {
+            near = Some((d, c));
+        }
+        if c < heads && top.is_none_or(|(bs, _)| score < bs) {
+            top = Some((score, c));
+        }
+    }
+    let (pick, c) = near
+        .map(|(_, c)| (Pick::Nearest, c))
+        .or(top.map(|(_, c)| (Pick::Best, c)))
+        .expect("invariant: a model has at least one head");
+    Solution {
+        pick,
+        mirror: c >= heads,
+        ..solver.solution(cands[c].0, problem, c % heads)
+    }
+}
+
+/// [`solve_near`] with refinement: the previous pose refined first (a drag's common case ends
+/// there), then every candidate; the feasible result nearest to `previous`, else
+/// [`Solver::solve_refined`].
+fn nearest_refined(
+    solver: &Solver,
+    problem: &Problem,
+    previous: &[f32; DOF],
+    cands: &[Candidate],
+    options: &RefineOptions,
+) -> Result<Solution> {
+    let heads = cands.len() / 2;
+    let quick = options.without_restarts();
+    let (task, arm) = (solver.task(), solver.arm());
     let mut best: Option<(f32, Solution)> = None;
     let mut consider = |s: Solution| {
-        if feasible(&s.outcome, refine_with) {
+        if s.outcome.success(options.tolerance_m) {
             let d = joint_change(previous, &s.theta);
             if best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((
-                    d,
-                    Solution {
-                        pick: Pick::Nearest,
-                        ..s
-                    },
-                ));
+                best = Some((d, s));
             }
         }
     };
-    match refine_with {
-        None => {
-            for (c, &(theta, _)) in cands.iter().enumerate() {
-                consider(Solution {
-                    mirror: c >= heads,
-                    ..solver.solution(theta, problem, c % heads)
-                });
-            }
-        }
-        Some(options) => {
-            let quick = options.without_restarts();
-            let task = solver.task();
-            let arm = solver.arm();
-            let r = refine(task, arm, problem, &[*previous], &quick)?;
-            let warm = Solution {
-                start: Some(Start::Previous),
-                ..solver.solution(r.theta, problem, 0)
-            };
-            // The common case of a drag: the last pose refines to a feasible one a small step
-            // away, and no other candidate can be nearer by more than that step.
-            if r.success && joint_change(previous, &r.theta) <= JUMP_RAD / 10.0 {
-                return Ok(Solution {
-                    pick: Pick::Nearest,
-                    ..warm
-                });
-            }
-            consider(warm);
-            for (c, &(theta, _)) in cands.iter().enumerate() {
-                let r = refine(task, arm, problem, &[theta], &quick)?;
-                let head = c % heads;
-                let start = if c >= heads {
-                    Start::Mirror(head)
-                } else {
-                    Start::Hypothesis(head)
-                };
-                consider(Solution {
-                    start: Some(start),
-                    ..solver.solution(r.theta, problem, head)
-                });
-            }
-        }
+    let r = refine(task, arm, problem, &[*previous], &quick)?;
+    let warm = Solution {
+        start: Some(Start::Previous),
+        pick: Pick::Nearest,
+        ..solver.solution(r.theta, problem, 0)
+    };
+    // The common case of a drag: the last pose refines to a feasible one a small step away,
+    // and no other candidate can be nearer by more than that step.
+    if r.success && joint_change(previous, &r.theta) <= JUMP_RAD / 10.0 {
+        return Ok(warm);
     }
-    match (best, refine_with) {
-        (Some((_, s)), _) => Ok(s),
-        (None, None) => solver.solve(problem),
-        (None, Some(options)) => {
+    consider(warm);
+    for (c, &(theta, _)) in cands.iter().enumerate() {
+        let r = refine(task, arm, problem, &[theta], &quick)?;
+        let head = c % heads;
+        let start = if c >= heads {
+            Start::Mirror(head)
+        } else {
+            Start::Hypothesis(head)
+        };
+        consider(Solution {
+            start: Some(start),
+            pick: Pick::Nearest,
+            ..solver.solution(r.theta, problem, head)
+        });
+    }
+    match best {
+        Some((_, s)) => Ok(s),
+        None => {
             let r = solver.solve_refined(problem, options)?;
             Ok(solver.refined_solution(&r, problem))
         }

@@ -457,6 +457,11 @@ export class IkDemo extends Base {
     return this.viewport().toClient(x, y);
   }
 
+  /** Whether the next frame solves from this frame's pose (`solveNear`): off a path, not step by step. */
+  carriesPose() {
+    return !!this.sol && !this.path.active && !(this.refining && this.ui.steps.toggle.checked);
+  }
+
   /** Milliseconds of work (solve + draw) of each recent frame; a test hook. */
   frameTimes() {
     return [...this.work];

@@ -241,6 +241,10 @@ async function demo(browser, url) {
       prev = theta;
     }
     await page.mouse.up();
+    // Once the drag rests, the solve-time row times what its frames ran: solveNear from the pose.
+    const timeRow = () => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent;
+    const timedNear = await eventually(page, () => /µs per solve \(.*from the last pose\)/.test(document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent));
+    check(timedNear, `the solve-time row times the drag's solve, from the last pose: "${await page.evaluate(timeRow)}"`);
     console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose`);
     check(nearest >= 50, `while dragging the arm is the feasible pose nearest the last one (${nearest} of 60 frames)`);
     check(untrue === 0, `the hypothesis row says how each frame's arm was picked (${untrue} of 60 frames say otherwise)`);

@@ -53,6 +53,10 @@ test('time, other arms and the model line', () => {
   assert.equal(timeText(null, false), 'measuring…');
   assert.equal(timeText({ us: 12.94, n: 640, ms: 8.28 }, false), '12.9 µs per solve: 640 solves timed in 8 ms');
   assert.equal(timeText({ us: 140.2, n: 64, ms: 8.97 }, true), '140 µs per solve (network + refinement): 64 solves timed in 9 ms');
+  // What a drag's next frame runs: solveNear from the arm's pose.
+  assert.equal(timeText({ us: 14.1, n: 576, ms: 8.1, near: true }, false), '14.1 µs per solve (from the last pose): 576 solves timed in 8 ms');
+  assert.equal(timeText({ us: 40.2, n: 208, ms: 8.4, near: true }, true), '40.2 µs per solve (network + refinement, from the last pose): 208 solves timed in 8 ms');
+  assert.equal(timeText(null, true), 'measuring… (network + refinement)');
   assert.equal(otherText({ error: 0.0942, feasible: false }), '9.4 cm, breaks a constraint');
   assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
   assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');

@@ -80,11 +80,13 @@ export function hypothesisText(head, heads, start, pick = 'best', mirror = false
 }
 
 /**
- * The solve time: `timed` is `{ us, n, ms }` from a batch of repeated solves (models.js
- * timing.js timeSolves), or null before the first batch (then no number is shown).
+ * The solve time: `timed` is `{ us, n, ms, near }` from a batch of repeated solves (timing.js
+ * timeSolves; `near`: `solveNear` from the arm's pose, what a drag's next frame runs), or null
+ * before the first batch (then no number is shown).
  */
 export function timeText(timed, refined) {
-  const what = refined ? ' (network + refinement)' : '';
+  const parts = [refined && 'network + refinement', timed?.near && 'from the last pose'].filter(Boolean);
+  const what = parts.length ? ` (${parts.join(', ')})` : '';
   if (!timed) return `measuring…${what}`;
   const us = timed.us >= 100 ? timed.us.toFixed(0) : timed.us.toFixed(1);
   return `${us} µs per solve${what}: ${timed.n} solves timed in ${timed.ms.toFixed(0)} ms`;

@@ -9,10 +9,14 @@ const TIME_IDLE_MS = 250; // the solve time is measured once the scene has reste
  * The time of one solve (µs), measured truly: the same solve repeated until at least `minMs` of
  * wall time has passed, so a coarse `performance.now()` (pages that are not cross-origin
  * isolated get 0.1–1 ms steps) still gives a per-solve figure within a few per cent.
- * `{ us, n, ms }`.
+ * With `previous` (the arm's pose) it times what the next frame of a drag runs, `solveNear`
+ * from that pose; without, `solve` (or `solveRefined`). `{ us, n, ms, near }`.
  */
-export function timeSolves(solver, goal, obstacles, refined, minMs = 8, maxN = 4000) {
-  const call = refined ? () => solver.solveRefined(goal[0], goal[1], obstacles).free() : () => solver.solve(goal[0], goal[1], obstacles).free();
+export function timeSolves(solver, goal, obstacles, refined, previous = null, minMs = 8, maxN = 4000) {
+  const [x, y] = goal;
+  const call = previous
+    ? () => solver.solveNear(x, y, obstacles, previous, refined).free()
+    : refined ? () => solver.solveRefined(x, y, obstacles).free() : () => solver.solve(x, y, obstacles).free();
   call();
   let n = 0;
   const t0 = performance.now();
@@ -22,12 +26,14 @@ export function timeSolves(solver, goal, obstacles, refined, minMs = 8, maxN = 4
     n += 16;
     ms = performance.now() - t0;
   }
-  return { us: (1000 * ms) / n, n, ms };
+  return { us: (1000 * ms) / n, n, ms, near: !!previous };
 }
 
 /**
  * Times a batch of solves of the element's current scene (`el.primary.solver`, `el.scene`,
- * `el.refining`) once it has rested TIME_IDLE_MS, into `el.timed`, then redraws.
+ * `el.refining`) once it has rested TIME_IDLE_MS, into `el.timed`, then redraws. The solve
+ * timed is the one the next frame runs: from the arm's pose (`el.sol`) when frames carry it
+ * over (`el.carriesPose()`), else from scratch.
  */
 export function timeWhenRested(el) {
   clearTimeout(el.timer);
@@ -36,7 +42,8 @@ export function timeWhenRested(el) {
     if (!el.primary || !el.isConnected) return;
     const { scene } = el;
     try {
-      el.timed = timeSolves(el.primary.solver, scene.goal, scene.obstacles(), el.refining);
+      const previous = el.carriesPose() ? el.sol.theta : null;
+      el.timed = timeSolves(el.primary.solver, scene.goal, scene.obstacles(), el.refining, previous);
     } catch {
       el.timed = null;
     }
