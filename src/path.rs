@@ -301,7 +301,7 @@ pub fn solve_path(
         });
     }
     if let Some(options) = refine_with {
-        bridge_jumps(solver, waypoints, &mut steps, options)?;
+        bridge_jumps(solver, waypoints, &mut steps, (&cands, k), options)?;
     }
     // The programme took every jump it could avoid among the candidates (and, refining, the
     // bridges every one they could), so a jump left is one it could not.
@@ -360,15 +360,18 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// network's candidates missed: from the pose before a jump, track forward (each waypoint
 /// refined from the previous tracked pose) until the path rejoins or ends; failing that, track
 /// backward from the pose after the jump until it rejoins or reaches the path's start; failing
-/// that, take the other side of the arm: mirror the pose after the jump and track that branch
-/// both ways until it rejoins the path or reaches its ends (for where the side of the arm the
-/// path is on, elbow up or down, cannot continue). A tracked pose must succeed and
-/// move at most [`JUMP_RAD`] from its neighbour; a bridge that cannot is dropped and the jump
-/// stays.
+/// that, seed another branch and track it both ways until it rejoins the path or reaches its
+/// ends: first the mirror of the pose after the jump (for where the side of the arm the path
+/// is on, elbow up or down, cannot continue), then each of the network's candidates (`cands`,
+/// `k` per waypoint) at the waypoints either side of the jump, refined (for where the path
+/// rides a joint limit into a dead end and no neighbour's pose leads out). A tracked pose must
+/// succeed and move at most [`JUMP_RAD`] from its neighbour; a bridge that cannot is dropped
+/// and the jump stays.
 fn bridge_jumps(
     solver: &Solver,
     waypoints: &[Problem],
     steps: &mut [PathStep],
+    (cands, k): (&[[f32; DOF]], usize),
     options: &RefineOptions,
 ) -> Result<()> {
     let quick = options.without_restarts();
@@ -412,16 +415,24 @@ fn bridge_jumps(
         if bridge.is_none() {
             bridge = walk(steps[t].solution.theta, &mut (0..t).rev(), steps)?;
         }
-        if bridge.is_none() {
-            let mirror = mirrored(&steps[t].solution.theta, waypoints[t].goal);
-            if let Some(seed) = refined(mirror, t)? {
-                let back = walk(seed, &mut (0..t).rev(), steps)?;
-                let ahead = walk(seed, &mut (t + 1..n), steps)?;
-                if let (Some(mut back), Some(ahead)) = (back, ahead) {
-                    back.push((t, tracked(seed, t, steps[t].solution.head)));
-                    back.extend(ahead);
-                    bridge = Some(back);
-                }
+        // Another branch through the jump, tracked both ways from a seed: the mirror of the
+        // pose after the jump, then each candidate of the waypoints either side, refined.
+        let seeds = std::iter::once((t, mirrored(&steps[t].solution.theta, waypoints[t].goal)))
+            .chain((0..k).map(|c| (t, cands[t * k + c])))
+            .chain((0..k).map(|c| (t - 1, cands[(t - 1) * k + c])));
+        for (at, from) in seeds {
+            if bridge.is_some() {
+                break;
+            }
+            let Some(seed) = refined(from, at)? else {
+                continue;
+            };
+            let back = walk(seed, &mut (0..at).rev(), steps)?;
+            let ahead = walk(seed, &mut (at + 1..n), steps)?;
+            if let (Some(mut back), Some(ahead)) = (back, ahead) {
+                back.push((at, tracked(seed, at, steps[at].solution.head)));
+                back.extend(ahead);
+                bridge = Some(back);
             }
         }
         for (k, s) in bridge.into_iter().flatten() {

@@ -208,6 +208,31 @@ fn solving_near_a_pose_stays_on_its_branch() {
     }
 }
 
+/// Paths of `p-jl-shelf-arm` (from a 200-path sample, `trainer path-bench --paths 200 --seed
+/// 5000`) where a refined path rode a joint limit into a dead end and a bridge from the
+/// neighbours' poses or the mirror could not lead out (2 jumps each); seeded from the network's
+/// candidates either side of the jump, the bridges find a branch through.
+#[test]
+fn bridges_seeded_from_the_candidates_lead_out_of_a_joint_limits_dead_end() {
+    let solver = ours(TaskId::PJlShelfArm);
+    // Seed 5182 (one jump before) is bridged natively, but in wasm, whose float functions round
+    // differently, the seeds' refinements there do not lead through and its jump stays.
+    for seed in [5005, 5124] {
+        let steps = solve_path(
+            &solver,
+            &problems(&solver, seed),
+            Some(&RefineOptions::NETWORK),
+        )
+        .unwrap();
+        let jumps = steps.iter().filter(|s| s.change > JUMP_RAD).count();
+        assert_eq!(jumps, 0, "seed {seed}: refined path jumps");
+        assert!(
+            steps.iter().all(|s| s.solution.outcome.success(1e-3)),
+            "seed {seed}"
+        );
+    }
+}
+
 /// The network's hypothesis `s.head`, or its mirrored pose when `s.mirror`, for `problem`.
 fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f32; DOF] {
     let raw = solver
