@@ -85,6 +85,50 @@ impl Arm {
         self.joint_positions(theta)[DOF - 1]
     }
 
+    /// The poses that put the end effector on `goal` with joint `joint` held at `angle`
+    /// (radians): the other two joints by the closed-form two-link solution, one pose per bend
+    /// of that two-link arm; `None` where the goal is beyond its reach (or `joint` is not one).
+    /// Angles are wrapped into [-π, π]. A path that rides a joint limit moves on such poses.
+    ///
+    /// ```
+    /// let arm = ldl_ik::Arm::default();
+    /// let goal = glam::Vec2::new(1.2, 1.5);
+    /// for pose in arm.with_joint_at(2, -2.0, goal).unwrap() {
+    ///     assert_eq!(pose[2], -2.0);
+    ///     assert!((arm.end_effector(&pose) - goal).length() < 1e-5);
+    /// }
+    /// ```
+    pub fn with_joint_at(&self, joint: usize, angle: f32, goal: Vec2) -> Option<[[f32; DOF]; 2]> {
+        let [l0, l1, l2] = self.lengths;
+        let (c, s) = (angle.cos(), angle.sin());
+        // Two links in a row held rigid act as one, `v` from its start to its end.
+        let rigid = |first: f32, second: f32| Vec2::new(first + second * c, second * s);
+        let solve = |a: f32, b: f32, target: Vec2, pose: &dyn Fn(f32, f32) -> [f32; DOF]| {
+            two_link(a, b, target).map(|o| o.map(|(first, bend)| pose(first, bend).map(wrap_angle)))
+        };
+        match joint {
+            0 => {
+                let local = Vec2::from_angle(-angle).rotate(goal - l0 * Vec2::from_angle(angle));
+                solve(l1, l2, local, &|first, bend| [angle, first, bend])
+            }
+            1 => {
+                let v = rigid(l0, l1);
+                let offset = v.y.atan2(v.x);
+                solve(v.length(), l2, goal, &|first, bend| {
+                    [first - offset, angle, bend + offset - angle]
+                })
+            }
+            2 => {
+                let v = rigid(l1, l2);
+                let offset = v.y.atan2(v.x);
+                solve(l0, v.length(), goal, &|first, bend| {
+                    [first, bend - offset, angle]
+                })
+            }
+            _ => None,
+        }
+    }
+
     /// The checked points of [`Arm::joint_positions`] and their Jacobians (metres per radian):
     /// `jacobians[i][j] = ∂p_i/∂θ_j`, zero for `j > i`.
     ///
@@ -138,11 +182,61 @@ fn upper_ones(dev: &Device) -> Result<Tensor> {
     Ok(Tensor::new(&u, dev)?)
 }
 
+/// A two-link arm (lengths `a`, `b`, base at the origin) reaching `target`: per bend, the
+/// first link's angle and the relative bend, both bends; `None` beyond its reach.
+fn two_link(a: f32, b: f32, target: Vec2) -> Option<[(f32, f32); 2]> {
+    let cos = (target.length_squared() - a * a - b * b) / (2.0 * a * b);
+    if !(a > 0.0 && b > 0.0 && (-1.0..=1.0).contains(&cos)) {
+        return None;
+    }
+    let direction = target.y.atan2(target.x);
+    Some([1.0f32, -1.0].map(|side| {
+        let bend = side * cos.acos();
+        (direction - (b * bend.sin()).atan2(a + b * bend.cos()), bend)
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use std::f32::consts::{PI, TAU};
 
-    use super::wrap_angle;
+    use glam::Vec2;
+
+    use super::{wrap_angle, Arm, DOF};
+
+    #[test]
+    fn a_joint_held_at_an_angle_leaves_two_poses_that_reach_the_goal() {
+        let arm = Arm::new([1.0, 0.8, 0.6]);
+        let mut found = 0;
+        for i in 0..200 {
+            let goal = 2.3 * Vec2::from_angle(i as f32 * 0.37) * ((i % 10) as f32 / 10.0 + 0.05);
+            for joint in 0..DOF {
+                for angle in [-2.0f32, -0.4, 0.9, 2.0] {
+                    let poses = arm.with_joint_at(joint, angle, goal);
+                    for pose in poses.into_iter().flatten() {
+                        assert!(
+                            (pose[joint] - angle).abs() < 1e-6,
+                            "{joint} {angle}: {pose:?}"
+                        );
+                        let miss = (arm.end_effector(&pose) - goal).length();
+                        assert!(
+                            miss < 1e-4,
+                            "{joint} {angle} {goal}: {pose:?} misses by {miss}"
+                        );
+                        assert!(pose.iter().all(|a| (-PI..=PI).contains(a)));
+                        found += 1;
+                    }
+                    if let Some([a, b]) = poses {
+                        assert!(a != b || goal.length() < 1e-3, "two bends, two poses");
+                    }
+                }
+            }
+        }
+        assert!(found > 2000, "most goals are in reach: {found} poses");
+        // Beyond the reach of the links left free: none.
+        assert_eq!(arm.with_joint_at(0, 0.0, Vec2::new(-3.0, 0.0)), None);
+        assert_eq!(arm.with_joint_at(3, 0.0, Vec2::new(1.0, 0.0)), None);
+    }
 
     #[test]
     fn wrap_angle_turns_by_whole_turns_into_the_range() {

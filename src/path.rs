@@ -17,7 +17,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{wrap_angle, Arm, DOF};
-use crate::constraint::score_and_success_at;
+use crate::constraint::{score_and_success, score_and_success_at};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -214,7 +214,9 @@ fn nearest_refined(
 /// candidates (hypotheses and their mirrored poses), minimising joint motion with feasibility
 /// first and jumps (changes above [`JUMP_RAD`]) second; then, with `refine`, refines each
 /// waypoint warm-started from the chosen candidate and from the previous waypoint's refined
-/// pose, keeping the feasible one nearest to the previous pose.
+/// pose, keeping the feasible one nearest to the previous pose, bridges the jumps left
+/// (`bridge_jumps`), and if any still remains solves the path again over refined candidates
+/// (`refined_programme`), keeping that if it jumps less and fails no more waypoints.
 ///
 /// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
 ///
@@ -252,9 +254,6 @@ pub fn solve_path(
     let mut cands = vec![[0.0f32; DOF]; n * k];
     let mut node = vec![0.0f32; n * k];
     let mut one = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
-    let node_cost = |(score, success): (f32, bool)| {
-        SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
-    };
     for (t, (problem, hyps)) in waypoints
         .iter()
         .zip(raw.chunks_exact(heads * DOF))
@@ -302,11 +301,112 @@ pub fn solve_path(
     }
     if let Some(options) = refine_with {
         bridge_jumps(solver, waypoints, &mut steps, (&cands, k), options)?;
+        let tally = |steps: &[PathStep]| {
+            let jumps = steps.iter().filter(|s| s.change > JUMP_RAD).count();
+            let failed = steps
+                .iter()
+                .filter(|s| !s.solution.outcome.success(options.tolerance_m))
+                .count();
+            (jumps, failed)
+        };
+        let (jumps, failed) = tally(&steps);
+        if jumps > 0 {
+            let again = refined_programme(solver, waypoints, (&cands, k), options)?;
+            let (jumps_again, failed_again) = tally(&again);
+            if jumps_again < jumps && failed_again <= failed {
+                steps = again;
+            }
+        }
     }
     // The programme took every jump it could avoid among the candidates (and, refining, the
     // bridges every one they could), so a jump left is one it could not.
     for s in &mut steps {
         s.unavoidable = s.change > JUMP_RAD;
+    }
+    Ok(steps)
+}
+
+/// A candidate's cost in the programme, from its selection score and whether it succeeds.
+fn node_cost((score, success): (f32, bool)) -> f32 {
+    SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
+}
+
+/// The programme again, over refined candidates, for a path that still jumps after the
+/// bridges: at every waypoint each of the network's candidates (`cands`, `k` per waypoint) and,
+/// on a task with joint limits, each pose with one joint at a limit ([`Arm::with_joint_at`],
+/// both bends), refined. The limit poses find the motions that ride a joint limit, where
+/// tracking pose by pose slides off the limit into a dead end (`p-jl-4s`'s last jumps on 200
+/// unseen paths, README). Up to `k` + 12 refinements a waypoint, so only where jumps remain.
+fn refined_programme(
+    solver: &Solver,
+    waypoints: &[Problem],
+    (cands, k): (&[[f32; DOF]], usize),
+    options: &RefineOptions,
+) -> Result<Vec<PathStep>> {
+    let (task, arm) = (solver.task(), solver.arm());
+    let quick = options.without_restarts();
+    let heads = k / 2;
+    let limits: Vec<(usize, f32)> = task
+        .joint_limit()
+        .map(|max| (0..DOF).flat_map(|j| [(j, max), (j, -max)]).collect())
+        .unwrap_or_default();
+    let slots = k + 2 * limits.len();
+    let n = waypoints.len();
+    let mut poses = vec![[0.0f32; DOF]; n * slots];
+    // A limit pose beyond the goal's reach stays at infinite cost: the programme never takes it.
+    let mut node = vec![f32::INFINITY; n * slots];
+    let mut starts = vec![Start::Previous; n * slots];
+    for (t, problem) in waypoints.iter().enumerate() {
+        let network = (0..k).map(|c| {
+            let start = if c >= heads {
+                Start::Mirror(c % heads)
+            } else {
+                Start::Hypothesis(c)
+            };
+            (Some(cands[t * k + c]), start)
+        });
+        let at_limits = limits.iter().flat_map(|&(j, angle)| {
+            let both = arm.with_joint_at(j, angle, problem.goal);
+            [0, 1].map(|bend| (both.map(|p| p[bend]), Start::JointLimit(j)))
+        });
+        for (slot, (from, start)) in network.chain(at_limits).enumerate() {
+            let i = t * slots + slot;
+            starts[i] = start;
+            poses[i] = cands[t * k];
+            if let Some(from) = from {
+                let r = refine(task, arm, problem, &[from], &quick)?;
+                poses[i] = r.theta;
+                node[i] = node_cost(score_and_success(
+                    task,
+                    arm,
+                    &r.theta,
+                    problem,
+                    options.tolerance_m,
+                ));
+            }
+        }
+    }
+    let chosen = programme(&poses, &node, slots);
+    let mut steps: Vec<PathStep> = Vec::with_capacity(n);
+    for (t, problem) in waypoints.iter().enumerate() {
+        let i = t * slots + chosen[t];
+        let head = match starts[i] {
+            Start::Hypothesis(h) | Start::Mirror(h) => h,
+            _ => 0,
+        };
+        let solution = Solution {
+            start: Some(starts[i]),
+            pick: Pick::Path,
+            ..solver.solution(poses[i], problem, head)
+        };
+        let change = steps
+            .last()
+            .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
+        steps.push(PathStep {
+            solution,
+            change,
+            unavoidable: false,
+        });
     }
     Ok(steps)
 }

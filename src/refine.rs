@@ -148,10 +148,15 @@ pub enum Start {
     /// The previous pose of a drag or a path (`solve_near`, `solve_path`), or, where a path's
     /// jump was bridged, its neighbour's pose or the mirror of the pose there.
     Previous,
+    /// A pose with joint `j` at one of its limits and the other two joints reaching the goal
+    /// ([`Arm::with_joint_at`](crate::Arm::with_joint_at)): where a path that still jumped was
+    /// solved again over refined candidates (`solve_path`).
+    JointLimit(usize),
 }
 
 impl Start {
-    /// The kind of start as one word: `given`, `hypothesis`, `mirror` or `restart`.
+    /// The kind of start as one word: `given`, `hypothesis`, `mirror`, `restart`, `previous`
+    /// or `limit`.
     pub fn kind(self) -> &'static str {
         match self {
             Start::Given(_) => "given",
@@ -159,20 +164,25 @@ impl Start {
             Start::Mirror(_) => "mirror",
             Start::Restart(_) => "restart",
             Start::Previous => "previous",
+            Start::JointLimit(_) => "limit",
         }
     }
 
     /// The 0-based index within its kind.
     pub fn index(self) -> usize {
         match self {
-            Start::Given(k) | Start::Hypothesis(k) | Start::Mirror(k) | Start::Restart(k) => k,
+            Start::Given(k)
+            | Start::Hypothesis(k)
+            | Start::Mirror(k)
+            | Start::Restart(k)
+            | Start::JointLimit(k) => k,
             Start::Previous => 0,
         }
     }
 }
 
 /// 1-based and readable: `start 1`, `hypothesis 2`, `mirror of hypothesis 2`, `restart 3`,
-/// `the previous pose`.
+/// `the previous pose`, `joint 3 at its limit`.
 impl fmt::Display for Start {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -181,6 +191,7 @@ impl fmt::Display for Start {
             Start::Mirror(h) => write!(f, "mirror of hypothesis {}", h + 1),
             Start::Restart(k) => write!(f, "restart {}", k + 1),
             Start::Previous => write!(f, "the previous pose"),
+            Start::JointLimit(j) => write!(f, "joint {} at its limit", j + 1),
         }
     }
 }

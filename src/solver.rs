@@ -28,8 +28,8 @@ pub struct Solution {
     pub hypotheses: usize,
     /// Where refinement started from, if the angles were refined ([`Solver::refined_solution`]).
     pub start: Option<Start>,
-    /// How the candidate was picked: the best score, the feasible one nearest the previous
-    /// pose, or along a path.
+    /// How the candidate was picked ([`Pick`]): the best score, the feasible one nearest the
+    /// previous pose, along a path, or not at all (angles given).
     pub pick: Pick,
     /// Whether the angles are hypothesis `head`'s mirrored pose rather than the hypothesis
     /// itself (the network alone; a refined answer says where it started in `start`).

@@ -7,7 +7,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
     encode, joint_change, mirrored, sample_path, solve_near, solve_path, Arm, Error, Outcome, Pick,
-    RefineOptions, Solution, Solver, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+    RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 
 #[macro_use]
@@ -208,16 +208,20 @@ fn solving_near_a_pose_stays_on_its_branch() {
     }
 }
 
-/// Paths of `p-jl-shelf-arm` (from a 200-path sample, `trainer path-bench --paths 200 --seed
-/// 5000`) where a refined path rode a joint limit into a dead end and a bridge from the
-/// neighbours' poses or the mirror could not lead out (2 jumps each); seeded from the network's
-/// candidates either side of the jump, the bridges find a branch through.
+/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
+/// rides a joint limit, where a refined path went into a dead end that tracking from the
+/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
+/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
+/// 5146 (solved again over refined candidates with the poses at the joint limits).
 #[test]
-fn bridges_seeded_from_the_candidates_lead_out_of_a_joint_limits_dead_end() {
-    let solver = ours(TaskId::PJlShelfArm);
-    // Seed 5182 (one jump before) is bridged natively, but in wasm, whose float functions round
-    // differently, the seeds' refinements there do not lead through and its jump stays.
-    for seed in [5005, 5124] {
+fn paths_that_ride_a_joint_limit_leave_no_jump() {
+    for (id, seed, again) in [
+        (TaskId::PJlShelfArm, 5005, false),
+        (TaskId::PJlShelfArm, 5124, false),
+        (TaskId::PJlShelfArm, 5182, false),
+        (TaskId::PJl4s, 5146, true),
+    ] {
+        let solver = ours(id);
         let steps = solve_path(
             &solver,
             &problems(&solver, seed),
@@ -225,11 +229,22 @@ fn bridges_seeded_from_the_candidates_lead_out_of_a_joint_limits_dead_end() {
         )
         .unwrap();
         let jumps = steps.iter().filter(|s| s.change > JUMP_RAD).count();
-        assert_eq!(jumps, 0, "seed {seed}: refined path jumps");
+        assert_eq!(jumps, 0, "{id:?} seed {seed}: refined path jumps");
         assert!(
             steps.iter().all(|s| s.solution.outcome.success(1e-3)),
-            "seed {seed}"
+            "{id:?} seed {seed}"
         );
+        let at_limit = steps
+            .iter()
+            .filter(|s| matches!(s.solution.start, Some(Start::JointLimit(_))))
+            .count();
+        if again {
+            assert!(
+                at_limit > 0,
+                "{id:?} seed {seed}: solved again from the limit poses"
+            );
+        }
+        report!("{id:?} seed {seed}: no jump; {at_limit} waypoints refined from a pose at a joint limit");
     }
 }
 
