@@ -216,7 +216,8 @@ fn nearest_refined(
 /// waypoint warm-started from the chosen candidate and from the previous waypoint's refined
 /// pose, keeping the feasible one nearest to the previous pose, bridges the jumps left
 /// (`bridge_jumps`), and if any still remains solves the path again over refined candidates
-/// (`refined_programme`), keeping that if it jumps less and fails no more waypoints.
+/// (`refined_programme`) when every waypoint is reached, keeping that if it jumps less and
+/// reaches them all.
 ///
 /// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
 ///
@@ -309,8 +310,10 @@ pub fn solve_path(
                 .count();
             (jumps, failed)
         };
+        // Only a path reached at every waypoint: where some goal is out of reach the jump
+        // next to it is the reach's, and the second programme would cost ~3x for nothing.
         let (jumps, failed) = tally(&steps);
-        if jumps > 0 {
+        if jumps > 0 && failed == 0 {
             let again = refined_programme(solver, waypoints, (&cands, k), options)?;
             let (jumps_again, failed_again) = tally(&again);
             if jumps_again < jumps && failed_again <= failed {
@@ -336,7 +339,8 @@ fn node_cost((score, success): (f32, bool)) -> f32 {
 /// on a task with joint limits, each pose with one joint at a limit ([`Arm::with_joint_at`],
 /// both bends), refined. The limit poses find the motions that ride a joint limit, where
 /// tracking pose by pose slides off the limit into a dead end (`p-jl-4s`'s last jumps on 200
-/// unseen paths, README). Up to `k` + 12 refinements a waypoint, so only where jumps remain.
+/// unseen paths, README). Up to `k` + 12 refinements a waypoint, so only where jumps remain on
+/// a path reached everywhere.
 fn refined_programme(
     solver: &Solver,
     waypoints: &[Problem],
