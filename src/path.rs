@@ -89,6 +89,31 @@ fn candidates_into(arm: &Arm, hyps: &[f32], goal: Vec2, out: &mut [Candidate]) {
 /// A candidate's angles and its points (p1, p2, end effector).
 type Candidate = ([f32; DOF], [Vec2; DOF]);
 
+/// Candidate `c` of `candidates_into`'s order as a refinement start: hypothesis `c % heads`,
+/// its mirror when `c ≥ heads`.
+fn start_of(c: usize, heads: usize) -> Start {
+    if c >= heads {
+        Start::Mirror(c % heads)
+    } else {
+        Start::Hypothesis(c)
+    }
+}
+
+/// Appends `solution` to a path as a step picked along it, with its change from the last step.
+fn push_step(steps: &mut Vec<PathStep>, solution: Solution) {
+    let change = steps
+        .last()
+        .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
+    steps.push(PathStep {
+        solution: Solution {
+            pick: Pick::Path,
+            ..solution
+        },
+        change,
+        unavoidable: false,
+    });
+}
+
 /// Solves `problem` preferring the pose nearest to `previous` (radians).
 ///
 /// Among the network's feasible hypotheses and their mirrored poses (feasible: error below
@@ -189,16 +214,10 @@ fn nearest_refined(
     consider(warm);
     for (c, &(theta, _)) in cands.iter().enumerate() {
         let r = refine(task, arm, problem, &[theta], &quick)?;
-        let head = c % heads;
-        let start = if c >= heads {
-            Start::Mirror(head)
-        } else {
-            Start::Hypothesis(head)
-        };
         consider(Solution {
-            start: Some(start),
+            start: Some(start_of(c, heads)),
             pick: Pick::Nearest,
-            ..solver.solution(r.theta, problem, head)
+            ..solver.solution(r.theta, problem, c % heads)
         });
     }
     match best {
@@ -271,34 +290,19 @@ pub fn solve_path(
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
     for (t, problem) in waypoints.iter().enumerate() {
-        let theta = cands[t * k + chosen[t]];
-        let (head, mirror) = (chosen[t] % heads, chosen[t] >= heads);
+        let (c, theta) = (chosen[t], cands[t * k + chosen[t]]);
         let solution = match refine_with {
             None => Solution {
-                mirror,
-                ..solver.solution(theta, problem, head)
+                mirror: c >= heads,
+                ..solver.solution(theta, problem, c % heads)
             },
             Some(options) => {
-                let start = if mirror {
-                    Start::Mirror(head)
-                } else {
-                    Start::Hypothesis(head)
-                };
                 let previous = steps.last().map(|s| s.solution.theta);
-                refine_step(solver, problem, (theta, head, start), previous, options)?
+                let start = (theta, c % heads, start_of(c, heads));
+                refine_step(solver, problem, start, previous, options)?
             }
         };
-        let change = steps
-            .last()
-            .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
-        steps.push(PathStep {
-            solution: Solution {
-                pick: Pick::Path,
-                ..solution
-            },
-            change,
-            unavoidable: false,
-        });
+        push_step(&mut steps, solution);
     }
     if let Some(options) = refine_with {
         bridge_jumps(solver, waypoints, &mut steps, (&cands, k), options)?;
@@ -316,7 +320,7 @@ pub fn solve_path(
         if jumps > 0 && failed == 0 {
             let again = refined_programme(solver, waypoints, (&cands, k), options)?;
             let (jumps_again, failed_again) = tally(&again);
-            if jumps_again < jumps && failed_again <= failed {
+            if jumps_again < jumps && failed_again == 0 {
                 steps = again;
             }
         }
@@ -361,14 +365,7 @@ fn refined_programme(
     let mut node = vec![f32::INFINITY; n * slots];
     let mut starts = vec![Start::Previous; n * slots];
     for (t, problem) in waypoints.iter().enumerate() {
-        let network = (0..k).map(|c| {
-            let start = if c >= heads {
-                Start::Mirror(c % heads)
-            } else {
-                Start::Hypothesis(c)
-            };
-            (Some(cands[t * k + c]), start)
-        });
+        let network = (0..k).map(|c| (Some(cands[t * k + c]), start_of(c, heads)));
         let at_limits = limits.iter().flat_map(|&(j, angle)| {
             let both = arm.with_joint_at(j, angle, problem.goal);
             [0, 1].map(|bend| (both.map(|p| p[bend]), Start::JointLimit(j)))
@@ -400,17 +397,9 @@ fn refined_programme(
         };
         let solution = Solution {
             start: Some(starts[i]),
-            pick: Pick::Path,
             ..solver.solution(poses[i], problem, head)
         };
-        let change = steps
-            .last()
-            .map_or(0.0, |s| joint_change(&s.solution.theta, &solution.theta));
-        steps.push(PathStep {
-            solution,
-            change,
-            unavoidable: false,
-        });
+        push_step(&mut steps, solution);
     }
     Ok(steps)
 }
