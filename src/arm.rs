@@ -227,7 +227,7 @@ mod tests {
                         found += 1;
                     }
                     if let Some([a, b]) = poses {
-                        assert!(a != b || goal.length() < 1e-3, "two bends, two poses");
+                        assert!(a != b, "two bends, two poses");
                     }
                 }
             }

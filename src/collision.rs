@@ -71,6 +71,82 @@ impl FromStr for CollisionModel {
     }
 }
 
+/// How far (metres) a link's bounding circle must clear a circle before [`LinkBounds`] skips
+/// the exact check: far above f32 rounding at these lengths, so a skipped link's exact
+/// clearance would have come out positive too.
+const SKIP_MARGIN: f32 = 1e-3;
+
+/// The three links' bounding circles (centre, radius: half the link plus the link radius), a
+/// cheap exact prefilter for scenes of many circles (the shelf's 21, see [`crate::Scene`]).
+///
+/// Every point of a link's capsule lies within its bounding circle, so a circle that the
+/// bounding circle clears by more than [`SKIP_MARGIN`] is cleared by the capsule too: leaving
+/// it out changes no violation test and no sum of violation amounts. The test is a squared
+/// distance, no division or square root, where the exact one has both.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LinkBounds([(Vec2, f32); DOF]);
+
+impl LinkBounds {
+    /// The bounds of the links of the pose with joint points `points`.
+    pub(crate) fn of(points: &[Vec2; DOF], link_radius: f32) -> Self {
+        Self(link_segments(points).map(|(a, b)| (0.5 * (a + b), 0.5 * a.distance(b) + link_radius)))
+    }
+
+    /// Whether link `j` is certainly clear of `circle` (false for non-finite points, which
+    /// then get the exact check).
+    pub(crate) fn clear(&self, j: usize, circle: &Circle) -> bool {
+        let (centre, radius) = self.0[j];
+        bound_clears(centre, radius, circle)
+    }
+
+    /// Whether every link (hence every joint point, at the links' ends) is certainly clear
+    /// of `circle`: a bounding circle clears all the circles inside it at once.
+    pub(crate) fn clear_all(&self, circle: &Circle) -> bool {
+        (0..DOF).all(|j| self.clear(j, circle))
+    }
+}
+
+/// Whether the disc of `radius` around `centre` clears `circle` by more than [`SKIP_MARGIN`]
+/// (radius 0: a point); false for non-finite input.
+pub(crate) fn bound_clears(centre: Vec2, radius: f32, circle: &Circle) -> bool {
+    let reach = radius + circle.radius + SKIP_MARGIN;
+    centre.distance_squared(circle.center) > reach * reach
+}
+
+impl CollisionModel {
+    /// Calls `f` with the clearance (metres, negative inside) of each checked part of the
+    /// pose with joint points `points` (link bounds `bounds`) that may overlap `circle`: the
+    /// points not clear of it by more than [`SKIP_MARGIN`] under [`CollisionModel::Joints`],
+    /// the links that `bounds` does not clear under [`CollisionModel::Arm`]. Any test for a
+    /// negative clearance, and any sum of `max(0, −c)`, is the same over these as over all of
+    /// [`CollisionModel::clearances`].
+    pub(crate) fn close_clearances(
+        self,
+        points: &[Vec2; DOF],
+        bounds: &LinkBounds,
+        link_radius: f32,
+        circle: &Circle,
+        mut f: impl FnMut(f32),
+    ) {
+        match self {
+            CollisionModel::Joints => {
+                for &p in points {
+                    if !bound_clears(p, 0.0, circle) {
+                        f(circle.clearance(p));
+                    }
+                }
+            }
+            CollisionModel::Arm => {
+                for (j, (a, b)) in link_segments(points).into_iter().enumerate() {
+                    if !bounds.clear(j, circle) {
+                        f(segment_clearance(a, b, link_radius, circle));
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The three links as segments (metres): base→p1, p1→p2, p2→end effector.
 pub fn link_segments(points: &[Vec2; DOF]) -> [(Vec2, Vec2); DOF] {
     std::array::from_fn(|j| (if j == 0 { Vec2::ZERO } else { points[j - 1] }, points[j]))

@@ -140,7 +140,7 @@ impl Constraints {
             list,
             joint_limit,
             obstacles: task.obstacle_count(),
-            scene: task.scene.clone(),
+            scene: task.scene.to_vec(),
             link_radius: task.link_radius,
         }
     }
@@ -346,21 +346,24 @@ pub(crate) fn score_and_success_at(
     problem: &Problem,
     reach_m: f32,
 ) -> (f32, bool) {
-    let joints = task
-        .joint_limit()
-        .into_iter()
-        .flat_map(|max| theta.iter().map(move |&t| joint_limit_violation(t, max)));
-    let obstacles = task.circles(problem).flat_map(|circle| {
-        task.collision
-            .clearances(points, task.link_radius, circle)
-            .map(|c| -c)
-    });
-    let error_m = (points[DOF - 1] - problem.goal).length();
+    // Only positive amounts count (`score_of`), and adding one keeps `score_of`'s order, so
+    // leaving out the parts `Task::for_each_close_clearance` skips changes neither result.
+    let mut violation = 0.0f32;
     let mut violated = false;
-    let score = score_of(
-        error_m,
-        joints.chain(obstacles).inspect(|&v| violated |= v > 0.0),
-    );
+    let mut add = |v: f32| {
+        if v > 0.0 {
+            violation += v;
+            violated = true;
+        }
+    };
+    if let Some(max) = task.joint_limit() {
+        theta
+            .iter()
+            .for_each(|&t| add(joint_limit_violation(t, max)));
+    }
+    task.for_each_close_clearance(points, problem, |c| add(-c));
+    let error_m = (points[DOF - 1] - problem.goal).length();
+    let score = score_of(error_m, [violation]);
     (score, error_m < reach_m && !violated)
 }
 

@@ -13,6 +13,7 @@ mod obstacle;
 mod path;
 mod penalty;
 mod refine;
+mod scene;
 mod solver;
 mod task;
 pub mod train;
@@ -47,5 +48,6 @@ pub use path::{
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};
+pub use scene::Scene;
 pub use solver::{Pick, Solution, Solver, MAX_OUTPUT_ANGLE};
 pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};

@@ -1,9 +1,12 @@
 //! Per-instance outcomes and the summary the paper's Table 1 reports (with the true Euclidean error).
 
+use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
-use crate::collision::CollisionModel;
+use crate::collision::{
+    bound_clears, link_segments, segment_clearance, CollisionModel, LinkBounds,
+};
 use crate::task::{Problem, Task, TaskId};
 
 /// Which constraints a solution violates.
@@ -57,20 +60,34 @@ pub struct Outcome {
 impl Outcome {
     /// Scores `theta` (radians) on `problem`.
     pub fn of(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> Self {
-        let points = arm.joint_positions(theta);
+        Self::at(task, theta, &arm.joint_positions(theta), problem)
+    }
+
+    /// [`Outcome::of`] `theta` whose joint positions `points` the caller already has.
+    pub(crate) fn at(
+        task: &Task,
+        theta: &[f32; DOF],
+        points: &[Vec2; DOF],
+        problem: &Problem,
+    ) -> Self {
         let joint_limit = match task.joint_limit() {
             Some(max) => theta.map(|t| t.abs() > max),
             None => [false; DOF],
         };
         let mut point_collision = [false; DOF];
         let mut link_collision = [false; DOF];
-        for circle in task.circles(problem) {
-            let by = |model: CollisionModel| model.clearances(&points, task.link_radius, circle);
-            for (hit, c) in point_collision.iter_mut().zip(by(CollisionModel::Joints)) {
-                *hit |= c < 0.0;
-            }
-            for (hit, c) in link_collision.iter_mut().zip(by(CollisionModel::Arm)) {
-                *hit |= c < 0.0;
+        // Both models, whichever the task checks (the page and `eval` report both), over
+        // the circles the links' bounds may reach (`Task::near_circles`); a point or link its
+        // own bound clears is clear.
+        let links = link_segments(points);
+        let bounds = LinkBounds::of(points, task.link_radius);
+        for circle in task.near_circles(&bounds, problem) {
+            for j in 0..DOF {
+                point_collision[j] |=
+                    !bound_clears(points[j], 0.0, circle) && circle.clearance(points[j]) < 0.0;
+                let (a, b) = links[j];
+                link_collision[j] |= !bounds.clear(j, circle)
+                    && segment_clearance(a, b, task.link_radius, circle) < 0.0;
             }
         }
         let collision = match task.collision {

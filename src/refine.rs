@@ -17,7 +17,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{wrap_angle, Arm, DOF};
-use crate::collision::{closest_fraction, link_segments, CollisionModel};
+use crate::collision::{bound_clears, closest_fraction, link_segments, CollisionModel, LinkBounds};
 use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -227,7 +227,7 @@ pub fn refine(
     )
 }
 
-/// One Levenberg–Marquardt iterate, as [`refine_starts`] reports them to its observer: the
+/// One Levenberg–Marquardt iterate, as `refine_starts` reports them to its observer: the
 /// start being refined (`Start::Given(k)` for the caller's start `k`, or a restart), the
 /// angles (the projected start itself, then every accepted step) and their end-effector error.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -461,8 +461,18 @@ impl Lm<'_> {
         let margin = self.options.margin_m;
         let w = f64::from(self.options.obstacle_weight);
         let mut outside = true;
-        for circle in self.task.circles(self.problem) {
+        // A part its bound clears by more than the margin adds no row and is outside: the
+        // circles and parts the bounds skip change nothing (`Task::near_circles`).
+        let bounds = LinkBounds::of(&points, self.task.link_radius + margin);
+        for circle in self.task.near_circles(&bounds, self.problem) {
             for j in 0..DOF {
+                let clear = match self.task.collision {
+                    CollisionModel::Joints => bound_clears(points[j], margin, circle),
+                    CollisionModel::Arm => bounds.clear(j, circle),
+                };
+                if clear {
+                    continue;
+                }
                 let (p, jp, clearance) = self.part(j, &points, &jac, circle);
                 outside &= clearance >= 0.5 * margin;
                 if clearance < margin {

@@ -172,11 +172,11 @@ impl Solver {
     /// Scores given angles on a problem as a [`Solution`] of hypothesis `head` ([`Pick::Given`],
     /// not mirrored, not refined).
     pub fn solution(&self, theta: [f32; DOF], problem: &Problem, head: usize) -> Solution {
-        let arm = self.arm();
+        let points = self.arm().joint_positions(&theta);
         Solution {
             theta,
-            points: arm.joint_positions(&theta),
-            outcome: Outcome::of(&self.task, arm, &theta, problem),
+            points,
+            outcome: Outcome::at(&self.task, &theta, &points, problem),
             head,
             hypotheses: self.model.meta.architecture.heads,
             start: None,

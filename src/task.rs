@@ -11,10 +11,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
-use crate::collision::CollisionModel;
+use crate::collision::{CollisionModel, LinkBounds};
 use crate::error::{finite, Error, Result};
 use crate::obstacle::{Circle, Obstacle};
 use crate::penalty::Slopes;
+use crate::scene::Scene;
 
 /// Largest |coordinate| (metres) accepted for a goal or an obstacle centre, and the largest radius.
 pub const COORD_LIMIT: f32 = 10.0;
@@ -182,7 +183,7 @@ pub struct Task {
     /// The task's fixed scene that the encoding does not carry (the shelf of `p-jl-shelf-arm`):
     /// circles checked like every obstacle, after the problem's own, in constraint order.
     #[serde(default)]
-    pub scene: Vec<Circle>,
+    pub scene: Scene,
     /// Which parts of the arm must stay out of the obstacles.
     #[serde(default)]
     pub collision: CollisionModel,
@@ -210,7 +211,7 @@ impl Task {
                 id,
                 collision: CollisionModel::Arm,
                 link_radius: SHELF_LINK_RADIUS,
-                scene: shelf(),
+                scene: Scene::new(shelf()),
                 ..base
             },
             _ => base,
@@ -264,7 +265,7 @@ impl Task {
             limit_input,
             static_obstacles,
             dynamic,
-            scene: Vec::new(),
+            scene: Scene::default(),
             collision: CollisionModel::Joints,
             link_radius: 0.0,
             joint_slopes: Slopes {
@@ -296,6 +297,41 @@ impl Task {
             .iter()
             .map(|o| &o.circle)
             .chain(&self.scene)
+    }
+
+    /// The circles of [`Task::circles`] that a pose with link bounds `bounds` may overlap, in
+    /// the same order: the problem's obstacles, then the scene's runs that `bounds` does not
+    /// clear at once ([`Scene`]). A circle left out is clear of every part by more than the
+    /// bounds' margin, so no violation test or violation sum changes.
+    pub(crate) fn near_circles<'a>(
+        &'a self,
+        bounds: &'a LinkBounds,
+        problem: &'a Problem,
+    ) -> impl Iterator<Item = &'a Circle> + 'a {
+        let runs = self
+            .scene
+            .runs()
+            .filter(|(bound, _)| !bounds.clear_all(bound))
+            .flat_map(|(_, run)| run);
+        problem.obstacles.iter().map(|o| &o.circle).chain(runs)
+    }
+
+    /// Calls `f` with the clearance (metres, negative inside) of every checked part that may
+    /// overlap a circle of `problem` or the scene under the task's model, circle-major in
+    /// constraint order; what it leaves out is clear ([`Task::near_circles`],
+    /// [`CollisionModel`]'s prefilter), so any test for a negative clearance or sum of
+    /// `max(0, −c)` is the same as over every clearance.
+    pub(crate) fn for_each_close_clearance(
+        &self,
+        points: &[Vec2; DOF],
+        problem: &Problem,
+        mut f: impl FnMut(f32),
+    ) {
+        let bounds = LinkBounds::of(points, self.link_radius);
+        for circle in self.near_circles(&bounds, problem) {
+            self.collision
+                .close_clearances(points, &bounds, self.link_radius, circle, &mut f);
+        }
     }
 
     /// Whether the pose with checked points `points` overlaps `circle` under the task's model.

@@ -6,9 +6,9 @@ use candle_core::{Device, Tensor};
 use glam::Vec2;
 use ldl_ik::{
     closest_fraction, constraint_values, constraint_values_tensor, decode, encode,
-    joint_limit_violation, link_segments, obstacle_violation, segment_clearance, segment_distance,
-    segment_distance_tensor, Arm, Circle, CollisionModel, Constraints, Outcome, Slopes, TaskId,
-    DOF,
+    joint_limit_violation, link_segments, obstacle_violation, score_of, segment_clearance,
+    segment_distance, segment_distance_tensor, selection_score, Arm, Circle, CollisionModel,
+    Constraints, Outcome, Slopes, TaskId, DOF,
 };
 use proptest::prelude::*;
 
@@ -362,4 +362,104 @@ fn encoding_round_trips_and_marks_static_and_dynamic() {
 fn paper_arch_has_the_papers_parameter_count() {
     assert_eq!(ldl_ik::Architecture::PAPER.parameters(), 73_103);
     assert_eq!(ldl_ik::Architecture::COMPACT.parameters(), 931);
+}
+
+/// The score and the outcome as they were before the bounding-circle prefilter: every part
+/// against every circle.
+fn unfiltered(
+    task: &ldl_ik::Task,
+    arm: &Arm,
+    theta: &[f32; DOF],
+    problem: &ldl_ik::Problem,
+) -> (f32, [bool; DOF], [bool; DOF]) {
+    let points = arm.joint_positions(theta);
+    let joints = task
+        .joint_limit()
+        .into_iter()
+        .flat_map(|max| theta.iter().map(move |&t| joint_limit_violation(t, max)));
+    let mut violations: Vec<f32> = joints.collect();
+    let (mut point_hit, mut link_hit) = ([false; DOF], [false; DOF]);
+    for circle in task.circles(problem) {
+        let by = |model: CollisionModel| model.clearances(&points, task.link_radius, circle);
+        violations.extend(by(task.collision).map(|c| -c));
+        for j in 0..DOF {
+            point_hit[j] |= by(CollisionModel::Joints)[j] < 0.0;
+            link_hit[j] |= by(CollisionModel::Arm)[j] < 0.0;
+        }
+    }
+    let error_m = (points[DOF - 1] - problem.goal).length();
+    (score_of(error_m, violations), point_hit, link_hit)
+}
+
+#[test]
+fn the_bounding_circle_prefilter_changes_no_score_and_no_outcome() {
+    let arm = Arm::default();
+    let check = |task: &ldl_ik::Task, theta: &[f32; DOF], problem: &ldl_ik::Problem| {
+        let (score, points, links) = unfiltered(task, &arm, theta, problem);
+        let o = Outcome::of(task, &arm, theta, problem);
+        assert_eq!(
+            selection_score(task, &arm, theta, problem).to_bits(),
+            score.to_bits(),
+            "{}: {theta:?}",
+            task.id
+        );
+        assert_eq!(
+            o.violations.point_collision, points,
+            "{}: {theta:?}",
+            task.id
+        );
+        assert_eq!(o.violations.link_collision, links, "{}: {theta:?}", task.id);
+    };
+    // A grid of poses over the whole joint range on sampled problems of every task (the
+    // shelf's runs are skipped, entered and crossed).
+    let grid = 12;
+    let step = std::f32::consts::TAU / grid as f32;
+    for id in TaskId::ALL {
+        let task = id.task();
+        for inst in task.sample_many(&arm, 6, 11) {
+            for i in 0..grid * grid * grid {
+                let theta = [i % grid, i / grid % grid, i / grid / grid]
+                    .map(|k| -std::f32::consts::PI + step * k as f32);
+                check(&task, &theta, &inst.problem);
+            }
+        }
+    }
+    // Circles whose rim sits within ±2 mm of a link's capsule or of a joint point: where a
+    // loose skip would drop a touch the full check sees.
+    let mut seed = 0u32;
+    let mut next = || {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (seed >> 8) as f32 / (1u32 << 24) as f32
+    };
+    for id in [TaskId::PJl4d, TaskId::PJl4dArm] {
+        let task = id.task().with_link_radius(0.03).unwrap();
+        for _ in 0..4000 {
+            let theta: [f32; DOF] = std::array::from_fn(|_| (next() - 0.5) * 4.0);
+            let points = arm.joint_positions(&theta);
+            let (a, b) = link_segments(&points)[(next() * 2.999) as usize];
+            let along = a + next() * (b - a);
+            let normal = (b - a).perp().normalize_or(Vec2::Y);
+            let radius = 0.05 + 0.3 * next();
+            let gap = (next() - 0.5) * 4e-3;
+            let reach = if next() < 0.5 { task.link_radius } else { 0.0 };
+            let circle = Circle::try_new(along + normal * (radius + reach + gap), radius).unwrap();
+            let problem = task.problem(points[DOF - 1], &[circle]).unwrap();
+            check(&task, &theta, &problem);
+            // The same circle as the first of a scene's run of three, its neighbours farther
+            // out: the run's bound must not skip it.
+            let out = normal * (radius + 0.1 + 0.2 * next());
+            let run = [
+                circle.center,
+                circle.center + out,
+                circle.center + 2.0 * out,
+            ]
+            .map(|c| Circle::try_new(c, radius).unwrap());
+            let scene = ldl_ik::Task {
+                scene: ldl_ik::Scene::new(run.to_vec()),
+                ..task.clone()
+            };
+            let problem = scene.problem(points[DOF - 1], &[]).unwrap();
+            check(&scene, &theta, &problem);
+        }
+    }
 }

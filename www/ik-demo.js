@@ -459,7 +459,12 @@ export class IkDemo extends Base {
 
   /** Whether the next frame solves from this frame's pose (`solveNear`): off a path, not step by step. */
   carriesPose() {
-    return !!this.sol && !this.path.active && !(this.refining && this.ui.steps.toggle.checked);
+    return !!this.sol && !this.path.active && !this.stepping();
+  }
+
+  /** Step by step: refining with the steps shown, so the refinement runs from scratch. */
+  stepping() {
+    return this.refining && this.ui.steps.toggle.checked;
   }
 
   /** Milliseconds of work (solve + draw) of each recent frame; a test hook. */
@@ -509,7 +514,7 @@ export class IkDemo extends Base {
         // The last frame's poses carry over while the models and the refine setting stay;
         // step by step the refined arm is the refinement from scratch whose iterates are shown
         // (not a warm start from the last frame's pose), so the arm and its steps agree.
-        const stepping = this.refining && this.ui.steps.toggle.checked;
+        const stepping = this.stepping();
         const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
         const last = this.lastModels === models ? this : {};
         const carried = stepping ? { netSol: last.netSol, ghostSol: last.ghostSol } : last;
@@ -517,7 +522,7 @@ export class IkDemo extends Base {
         this.lastModels = models;
       }
       // Step by step (refining, not in path mode): the same refinement from scratch, every iterate.
-      this.steps = !view && this.refining && this.ui.steps.toggle.checked ? stepsOf(primary.solver, scene.goal, scene.obstacles()) : null;
+      this.steps = !view && this.stepping() ? stepsOf(primary.solver, scene.goal, scene.obstacles()) : null;
     } catch (err) {
       this.showStatus(`solve failed: ${err?.message ?? err}`, true);
       return;
