@@ -99,6 +99,25 @@ impl LinkBounds {
         bound_clears(centre, radius, circle)
     }
 
+    /// Whether part `j` of the pose with joint points `points` is certainly clear of `circle`
+    /// under `model`, by more than `margin` (metres): joint point `j` under
+    /// [`CollisionModel::Joints`], link `j` under [`CollisionModel::Arm`], whose bounds must
+    /// then have been built with the link radius plus `margin`. The one skip test of every
+    /// check that goes part by part.
+    pub(crate) fn part_clear(
+        &self,
+        model: CollisionModel,
+        j: usize,
+        points: &[Vec2; DOF],
+        margin: f32,
+        circle: &Circle,
+    ) -> bool {
+        match model {
+            CollisionModel::Joints => bound_clears(points[j], margin, circle),
+            CollisionModel::Arm => self.clear(j, circle),
+        }
+    }
+
     /// Whether every link (hence every joint point, at the links' ends) is certainly clear
     /// of `circle`: a bounding circle clears all the circles inside it at once.
     pub(crate) fn clear_all(&self, circle: &Circle) -> bool {
@@ -128,21 +147,17 @@ impl CollisionModel {
         circle: &Circle,
         mut f: impl FnMut(f32),
     ) {
-        match self {
-            CollisionModel::Joints => {
-                for &p in points {
-                    if !bound_clears(p, 0.0, circle) {
-                        f(circle.clearance(p));
-                    }
-                }
+        let links = link_segments(points);
+        for j in 0..DOF {
+            if bounds.part_clear(self, j, points, 0.0, circle) {
+                continue;
             }
-            CollisionModel::Arm => {
-                for (j, (a, b)) in link_segments(points).into_iter().enumerate() {
-                    if !bounds.clear(j, circle) {
-                        f(segment_clearance(a, b, link_radius, circle));
-                    }
+            f(match self {
+                CollisionModel::Joints => circle.clearance(points[j]),
+                CollisionModel::Arm => {
+                    segment_clearance(links[j].0, links[j].1, link_radius, circle)
                 }
-            }
+            });
         }
     }
 }

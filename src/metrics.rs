@@ -4,9 +4,7 @@ use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{Arm, DOF};
-use crate::collision::{
-    bound_clears, link_segments, segment_clearance, CollisionModel, LinkBounds,
-};
+use crate::collision::{link_segments, segment_clearance, CollisionModel, LinkBounds};
 use crate::task::{Problem, Task, TaskId};
 
 /// Which constraints a solution violates.
@@ -83,10 +81,11 @@ impl Outcome {
         let bounds = LinkBounds::of(points, task.link_radius);
         for circle in task.near_circles(&bounds, problem) {
             for j in 0..DOF {
+                let near = |model| !bounds.part_clear(model, j, points, 0.0, circle);
                 point_collision[j] |=
-                    !bound_clears(points[j], 0.0, circle) && circle.clearance(points[j]) < 0.0;
+                    near(CollisionModel::Joints) && circle.clearance(points[j]) < 0.0;
                 let (a, b) = links[j];
-                link_collision[j] |= !bounds.clear(j, circle)
+                link_collision[j] |= near(CollisionModel::Arm)
                     && segment_clearance(a, b, task.link_radius, circle) < 0.0;
             }
         }

@@ -17,7 +17,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{wrap_angle, Arm, DOF};
-use crate::collision::{bound_clears, closest_fraction, link_segments, CollisionModel, LinkBounds};
+use crate::collision::{closest_fraction, link_segments, CollisionModel, LinkBounds};
 use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -466,11 +466,7 @@ impl Lm<'_> {
         let bounds = LinkBounds::of(&points, self.task.link_radius + margin);
         for circle in self.task.near_circles(&bounds, self.problem) {
             for j in 0..DOF {
-                let clear = match self.task.collision {
-                    CollisionModel::Joints => bound_clears(points[j], margin, circle),
-                    CollisionModel::Arm => bounds.clear(j, circle),
-                };
-                if clear {
+                if bounds.part_clear(self.task.collision, j, &points, margin, circle) {
                     continue;
                 }
                 let (p, jp, clearance) = self.part(j, &points, &jac, circle);
