@@ -1,15 +1,15 @@
 //! `trainer path-bench`: the ways of solving a path side by side on seeded smooth paths that
 //! a continuous feasible joint motion traces (`ldl_ik::sample_path`; moving obstacles on
 //! `p-jl-4d`), so a flip-free answer exists: reach, violations, the largest per-step joint
-//! change, steps above `JUMP_RAD`, and time per waypoint.
+//! change, steps above `JUMP_RAD`, and time per waypoint; then why the network alone jumps.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use ldl_ik::{
-    joint_change, refine, sample_path, solve_near, solve_path, Problem, RefineOptions, Solver,
-    TaskId, DOF, HOME_POSE, JUMP_RAD,
+    encode_batch, joint_change, mirrored, refine, sample_path, solve_near, solve_path, Outcome,
+    Problem, RefineOptions, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -167,6 +167,7 @@ pub fn run(args: &Args) -> Result<()> {
         args.repeat
     );
     let mut forward_only = Vec::new();
+    let mut why = Vec::new();
     println!("| task | method | reached | violated | mean error | largest step | steps > {JUMP_RAD} rad | µs per waypoint |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|");
     for id in tasks {
@@ -190,6 +191,11 @@ pub fn run(args: &Args) -> Result<()> {
             times.push(fastest / path.len() as f64);
         }
         forward_only.push((id, middle(times)));
+        let mut causes = Causes::default();
+        for path in &paths {
+            causes.add(&solver, path)?;
+        }
+        why.push((id, causes));
         for way in Way::ALL {
             let tol = if way.refined() { 1e-3 } else { 1e-2 };
             let mut t = Tally::default();
@@ -230,5 +236,76 @@ pub fn run(args: &Args) -> Result<()> {
     for (id, t) in forward_only {
         println!("| {} | {:.2} |", id.label(), 1e6 * t);
     }
+    println!("\nWhy network + dynamic programming (no refinement) still jumps: at each jump, the candidate the path was on (a head, or its mirror), followed on from the jump to where it first stops being a continuation; a jump counts in every column that applies there.\n");
+    println!("| task | jumps | it misses the goal by > 1 cm | it crosses a joint limit | it collides | its own angles jump | it never stops (the programme's trade) |");
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for (id, c) in why {
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            id.label(),
+            c.jumps,
+            c.misses,
+            c.limit,
+            c.collides,
+            c.swings,
+            c.never
+        );
+    }
     Ok(())
+}
+
+/// Why network + dynamic programming jumps (the last table), summed over paths.
+#[derive(Debug, Default)]
+struct Causes {
+    jumps: usize,
+    misses: usize,
+    limit: usize,
+    collides: usize,
+    swings: usize,
+    never: usize,
+}
+
+impl Causes {
+    /// Solves `path` without refinement and, at each jump, follows the candidate the path was
+    /// on before it (same head, same mirror) from the jump on until it first fails: its error
+    /// above `REACH_M`, a violation, or a step of its own above `JUMP_RAD`.
+    fn add(&mut self, solver: &Solver, path: &[Problem]) -> Result<()> {
+        let (task, arm) = (solver.task(), solver.arm());
+        let steps = solve_path(solver, path, None)?;
+        let raw = solver.forward_raw(&encode_batch(task, path)?)?;
+        let heads = raw.len() / path.len() / DOF;
+        let candidate = |t: usize, head: usize, mirror: bool| {
+            let theta: [f32; DOF] = std::array::from_fn(|j| raw[(t * heads + head) * DOF + j]);
+            if mirror {
+                mirrored(&theta, path[t].goal)
+            } else {
+                theta
+            }
+        };
+        for t in 1..steps.len() {
+            if steps[t].change <= JUMP_RAD {
+                continue;
+            }
+            self.jumps += 1;
+            let on = steps[t - 1].solution;
+            let mut last = on.theta;
+            let stop = (t..steps.len()).find_map(|s| {
+                let theta = candidate(s, on.head, on.mirror);
+                let swing = joint_change(&last, &theta) > JUMP_RAD;
+                last = theta;
+                let o = Outcome::of(task, arm, &theta, &path[s]);
+                (swing || !o.success(REACH_M)).then_some((swing, o))
+            });
+            match stop {
+                None => self.never += 1,
+                Some((swing, o)) => {
+                    self.swings += usize::from(swing);
+                    self.misses += usize::from(!swing && o.error_m >= REACH_M);
+                    self.limit += usize::from(!swing && o.violations.any_joint_limit());
+                    self.collides += usize::from(!swing && o.violations.any_collision());
+                }
+            }
+        }
+        Ok(())
+    }
 }
