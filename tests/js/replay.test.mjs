@@ -17,7 +17,7 @@ test('log: series over iterations; every committed log parses', () => {
   for (const task of ['p', 'p-jl', 'p-jl-4d', 'p-jl-shelf-arm']) {
     const text = readFileSync(new URL(`../../www/models/ours/${task}.metrics.jsonl`, import.meta.url), 'utf8');
     const l = parseLog(text);
-    assert.ok(l.rows.length === 120 || l.rows.length === 250, `${task}: ${l.rows.length} iterations`);
+    assert.ok([120, 250, 500].includes(l.rows.length), `${task}: ${l.rows.length} iterations`);
   }
 });
 
