@@ -213,6 +213,62 @@ fn solving_near_a_pose_stays_on_its_branch() {
 /// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
 /// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
 /// 5146 (solved again over refined candidates with the poses at the joint limits).
+/// The feasible exact pose nearest `prev` for `problem`, by a scan of the goal's whole solution
+/// family: the base joint in `steps` even steps round the circle, the other two joints in closed
+/// form (both bends); `None` if no pose is feasible.
+fn nearest_exact_pose(
+    id: TaskId,
+    problem: &ldl_ik::Problem,
+    prev: &[f32; DOF],
+    steps: usize,
+) -> Option<(f32, [f32; DOF])> {
+    let (task, arm) = (id.task(), Arm::default());
+    (0..steps)
+        .filter_map(|i| {
+            let base = -std::f32::consts::PI + std::f32::consts::TAU * i as f32 / steps as f32;
+            arm.with_joint_at(0, base, problem.goal)
+        })
+        .flatten()
+        .filter(|pose| Outcome::of(&task, &arm, pose, problem).success(1e-3))
+        .map(|pose| (joint_change(prev, &pose), pose))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// Why a drag can flip with any choice made frame by frame: a branch can end. The page's
+/// 60-step circle drag on `p-jl-4d` (`tests/browser/demo.test.mjs`: centre (0.9, 0.9), radius 1 m,
+/// its obstacles), refined, with a `p-jl-4d` model trained longer (docs/training, "Every head a
+/// solver"), started on a branch where joint 3 rides its limit while p2 nears obstacle 2, and
+/// flipped at step 23. These are that drag's poses at steps 21 and 22: from step 21 the branch
+/// goes on, from step 22 no feasible pose is within a jump.
+#[test]
+fn a_branch_can_end_where_a_drag_must_flip() {
+    let id = TaskId::PJl4d;
+    let task = id.task();
+    let obstacles = [
+        (1.36, -1.35, 0.42),
+        (-0.6, 1.45, 0.4),
+        (-1.25, -0.7, 0.4),
+        (0.35, -1.45, 0.4),
+    ]
+    .map(|(x, y, r)| ldl_ik::Circle::try_new(glam::Vec2::new(x, y), r).unwrap());
+    let on_circle = |k: usize| {
+        let a = std::f32::consts::TAU * k as f32 / 60.0;
+        task.problem(glam::Vec2::new(0.9 + a.cos(), 0.9 + a.sin()), &obstacles)
+            .unwrap()
+    };
+    let step21 = [1.9108, 0.0057, -2.092];
+    let step22 = [2.0256, -0.1415, -2.0921];
+    let arm = Arm::default();
+    assert!(Outcome::of(&task, &arm, &step22, &on_circle(22)).success(1e-3));
+    let (on, _) = nearest_exact_pose(id, &on_circle(22), &step21, 50_000).unwrap();
+    let (ended, pose) = nearest_exact_pose(id, &on_circle(23), &step22, 50_000).unwrap();
+    report!(
+        "drag branch: step 21 -> 22 the nearest feasible pose is {on:.3} rad away; step 22 -> 23, {ended:.3} rad ({pose:?})"
+    );
+    assert!(on < JUMP_RAD, "the branch goes on to step 22 ({on} rad)");
+    assert!(ended > JUMP_RAD, "the branch ends at step 23 ({ended} rad)");
+}
+
 #[test]
 fn paths_that_ride_a_joint_limit_leave_no_jump() {
     for (id, seed, again) in [
