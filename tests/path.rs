@@ -208,28 +208,23 @@ fn solving_near_a_pose_stays_on_its_branch() {
     }
 }
 
-/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
-/// rides a joint limit, where a refined path went into a dead end that tracking from the
-/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
-/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
-/// 5146 (solved again over refined candidates with the poses at the joint limits).
 /// The feasible exact pose nearest `prev` for `problem`, by a scan of the goal's whole solution
 /// family: the base joint in `steps` even steps round the circle, the other two joints in closed
 /// form (both bends); `None` if no pose is feasible.
 fn nearest_exact_pose(
-    id: TaskId,
+    task: &ldl_ik::Task,
+    arm: &Arm,
     problem: &ldl_ik::Problem,
     prev: &[f32; DOF],
     steps: usize,
 ) -> Option<(f32, [f32; DOF])> {
-    let (task, arm) = (id.task(), Arm::default());
     (0..steps)
         .filter_map(|i| {
             let base = -std::f32::consts::PI + std::f32::consts::TAU * i as f32 / steps as f32;
             arm.with_joint_at(0, base, problem.goal)
         })
         .flatten()
-        .filter(|pose| Outcome::of(&task, &arm, pose, problem).success(1e-3))
+        .filter(|pose| Outcome::of(task, arm, pose, problem).success(1e-3))
         .map(|pose| (joint_change(prev, &pose), pose))
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
@@ -242,8 +237,7 @@ fn nearest_exact_pose(
 /// goes on, from step 22 no feasible pose is within a jump.
 #[test]
 fn a_branch_can_end_where_a_drag_must_flip() {
-    let id = TaskId::PJl4d;
-    let task = id.task();
+    let task = TaskId::PJl4d.task();
     let obstacles = [
         (1.36, -1.35, 0.42),
         (-0.6, 1.45, 0.4),
@@ -260,8 +254,8 @@ fn a_branch_can_end_where_a_drag_must_flip() {
     let step22 = [2.0256, -0.1415, -2.0921];
     let arm = Arm::default();
     assert!(Outcome::of(&task, &arm, &step22, &on_circle(22)).success(1e-3));
-    let (on, _) = nearest_exact_pose(id, &on_circle(22), &step21, 50_000).unwrap();
-    let (ended, pose) = nearest_exact_pose(id, &on_circle(23), &step22, 50_000).unwrap();
+    let (on, _) = nearest_exact_pose(&task, &arm, &on_circle(22), &step21, 50_000).unwrap();
+    let (ended, pose) = nearest_exact_pose(&task, &arm, &on_circle(23), &step22, 50_000).unwrap();
     report!(
         "drag branch: step 21 -> 22 the nearest feasible pose is {on:.3} rad away; step 22 -> 23, {ended:.3} rad ({pose:?})"
     );
@@ -269,6 +263,11 @@ fn a_branch_can_end_where_a_drag_must_flip() {
     assert!(ended > JUMP_RAD, "the branch ends at step 23 ({ended} rad)");
 }
 
+/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
+/// rides a joint limit, where a refined path went into a dead end that tracking from the
+/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
+/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
+/// 5146 (solved again over refined candidates with the poses at the joint limits).
 #[test]
 fn paths_that_ride_a_joint_limit_leave_no_jump() {
     for (id, seed, again) in [
