@@ -237,17 +237,21 @@ pub fn run(args: &Args) -> Result<()> {
         println!("| {} | {:.2} |", id.label(), 1e6 * t);
     }
     println!("\nWhy network + dynamic programming (no refinement) still jumps: at each jump, the candidate the path was on (a head, or its mirror), followed on from the jump to where it first stops being a continuation; a jump counts in every column that applies there.\n");
-    println!("| task | jumps | it misses the goal by > 1 cm | it crosses a joint limit | it collides | its own angles jump | it never stops (the programme's trade) |");
+    println!(
+        "| task | jumps | it misses the goal by > 1 cm | it crosses a joint limit | it collides | its own angles jump (at a goal within {} cm of the base) | it never stops (the programme's trade) |",
+        100.0 * NEAR_BASE_M
+    );
     println!("|---|---:|---:|---:|---:|---:|---:|");
     for (id, c) in why {
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} ({}) | {} |",
             id.label(),
             c.jumps,
             c.misses,
             c.limit,
             c.collides,
             c.swings,
+            c.swings_near_base,
             c.never
         );
     }
@@ -262,8 +266,14 @@ struct Causes {
     limit: usize,
     collides: usize,
     swings: usize,
+    /// Of `swings`, those at a goal within [`NEAR_BASE_M`] of the base.
+    swings_near_base: usize,
     never: usize,
 }
+
+/// A goal this close to the base (metres) turns its direction fast as it passes: where a
+/// network gives the base angle relative to the goal's direction (`p`), its own angles swing.
+const NEAR_BASE_M: f32 = 0.05;
 
 impl Causes {
     /// Solves `path` without refinement and, at each jump, follows the candidate the path was
@@ -300,6 +310,8 @@ impl Causes {
                 None => self.never += 1,
                 Some((swing, o)) => {
                     self.swings += usize::from(swing);
+                    self.swings_near_base +=
+                        usize::from(swing && path[t].goal.length() < NEAR_BASE_M);
                     self.misses += usize::from(!swing && o.error_m >= REACH_M);
                     self.limit += usize::from(!swing && o.violations.any_joint_limit());
                     self.collides += usize::from(!swing && o.violations.any_collision());
