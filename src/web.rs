@@ -235,7 +235,10 @@ impl Solver {
         })?;
         let options = refine.then(RefineOptions::default);
         let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
-        Ok(Solution::new(s, self.inner.task(), &problem))
+        Ok(Solution {
+            change: Some(path::joint_change(&previous, &s.theta)),
+            ..Solution::new(s, self.inner.task(), &problem)
+        })
     }
 
     /// The per-goal path without allocation: solves like `solve` (or `solveRefined` with
@@ -643,6 +646,8 @@ pub struct Solution {
     crossings: u128,
     /// Circles checked: the problem's obstacles and the task's scene.
     circles: u8,
+    /// After `solveNear`, the [`path::joint_change`] from the previous pose.
+    change: Option<f32>,
 }
 
 impl Solution {
@@ -672,6 +677,7 @@ impl Solution {
             obstacles: problem.obstacles.len() as u8,
             crossings,
             circles,
+            change: None,
         }
     }
 }
@@ -795,6 +801,21 @@ impl Solution {
         self.inner.pick.name().to_owned()
     }
 
+    /// After `solveNear`, how far the answer moved from the previous pose: the largest change
+    /// of any joint (radians, each the short way round); above `jumpRad` the arm jumped, because
+    /// no feasible candidate was nearer. `undefined` after the other solves.
+    #[wasm_bindgen(getter)]
+    pub fn change(&self) -> Option<f32> {
+        self.change
+    }
+
+    /// After `solveNear`, whether `change` is above `jumpRad` (the arm jumped); `false` after
+    /// the other solves.
+    #[wasm_bindgen(getter)]
+    pub fn jumped(&self) -> bool {
+        self.change.is_some_and(|c| c > path::JUMP_RAD)
+    }
+
     /// Whether the network alone's answer is hypothesis `head`'s mirrored pose (the arm
     /// reflected across the base–goal line), not the hypothesis itself; a refined answer says
     /// where it started in `start`.
@@ -914,6 +935,12 @@ pub fn input_dim() -> usize {
 #[wasm_bindgen]
 pub fn dof() -> usize {
     DOF
+}
+
+/// A joint change above this (radians) between two poses is a jump ([`path::JUMP_RAD`]).
+#[wasm_bindgen(js_name = jumpRad)]
+pub fn jump_rad() -> f32 {
+    path::JUMP_RAD
 }
 
 /// Signed clearance (metres) between the capsule of radius `link_radius` around the segment

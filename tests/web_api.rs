@@ -10,7 +10,9 @@ use std::fmt::Debug;
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use js_sys::{Array, Float32Array, Object, Uint8Array};
-use ldl_ik::web::{input_dim, max_rows, segment_clearance_js, Solution, Solver, MAX_ROWS};
+use ldl_ik::web::{
+    input_dim, jump_rad, max_rows, segment_clearance_js, Solution, Solver, MAX_ROWS,
+};
 use ldl_ik::{decode, Arm, Constraints, Problem, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -302,11 +304,25 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
                 "{task}"
             );
             assert_eq!(refined.pick(), "best", "{task}");
+            assert_eq!((alone.change(), alone.jumped()), (None, false), "{task}");
             let near = s.solve_near(x, y, &triples, &alone.theta(), false).unwrap();
             if alone.feasible() && alone.error() < 0.01 {
                 assert_eq!(near.pick(), "nearest", "{task}: near its own pose, itself");
                 assert_eq!(near.theta(), alone.theta(), "{task}");
+                assert_eq!((near.change(), near.jumped()), (Some(0.0), false), "{task}");
             }
+            // From the opposite pose (every joint turned by π), the answer moves by the
+            // largest joint change the short way round, and says whether that is a jump.
+            let opposite: Vec<f32> = alone
+                .theta()
+                .iter()
+                .map(|t| t + std::f32::consts::PI)
+                .collect();
+            let far = s.solve_near(x, y, &triples, &opposite, false).unwrap();
+            let pose = |v: &[f32]| -> [f32; DOF] { v.try_into().unwrap() };
+            let moved = ldl_ik::joint_change(&pose(&opposite), &pose(&far.theta()));
+            assert_eq!(far.change(), Some(moved), "{task}");
+            assert_eq!(far.jumped(), moved > jump_rad(), "{task}");
             // The refined answer keeps the network's choice as its head.
             assert_eq!(refined.head(), alone.head(), "{task}");
             let (kind, index) = (

@@ -19,7 +19,9 @@
 // data-ee-x / data-ee-y (the drawn end effector, metres), data-goal-x / data-goal-y,
 // data-error (metres), data-feasible, data-collision, data-obstacle-hits, data-theta,
 // data-obstacles, data-heads, data-head, data-pick (best | nearest | path | given: how the
-// core picked the arm), data-start and data-network-pick (when refined), data-heatmap-count,
+// core picked the arm), data-change (rad the arm moved from the last frame's pose, while it
+// carries one; the hypothesis row says when that is a jump), data-start and data-network-pick
+// (when refined), data-heatmap-count,
 // data-notice, data-solve-us (µs per solve, from a timed batch), data-heat-mode (worker | main),
 // data-load-error; in path mode (ik/pathmode.js) data-path (the shape), data-path-waypoints,
 // data-path-at, data-path-jumps (steps > 0.5 rad), data-path-unavoidable, data-path-violated,

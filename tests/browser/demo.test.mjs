@@ -224,6 +224,8 @@ async function demo(browser, url) {
     let largest = 0;
     let nearest = 0;
     let untrue = 0;
+    let unsaid = 0;
+    let largestSaid = '';
     for (let k = 1; k <= 60; k += 1) {
       const c = await client(page, EL, ...at(k));
       await page.mouse.move(c.x, c.y);
@@ -236,8 +238,11 @@ async function demo(browser, url) {
       const says = headText.includes('nearest the last pose') ? 'nearest' : headText.includes('lowest error') ? 'best' : '?';
       untrue += says === (refine ? d.networkPick : d.pick) ? 0 : 1; // the row names the network's pick
       const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
-      largest = Math.max(largest, change);
+      if (change > largest) [largest, largestSaid] = [change, headText];
       flips += change > 0.5 ? 1 : 0;
+      // The page says how far its arm moved, and says so in words where that is a jump.
+      const said = Number(d.change);
+      unsaid += Math.abs(said - change) < 1e-3 && headText.includes('the arm jumped') === said > 0.5 ? 0 : 1;
       prev = theta;
     }
     await page.mouse.up();
@@ -245,9 +250,10 @@ async function demo(browser, url) {
     const timeRow = () => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent;
     const timedNear = await eventually(page, () => /µs per solve \(.*from the last pose\)/.test(document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent));
     check(timedNear, `the solve-time row times the drag's solve, from the last pose: "${await page.evaluate(timeRow)}"`);
-    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose`);
+    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose; the row there: "${largestSaid}"`);
     check(nearest >= 50, `while dragging the arm is the feasible pose nearest the last one (${nearest} of 60 frames)`);
     check(untrue === 0, `the hypothesis row says how each frame's arm was picked (${untrue} of 60 frames say otherwise)`);
+    check(unsaid === 0, `data-change is the arm's move from the last frame, and the hypothesis row says where it jumped (${unsaid} of 60 frames say otherwise)`);
     // Refined, a continuous feasible answer exists at every step: no flip at all. The network
     // alone flips only where none of its feasible hypotheses continues the branch (the issue
     // measured 35 of 60 before continuity); a regression toward that fails here.
@@ -255,6 +261,14 @@ async function demo(browser, url) {
     else check(flips <= 5, `network alone, the arm flips only where no feasible hypothesis continues: ${flips} flips (35 without continuity)`);
   }
   await setRefine(page, false);
+  {
+    // The path mode's jump threshold (pure JS, ik/path.js) is the core's.
+    const [js, core] = await page.evaluate(async () => {
+      const [{ JUMP_RAD }, glue] = await Promise.all([import('./ik/path.js'), import('./pkg/ldl_ik.js')]);
+      return [JUMP_RAD, glue.jumpRad()];
+    });
+    check(js === core, `ik/path.js's JUMP_RAD (${js}) is the core's (${core})`);
+  }
 
   // 4. Switch models, then overlay the other one.
   {

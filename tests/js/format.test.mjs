@@ -47,6 +47,18 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   assert.equal(hypothesisText(0, 4, 'the previous pose', 'nearest'), '1 of 4 (the feasible one nearest the last pose); refined from the previous pose');
   assert.equal(hypothesisText(1, 4, undefined, 'best', false), '2 of 4 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(1, 4, undefined, 'given'), '2 of 4', 'no pick: no reason claimed');
+  assert.equal(
+    hypothesisText(2, 4, undefined, 'nearest', false, { rad: 2.097, pick: 'nearest' }),
+    '3 of 4 (the feasible one nearest the last pose); the arm jumped 2.10 rad: no feasible candidate was nearer the last pose',
+  );
+  assert.equal(
+    hypothesisText(0, 4, 'hypothesis 3', 'nearest', false, { rad: 0.61, pick: 'nearest' }),
+    '1 of 4 (the feasible one nearest the last pose); refined from hypothesis 3; the arm jumped 0.61 rad: no feasible candidate was nearer the last pose',
+  );
+  assert.equal(
+    hypothesisText(1, 4, undefined, 'best', false, { rad: 1.5, pick: 'best' }),
+    '2 of 4 (the one with the lowest error + violation score); the arm jumped 1.50 rad: no candidate was feasible',
+  );
 });
 
 test('time, other arms and the model line', () => {

@@ -71,12 +71,17 @@ const PICKED = {
  * `start` the refinement's start as the core words it ("mirror of hypothesis 2"), when refined;
  * `pick` how the core picked it (`Solution.pick`: best score, or nearest the last pose during a
  * drag) and `mirror` whether the network alone's answer is that hypothesis's mirrored pose.
+ * `jump`: where the arm shown jumped from the last pose (the core's `Solution.jumped`), `{ rad,
+ * pick }` (its `change` and `pick`), else null; the row then says so, and why.
  */
-export function hypothesisText(head, heads, start, pick = 'best', mirror = false) {
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null) {
   const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}`;
   const why = PICKED[pick];
   const chosen = why ? `${which} (${why})` : which;
-  return start === undefined ? chosen : `${chosen}; refined from ${start}`;
+  const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;
+  if (jump === null) return from;
+  const cause = jump.pick === 'nearest' ? 'no feasible candidate was nearer the last pose' : 'no candidate was feasible';
+  return `${from}; the arm jumped ${jump.rad.toFixed(2)} rad: ${cause}`;
 }
 
 /**

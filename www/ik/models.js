@@ -107,6 +107,8 @@ export function plainSolution(s, head = s.head) {
     start: s.start,
     pick: s.pick,
     mirror: s.mirror,
+    change: s.change,
+    jumped: s.jumped,
   };
   s.free();
   return out;

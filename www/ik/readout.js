@@ -47,7 +47,7 @@ export function renderFrame(ui, f) {
   // hypothesis is the network's (netSol), not the refinement's start index.
   ui.headRows.forEach((e) => (e.hidden = f.heads < 2 && !netSol));
   const network = netSol ?? sol;
-  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror);
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick } : null);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
@@ -98,6 +98,8 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   d.refined = String(!!netSol);
   d.head = String(sol.head);
   d.pick = String(sol.pick);
+  if (sol.change !== undefined) d.change = sol.change.toFixed(4);
+  else delete d.change;
   if (netSol) {
     d.start = String(sol.start);
     d.networkEeX = netSol.points[4].toFixed(4);
