@@ -13,6 +13,7 @@
 use std::f32::consts::{PI, TAU};
 
 use glam::Vec2;
+use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -407,8 +408,8 @@ fn refined_programme(
 /// The dynamic programme: one candidate per waypoint (`k` candidates each, `node` their costs)
 /// minimising node costs plus joint motion, each jump ([`JUMP_RAD`]) costing [`JUMP_COST`]
 /// more. Angles are wrapped once into [-π, π] and kept one array per joint, and each waypoint
-/// relaxes its `k` candidates from every predecessor at once, a loop over the `k²` edges the compiler can vectorise; ties
-/// go to the first predecessor.
+/// relaxes its `k` candidates from every predecessor at once ([`Relax`]); ties go to the first
+/// predecessor.
 fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
     let n = cands.len() / k;
     let wrapped: [Vec<f32>; DOF] =
@@ -417,23 +418,17 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
     let mut best = vec![0.0f32; k];
     let mut arg = vec![0u32; k];
     let mut from = vec![0u32; n * k];
+    let arch = Arch::new();
     for t in 1..n {
         let now: [&[f32]; DOF] = std::array::from_fn(|j| &wrapped[j][t * k..(t + 1) * k]);
-        best.fill(f32::INFINITY);
-        for p in 0..k {
-            let a: [f32; DOF] = std::array::from_fn(|j| wrapped[j][(t - 1) * k + p]);
-            let cp = cost[p];
-            for c in 0..k {
-                let d = (0..DOF)
-                    .map(|j| wrap_angle(now[j][c] - a[j]).abs())
-                    .fold(0.0, f32::max);
-                let v = cp + (d + if d > JUMP_RAD { JUMP_COST } else { 0.0 });
-                if v < best[c] {
-                    best[c] = v;
-                    arg[c] = p as u32;
-                }
-            }
-        }
+        let prev: [&[f32]; DOF] = std::array::from_fn(|j| &wrapped[j][(t - 1) * k..t * k]);
+        arch.dispatch(Relax {
+            prev,
+            now,
+            cost: &cost,
+            best: &mut best,
+            arg: &mut arg,
+        });
         for c in 0..k {
             cost[c] = best[c] + node[t * k + c];
             from[t * k + c] = arg[c];
@@ -447,6 +442,58 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
         chosen[t - 1] = from[t * k + chosen[t]] as usize;
     }
     chosen
+}
+
+/// One waypoint of [`programme`]: for each candidate (angles `now`, one slice per joint), the
+/// cheapest way in from the previous waypoint's candidates (`prev`, at `cost`): `best` its cost,
+/// `arg` its predecessor (the first of equal ones). Dispatched by `pulp` so the loop over the
+/// candidates is compiled, and vectorised, for the widest SIMD the CPU has: with 8 heads (16
+/// candidates, 256 edges a waypoint) it was a third of a path's time in plain SSE2.
+struct Relax<'a> {
+    prev: [&'a [f32]; DOF],
+    now: [&'a [f32]; DOF],
+    cost: &'a [f32],
+    best: &'a mut [f32],
+    arg: &'a mut [u32],
+}
+
+impl WithSimd for Relax<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) {
+        let Relax {
+            prev,
+            now,
+            cost,
+            best,
+            arg,
+        } = self;
+        best.fill(f32::INFINITY);
+        // Every slice cut to the same length, so the loop below needs no bounds checks.
+        let k = best.len();
+        let (now, arg) = (now.map(|s| &s[..k]), &mut arg[..k]);
+        for (p, &cp) in cost.iter().enumerate() {
+            let a: [f32; DOF] = std::array::from_fn(|j| prev[j][p]);
+            let p = p as u32;
+            // Selects, not branches, so the loop over the candidates vectorises.
+            for c in 0..k {
+                // Both angles in [-π, π]: the short way round is the smaller of |Δ| and 2π − |Δ|
+                // (what `joint_change` gives, without its branches).
+                let mut d = 0.0f32;
+                for j in 0..DOF {
+                    let e = (now[j][c] - a[j]).abs();
+                    let e = if TAU - e < e { TAU - e } else { e };
+                    d = if e > d { e } else { d };
+                }
+                let v = cp + (d + if d > JUMP_RAD { JUMP_COST } else { 0.0 });
+                let better = v < best[c];
+                best[c] = if better { v } else { best[c] };
+                let mask = u32::from(better).wrapping_neg();
+                arg[c] = (p & mask) | (arg[c] & !mask);
+            }
+        }
+    }
 }
 
 /// Removes the jumps left after refinement where a continuous branch exists that the
