@@ -448,7 +448,8 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// cheapest way in from the previous waypoint's candidates (`prev`, at `cost`): `best` its cost,
 /// `arg` its predecessor (the first of equal ones). Dispatched by `pulp` so the loop over the
 /// candidates is compiled, and vectorised, for the widest SIMD the CPU has: with 8 heads (16
-/// candidates, 256 edges a waypoint) it was a third of a path's time in plain SSE2.
+/// candidates, 256 edges a waypoint) the scalar loop before it took `p-jl-4s`'s path from 1.9 to
+/// 2.5 µs per waypoint (`trainer path-bench --task p-jl-4s`).
 struct Relax<'a> {
     prev: [&'a [f32]; DOF],
     now: [&'a [f32]; DOF],

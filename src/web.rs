@@ -803,7 +803,8 @@ impl Solution {
 
     /// After `solveNear`, how far the answer moved from the previous pose: the largest change
     /// of any joint (radians, each the short way round); above `jumpRad` the arm jumped, because
-    /// no feasible candidate was nearer. `undefined` after the other solves.
+    /// no feasible candidate was nearer (with `pick` `best`, none was feasible). `undefined`
+    /// after the other solves.
     #[wasm_bindgen(getter)]
     pub fn change(&self) -> Option<f32> {
         self.change
