@@ -1,7 +1,7 @@
 // The readout's text, and the heat map's colours.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { circleName, crossingTexts, fmtLambda, fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from '../../www/ik/format.js';
+import { circleName, crossingTexts, fmtLambda, fmtLen, hypothesisShown, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from '../../www/ik/format.js';
 import { heatColour, heatPixels } from '../../www/ik/heatmap.js';
 
 test('lengths in mm, cm or m; non-finite as a dash', () => {
@@ -34,6 +34,14 @@ test('a link through an obstacle is named, never "all satisfied", under either m
   // The shelf's circles are one obstacle: its links are merged and named once.
   assert.deepEqual(crossingTexts([1, 0, 0, 0, 1, 0, 0, 1, 0], 0, 1), ['link 1 crosses obstacle 1', 'link 2 crosses the shelf']);
   assert.deepEqual(crossingTexts([1, 1, 0, 0, 0, 1], 0, 0), ['links 1, 2 and 3 cross the shelf']);
+});
+
+test('hypothesis row: shown where there is a choice, a refinement start or a jump to name', () => {
+  assert.equal(hypothesisShown(4, false, false), true);
+  assert.equal(hypothesisShown(1, false, false), false, 'one head, nothing to say');
+  assert.equal(hypothesisShown(1, true, false), true, 'refined: where it started');
+  // On `p` (one head) the arm jumps where the goal passes the base: the row says so.
+  assert.equal(hypothesisShown(1, false, true), true);
 });
 
 test('hypothesis: the chosen head of the heads, why it was picked, the refinement start named apart', () => {

@@ -85,6 +85,15 @@ export function hypothesisText(head, heads, start, pick = 'best', mirror = false
 }
 
 /**
+ * Whether the hypothesis row is shown: with two heads or more (there is a choice to name), when
+ * refined (the row says where refinement started), or when the arm just jumped (the row says by
+ * how much and why, one head too: on `p` the arm jumps where the goal passes the base).
+ */
+export function hypothesisShown(heads, refined, jumped) {
+  return heads >= 2 || refined || jumped;
+}
+
+/**
  * The solve time: `timed` is `{ us, n, ms, near }` from a batch of repeated solves (timing.js
  * timeSolves; `near`: `solveNear` from the arm's pose, what a drag's next frame runs), or null
  * before the first batch (then no number is shown).
@@ -125,7 +134,7 @@ export const otherText = (s) =>
 const CHECKED = { joints: "collisions checked at the joints and hand (the paper's check)", arm: 'collisions checked along every link' };
 
 /**
- * The model line: "P + JL + 4D · 8×100, 4 heads, 74,012 weights · collisions checked along every link";
+ * The model line: "P + JL + 4D + arm · 8×99, 8 heads, 73,779 weights · collisions checked along every link";
  * a network whose base angle is relative to the goal's direction (`baseAngle` "goal") says so.
  */
 export const modelText = ({ taskLabel, depth, width, heads, parameters, baseAngle, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {

@@ -1,6 +1,6 @@
 // The live readout (panel text) and the test hooks (data-* attributes on the element, in metres):
 // both written from one frame's solutions, every value as text.
-import { fmtLen, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from './format.js';
+import { fmtLen, hypothesisShown, hypothesisText, modelText, multiplierRows, otherText, timeText, verdictText, violationText } from './format.js';
 import { h } from './panel.js';
 
 /** The panel's per-model facts: the model line, which rows show, the multipliers. */
@@ -43,9 +43,8 @@ export function renderFrame(ui, f) {
   ui.verdict.hidden = !verdict;
   ui.hint.hidden = !f.compactAlone;
   ui.r.time.textContent = timeText(f.timed, !!netSol);
-  // One head has nothing to choose; with refinement the row says where it started. The
-  // hypothesis is the network's (netSol), not the refinement's start index.
-  ui.headRows.forEach((e) => (e.hidden = f.heads < 2 && !netSol));
+  // The hypothesis is the network's (netSol), not the refinement's start index.
+  ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(f.heads, !!netSol, !!sol.jumped)));
   const network = netSol ?? sol;
   ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick } : null);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
