@@ -6,7 +6,7 @@ import { h } from './panel.js';
 /** The panel's per-model facts: the model line, which rows show, the multipliers. */
 export function renderModel(ui, solver, ghost) {
   ui.r.model.textContent = modelText(solver);
-  ui.headRows.forEach((e) => (e.hidden = solver.heads < 2));
+  ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(solver.heads, false, false)));
   ui.ghostRows.forEach((e) => (e.hidden = !ghost));
   ui.ghostKey.hidden = !ghost;
   ui.ghostName.textContent = ghost ? `compared: ${ghost.label}` : '';
