@@ -28,6 +28,77 @@ pub(crate) fn wrap_angle(a: f32) -> f32 {
     }
 }
 
+/// One of the two reflections of a pose that keep its end effector where it is: two links in a
+/// row folded the other way across the line between their ends. With the mirror image across
+/// the base–goal line these give up to six poses per hypothesis at its end effector, on other
+/// solution branches (the path programme's extra candidates, `solve_path`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fold {
+    /// Links 1 and 2 folded across the line from the base to p2: joint 2 bent the other way,
+    /// link 3 kept.
+    Inner,
+    /// Links 2 and 3 folded across the line from p1 to the end effector: joint 3 bent the
+    /// other way, link 1 kept.
+    Outer,
+}
+
+impl Fold {
+    /// Both folds, in candidate order.
+    pub const BOTH: [Fold; 2] = [Fold::Inner, Fold::Outer];
+
+    /// One word: `inner` or `outer`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fold::Inner => "inner",
+            Fold::Outer => "outer",
+        }
+    }
+
+    /// `theta` (radians) folded, with its points (p1, p2, end effector) reflected from
+    /// `points`, `theta`'s own: no forward kinematics. Angles are wrapped into [-π, π]; the
+    /// end effector is `points[2]` unchanged.
+    ///
+    /// ```
+    /// use ldl_ik::{Arm, Fold};
+    /// let arm = Arm::default();
+    /// let theta = [0.4, 0.9, -1.3];
+    /// for fold in Fold::BOTH {
+    ///     let (folded, points) = fold.apply(&theta, &arm.joint_positions(&theta));
+    ///     let fk = arm.joint_positions(&folded);
+    ///     assert!(fk.iter().zip(&points).all(|(a, b)| (*a - *b).length() < 1e-5));
+    ///     assert!((fk[2] - arm.end_effector(&theta)).length() < 1e-5);
+    /// }
+    /// ```
+    pub fn apply(self, theta: &[f32; DOF], points: &[Vec2; DOF]) -> ([f32; DOF], [Vec2; DOF]) {
+        let [p1, p2, end] = *points;
+        let [t0, t1, t2] = *theta;
+        // `q` reflected across the line through `a` at `angle` radians: the same line the
+        // angles are reflected across, also where its two ends coincide (`atan2(0, 0)` is 0).
+        let reflect = |q: Vec2, a: Vec2, angle: f32| {
+            let d = Vec2::from_angle(angle);
+            let v = q - a;
+            a + 2.0 * v.dot(d) * d - v
+        };
+        match self {
+            Fold::Inner => {
+                // Links 1 and 2 reflected across the base–p2 line at angle ψ: each absolute
+                // angle a becomes 2ψ − a; link 3's absolute angle is kept.
+                let psi = p2.y.atan2(p2.x);
+                let (a1, a2) = (2.0 * psi - t0, 2.0 * psi - (t0 + t1));
+                let theta = [a1, a2 - a1, t0 + t1 + t2 - a2].map(wrap_angle);
+                (theta, [reflect(p1, Vec2::ZERO, psi), p2, end])
+            }
+            Fold::Outer => {
+                let d = end - p1;
+                let phi = d.y.atan2(d.x);
+                let a2 = 2.0 * phi - (t0 + t1);
+                let theta = [t0, a2 - t0, -t2].map(wrap_angle);
+                (theta, [p1, reflect(p2, p1, phi), end])
+            }
+        }
+    }
+}
+
 /// A planar serial arm with its base at the origin and relative joint angles.
 ///
 /// Joint `j`'s absolute angle is `θ0 + … + θj`; link `j` has length `lengths[j]` metres.
@@ -202,7 +273,7 @@ mod tests {
 
     use glam::Vec2;
 
-    use super::{wrap_angle, Arm, DOF};
+    use super::{wrap_angle, Arm, Fold, DOF};
 
     #[test]
     fn a_joint_held_at_an_angle_leaves_two_poses_that_reach_the_goal() {
@@ -236,6 +307,55 @@ mod tests {
         // Beyond the reach of the links left free: none.
         assert_eq!(arm.with_joint_at(0, 0.0, Vec2::new(-3.0, 0.0)), None);
         assert_eq!(arm.with_joint_at(3, 0.0, Vec2::new(1.0, 0.0)), None);
+    }
+
+    #[test]
+    fn a_fold_keeps_the_end_effector_bends_the_other_way_and_undoes_itself() {
+        let arm = Arm::new([1.0, 0.8, 0.6]);
+        for i in 0..500 {
+            let x = i as f32;
+            let theta = [
+                wrap_angle(2.9 * (0.37 * x).sin()),
+                wrap_angle(3.1 * (0.53 * x + 1.0).sin()),
+                wrap_angle(3.1 * (0.71 * x + 2.0).sin()),
+            ];
+            let points = arm.joint_positions(&theta);
+            for fold in Fold::BOTH {
+                let (folded, at) = fold.apply(&theta, &points);
+                let fk = arm.joint_positions(&folded);
+                for (a, b) in fk.iter().zip(&at) {
+                    assert!(
+                        (*a - *b).length() < 1e-4,
+                        "{fold:?} {theta:?}: {fk:?} vs {at:?}"
+                    );
+                }
+                assert!(
+                    (fk[2] - points[2]).length() < 1e-4,
+                    "{fold:?}: the end effector moved"
+                );
+                assert!(folded.iter().all(|a| (-PI..=PI).contains(a)));
+                // The bend between the two folded links changes sign; the pose is another one
+                // (unless those links are straight), and folding again gives it back.
+                let bend = if fold == Fold::Inner { 1 } else { 2 };
+                let sum = wrap_angle(folded[bend] + theta[bend]).abs();
+                assert!(sum < 1e-4, "{fold:?}: {folded:?}");
+                let (back, _) = fold.apply(&folded, &at);
+                for (a, b) in back.iter().zip(&theta) {
+                    let d = wrap_angle(a - b).abs();
+                    assert!(d < 1e-3, "{fold:?} {theta:?}: back to {back:?}");
+                }
+            }
+        }
+        // Where the line's two ends meet (p2 on the base, the end effector on p1: equal links
+        // folded back), the fold is across the x axis, and the points still match the angles.
+        let arm = Arm::new([1.0, 1.0, 1.0]);
+        for (fold, theta) in [(Fold::Inner, [0.7, PI, 0.4]), (Fold::Outer, [0.7, 0.4, PI])] {
+            let (folded, at) = fold.apply(&theta, &arm.joint_positions(&theta));
+            let fk = arm.joint_positions(&folded);
+            for (a, b) in fk.iter().zip(&at) {
+                assert!((*a - *b).length() < 1e-4, "{fold:?}: {fk:?} vs {at:?}");
+            }
+        }
     }
 
     #[test]

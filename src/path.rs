@@ -9,6 +9,10 @@
 //! - [`solve_path`] runs the network once over every waypoint, then picks one candidate per
 //!   waypoint by dynamic programming so that the whole path moves least, feasible first, and
 //!   marks the steps where no continuous feasible branch exists among the candidates.
+//!
+//! Without refinement both also try each candidate's [`Fold`]s (two links folded the other
+//! way, the end effector where it was) where the other candidates would jump or, on a path,
+//! miss: other branches at no cost of the network's.
 
 use std::f32::consts::{PI, TAU};
 
@@ -17,7 +21,7 @@ use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{wrap_angle, Arm, DOF};
+use crate::arm::{wrap_angle, Arm, Fold, DOF};
 use crate::constraint::{score_and_success, score_and_success_at};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
@@ -30,7 +34,8 @@ use crate::task::{Instance, Problem, Task};
 /// A change of any joint above this (radians) between two waypoints counts as a jump.
 pub const JUMP_RAD: f32 = 0.5;
 
-/// The most waypoints one [`solve_path`] call takes (about 6 MB of work buffers).
+/// The most waypoints one [`solve_path`] call takes (about 10 MB of work buffers with 8 heads,
+/// and up to 30 MB more where the folds' programme covers the whole path).
 pub const MAX_WAYPOINTS: usize = 20_000;
 
 /// Without refinement, a candidate counts as feasible within this end-effector error (metres).
@@ -90,6 +95,39 @@ fn candidates_into(arm: &Arm, hyps: &[f32], goal: Vec2, out: &mut [Candidate]) {
 /// A candidate's angles and its points (p1, p2, end effector).
 type Candidate = ([f32; DOF], [Vec2; DOF]);
 
+/// Both [`Fold`]s of each of a problem's `base` candidates (`candidates_into`'s) into `out`
+/// (`2 × base.len()` slots): every inner fold, then every outer fold, so that after the base
+/// candidates candidate `c` of the `6 × heads` is [`slot`]'s.
+fn folds_into(base: &[Candidate], out: &mut [Candidate]) {
+    debug_assert_eq!(out.len(), 2 * base.len());
+    for (f, fold) in Fold::BOTH.into_iter().enumerate() {
+        for (c, (theta, points)) in base.iter().enumerate() {
+            out[f * base.len() + c] = fold.apply(theta, points);
+        }
+    }
+}
+
+/// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]) or `6 × heads` (then
+/// [`folds_into`]): its head, whether it is the head's mirrored pose, and its fold.
+fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>) {
+    let base = c % (2 * heads);
+    let fold = match c / (2 * heads) {
+        0 => None,
+        f => Some(Fold::BOTH[f - 1]),
+    };
+    (base % heads, base >= heads, fold)
+}
+
+/// A [`Solution`] of the network alone's candidate `c` ([`slot`]) at `theta`.
+fn candidate_solution(solver: &Solver, problem: &Problem, theta: [f32; DOF], c: usize) -> Solution {
+    let (head, mirror, fold) = slot(c, solver.model().meta.architecture.heads);
+    Solution {
+        mirror,
+        fold,
+        ..solver.solution(theta, problem, head)
+    }
+}
+
 /// Candidate `c` of `candidates_into`'s order as a refinement start: hypothesis `c % heads`,
 /// its mirror when `c ≥ heads`.
 fn start_of(c: usize, heads: usize) -> Start {
@@ -122,9 +160,10 @@ fn push_step(steps: &mut Vec<PathStep>, solution: Solution) {
 /// with the smallest [`joint_change`] from `previous`; with `refine`, every candidate and
 /// `previous` itself are refined first and the feasible results compete the same way. Only when
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
-/// [`Solver::solve_refined`]). The answer's [`Solution::pick`] says which happened
-/// ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`] whether the network alone's
-/// answer is a mirrored pose.
+/// [`Solver::solve_refined`]). Without `refine`, where no feasible candidate is within
+/// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too. The answer's [`Solution::pick`]
+/// says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`] and
+/// [`Solution::fold`] whether the network alone's answer is a mirrored or folded pose.
 pub fn solve_near(
     solver: &Solver,
     problem: &Problem,
@@ -146,8 +185,9 @@ pub fn solve_near(
 }
 
 /// [`solve_near`] without refinement: candidates scored from the points [`candidates_into`]
-/// already has, and only the answer made a [`Solution`]. The fallback is [`Solver::solve`]'s
-/// pick, the first head of least score.
+/// already has, and only the answer made a [`Solution`]. Where no feasible candidate is within
+/// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too. The fallback
+/// is [`Solver::solve`]'s pick, the first head of least score.
 fn nearest_candidate(
     solver: &Solver,
     problem: &Problem,
@@ -155,27 +195,44 @@ fn nearest_candidate(
     cands: &[Candidate],
 ) -> Solution {
     let heads = cands.len() / 2;
+    let task = solver.task();
     // (joint change, candidate) of the nearest feasible one, (score, head) of the best head.
     let mut near: Option<(f32, usize)> = None;
     let mut top: Option<(f32, usize)> = None;
-    for (c, (theta, points)) in cands.iter().enumerate() {
-        let (score, success) = score_and_success_at(solver.task(), theta, points, problem, REACH_M);
+    let consider = |near: &mut Option<(f32, usize)>, c: usize, (theta, points): &Candidate| {
+        let (score, success) = score_and_success_at(task, theta, points, problem, REACH_M);
         let d = joint_change(previous, theta);
         if success && near.is_none_or(|(bd, _)| d < bd) {
-            near = Some((d, c));
+            *near = Some((d, c));
         }
+        score
+    };
+    for (c, cand) in cands.iter().enumerate() {
+        let score = consider(&mut near, c, cand);
         if c < heads && top.is_none_or(|(bs, _)| score < bs) {
             top = Some((score, c));
         }
+    }
+    let mut folds = None;
+    if near.is_none_or(|(d, _)| d > JUMP_RAD) {
+        let mut more = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * cands.len()];
+        folds_into(cands, &mut more);
+        for (f, cand) in more.iter().enumerate() {
+            consider(&mut near, cands.len() + f, cand);
+        }
+        folds = Some(more);
     }
     let (pick, c) = near
         .map(|(_, c)| (Pick::Nearest, c))
         .or(top.map(|(_, c)| (Pick::Best, c)))
         .expect("invariant: a model has at least one head");
+    let theta = match &folds {
+        Some(more) if c >= cands.len() => more[c - cands.len()].0,
+        _ => cands[c].0,
+    };
     Solution {
         pick,
-        mirror: c >= heads,
-        ..solver.solution(cands[c].0, problem, c % heads)
+        ..candidate_solution(solver, problem, theta, c)
     }
 }
 
@@ -237,7 +294,9 @@ fn nearest_refined(
 /// pose, keeping the feasible one nearest to the previous pose, bridges the jumps left
 /// (`bridge_jumps`), and if any still remains solves the path again over refined candidates
 /// (`refined_programme`) when every waypoint is reached, keeping that if it jumps less and
-/// reaches them all.
+/// reaches them all. Without `refine`, around each jump or infeasible waypoint the choice is
+/// left with, the programme runs again with the candidates' folds too
+/// (`reprogramme_with_folds`).
 ///
 /// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
 ///
@@ -288,15 +347,19 @@ pub fn solve_path(
         }
     }
     let chosen = programme(&cands, &node, k);
+    // Without refinement, each candidate's folds join where the choice jumps or misses.
+    let mut picked: Vec<(usize, [f32; DOF])> = (0..n)
+        .map(|t| (chosen[t], cands[t * k + chosen[t]]))
+        .collect();
+    if refine_with.is_none() {
+        reprogramme_with_folds(solver, waypoints, &raw, (&cands, &node, k), &mut picked);
+    }
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
     for (t, problem) in waypoints.iter().enumerate() {
-        let (c, theta) = (chosen[t], cands[t * k + chosen[t]]);
+        let (c, theta) = picked[t];
         let solution = match refine_with {
-            None => Solution {
-                mirror: c >= heads,
-                ..solver.solution(theta, problem, c % heads)
-            },
+            None => candidate_solution(solver, problem, theta, c),
             Some(options) => {
                 let previous = steps.last().map(|s| s.solution.theta);
                 let start = (theta, c % heads, start_of(c, heads));
@@ -332,6 +395,95 @@ pub fn solve_path(
         s.unavoidable = s.change > JUMP_RAD;
     }
     Ok(steps)
+}
+
+/// Waypoints either side of a jump or a miss that [`reprogramme_with_folds`] solves again.
+const FOLD_WINDOW: usize = 50;
+
+/// The programme again, with both folds of every candidate ([`folds_into`]) as well, around
+/// each waypoint where the network's choice (`picked`, among `cands` with their `node` costs,
+/// `k` a waypoint; `raw` the forward pass) jumps in, or is infeasible where some fold is
+/// feasible: over the waypoints within [`FOLD_WINDOW`] of it (overlapping windows merged), held
+/// to the choice's poses just outside. The folds are poses at the same end effector on other
+/// branches (README, path table, for what they end). Three times the candidates and nine times
+/// the edges a waypoint, so only there; a window's answer costs no more than the choice it
+/// replaces, which is among its own.
+fn reprogramme_with_folds(
+    solver: &Solver,
+    waypoints: &[Problem],
+    raw: &[f32],
+    (cands, node, k): (&[[f32; DOF]], &[f32], usize),
+    picked: &mut [(usize, [f32; DOF])],
+) {
+    let (task, arm) = (solver.task(), solver.arm());
+    let n = picked.len();
+    let wide = 3 * k;
+    let mut base = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
+    let mut folds = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * k];
+    // Waypoint `t`'s folds, into `folds`.
+    let mut folds_at = |t: usize, folds: &mut [Candidate]| {
+        let hyps = &raw[t * (k / 2) * DOF..(t + 1) * (k / 2) * DOF];
+        candidates_into(arm, hyps, waypoints[t].goal, &mut base);
+        folds_into(&base, folds);
+    };
+    let mut windows: Vec<(usize, usize)> = Vec::new();
+    for t in 0..n {
+        let jump = t > 0 && joint_change(&picked[t - 1].1, &picked[t].1) > JUMP_RAD;
+        // A miss no fold can mend (every candidate far from the goal, say) is left alone.
+        let mut mendable = || {
+            folds_at(t, &mut folds);
+            folds.iter().any(|(theta, points)| {
+                score_and_success_at(task, theta, points, &waypoints[t], REACH_M).1
+            })
+        };
+        if jump || (node[t * k + picked[t].0] >= INFEASIBLE_COST && mendable()) {
+            let (a, b) = (t.saturating_sub(FOLD_WINDOW), (t + FOLD_WINDOW).min(n - 1));
+            match windows.last_mut() {
+                Some(last) if a <= last.1 + 1 => last.1 = b,
+                _ => windows.push((a, b)),
+            }
+        }
+    }
+    for (a, b) in windows {
+        // Rows: the pose before the window (if any), its waypoints, the pose after (if any);
+        // a held pose fills its row, at no cost. Every fold stays, the infeasible too: many
+        // that end a jump pass a waypoint or two where they collide or meet a limit (kept
+        // only when feasible, on seeds 5000 and 7000 they ended 73 of the 261 jumps off `p`
+        // instead of 101).
+        let before = a.checked_sub(1).map(|t| picked[t].1);
+        let after = (b + 1 < n).then(|| picked[b + 1].1);
+        let rows = usize::from(before.is_some()) + (b - a + 1) + usize::from(after.is_some());
+        let mut all = Vec::with_capacity(rows * wide);
+        let mut cost = Vec::with_capacity(rows * wide);
+        if let Some(pose) = before {
+            all.resize(wide, pose);
+            cost.resize(wide, 0.0);
+        }
+        for t in a..=b {
+            folds_at(t, &mut folds);
+            all.extend_from_slice(&cands[t * k..(t + 1) * k]);
+            cost.extend_from_slice(&node[t * k..(t + 1) * k]);
+            for (theta, points) in &folds {
+                all.push(*theta);
+                cost.push(node_cost(score_and_success_at(
+                    task,
+                    theta,
+                    points,
+                    &waypoints[t],
+                    REACH_M,
+                )));
+            }
+        }
+        if let Some(pose) = after {
+            all.resize(all.len() + wide, pose);
+            cost.resize(cost.len() + wide, 0.0);
+        }
+        let chosen = programme(&all, &cost, wide);
+        let first = usize::from(before.is_some());
+        for (t, &c) in (a..=b).zip(&chosen[first..]) {
+            picked[t] = (c, all[(first + t - a) * wide + c]);
+        }
+    }
 }
 
 /// A candidate's cost in the programme, from its selection score and whether it succeeds.

@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use crate::arm::{Arm, DOF};
+use crate::arm::{Arm, Fold, DOF};
 use crate::checkpoint::Model;
 use crate::constraint::selection_score;
 use crate::encoding::{decode, encode, INPUT_DIM};
@@ -34,6 +34,10 @@ pub struct Solution {
     /// Whether the angles are hypothesis `head`'s mirrored pose rather than the hypothesis
     /// itself (the network alone; a refined answer says where it started in `start`).
     pub mirror: bool,
+    /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored when
+    /// `mirror`) with two links folded the other way ([`Fold`]): a candidate the path programme
+    /// and [`solve_near`](crate::solve_near) try only where the others would jump.
+    pub fold: Option<Fold>,
 }
 
 /// How a [`Solution`]'s candidate was picked among the network's hypotheses (and their
@@ -170,7 +174,7 @@ impl Solver {
     }
 
     /// Scores given angles on a problem as a [`Solution`] of hypothesis `head` ([`Pick::Given`],
-    /// not mirrored, not refined).
+    /// not mirrored, not folded, not refined).
     pub fn solution(&self, theta: [f32; DOF], problem: &Problem, head: usize) -> Solution {
         let points = self.arm().joint_positions(&theta);
         Solution {
@@ -182,6 +186,7 @@ impl Solver {
             start: None,
             pick: Pick::Given,
             mirror: false,
+            fold: None,
         }
     }
 

@@ -825,6 +825,16 @@ impl Solution {
         self.inner.mirror
     }
 
+    /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored when
+    /// `mirror`) with two links folded the other way across the line between their ends, the
+    /// end effector where it was: `inner` (links 1 and 2) or `outer` (links 2 and 3);
+    /// `undefined` for the pose itself. `solveNear` tries these only where no other candidate
+    /// is within a jump of the last pose.
+    #[wasm_bindgen(getter)]
+    pub fn fold(&self) -> Option<String> {
+        self.inner.fold.map(|f| f.name().to_owned())
+    }
+
     /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
     /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
     #[wasm_bindgen(getter)]

@@ -6,8 +6,8 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    encode, joint_change, mirrored, sample_path, solve_near, solve_path, Arm, Error, Outcome, Pick,
-    RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+    encode, joint_change, mirrored, sample_path, solve_near, solve_path, Arm, Error, Fold, Outcome,
+    Pick, RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 
 #[macro_use]
@@ -150,12 +150,11 @@ fn paths_jump_less_than_solving_each_waypoint() {
         );
         // The target for the network alone, on the tasks whose models meet it here: `p` since
         // its base angle is relative to the goal (its absolute-frame model jumped 3 times and
-        // reached 99.33 %), `p-jl`, and `p-jl-4d` since its 8-head model (4 heads reached
-        // 98.08 %). `p-jl-1s`'s 4-head model met it here too; its 8-head model jumps once and
-        // reaches 98.25 % on these six paths, but on 600 unseen ones (`trainer path-bench
-        // --paths 200 --seed 5000 | 7000 | 9000`) it jumps 52 times where the 4-head one
-        // jumped 101, at higher reach, so it replaced it. The README's path table has the rest.
-        if matches!(id, TaskId::P | TaskId::PJl | TaskId::PJl4d) {
+        // reached 99.33 %), `p-jl`, `p-jl-4d` since its 8-head model (4 heads reached
+        // 98.08 %), and `p-jl-1s` since the programme tries the candidates' folds where it
+        // jumps or misses: without them its 8-head model jumped once and reached 98.25 % here.
+        // The README's path table has the rest.
+        if matches!(id, TaskId::P | TaskId::PJl | TaskId::PJl1s | TaskId::PJl4d) {
             assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
             assert!(
                 reached * 100 >= total * 99,
@@ -307,16 +306,21 @@ fn paths_that_ride_a_joint_limit_leave_no_jump() {
     }
 }
 
-/// The network's hypothesis `s.head`, or its mirrored pose when `s.mirror`, for `problem`.
+/// The network's hypothesis `s.head`, or its mirrored pose when `s.mirror`, then folded by
+/// `s.fold`, for `problem`.
 fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f32; DOF] {
     let raw = solver
         .forward_raw(&encode(solver.task(), problem).unwrap())
         .unwrap();
     let theta: [f32; DOF] = raw[s.head * DOF..][..DOF].try_into().unwrap();
-    if s.mirror {
+    let theta = if s.mirror {
         mirrored(&theta, problem.goal)
     } else {
         theta
+    };
+    match s.fold {
+        Some(fold) => fold.apply(&theta, &solver.arm().joint_positions(&theta)).0,
+        None => theta,
     }
 }
 
@@ -328,7 +332,7 @@ fn every_answer_says_how_it_was_picked() {
     for id in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4sArm] {
         let solver = ours(id);
         let path = sample_path(solver.task(), &arm, WAYPOINTS, 2001);
-        let (mut nearest, mut not_best, mut mirrors) = (0, 0, 0);
+        let (mut nearest, mut not_best, mut mirrors, mut folded) = (0, 0, 0, 0);
         let mut prev = solver.solve(&path[0].problem).unwrap().theta;
         for i in &path[1..] {
             let p = &i.problem;
@@ -345,6 +349,7 @@ fn every_answer_says_how_it_was_picked() {
                 nearest += 1;
                 not_best += usize::from(s.theta != best.theta);
                 mirrors += usize::from(s.mirror);
+                folded += usize::from(s.fold.is_some());
             } else {
                 assert_eq!(
                     s, best,
@@ -360,7 +365,7 @@ fn every_answer_says_how_it_was_picked() {
             prev = s.theta;
         }
         report!(
-            "pick {}: {nearest} of {} drag steps nearest the last pose, {not_best} of them not the best-scoring hypothesis, {mirrors} mirrored",
+            "pick {}: {nearest} of {} drag steps nearest the last pose, {not_best} of them not the best-scoring hypothesis, {mirrors} mirrored, {folded} folded",
             id.name(),
             WAYPOINTS - 1
         );
@@ -369,7 +374,7 @@ fn every_answer_says_how_it_was_picked() {
             "{id:?}: a drag mostly continues its branch"
         );
         let problems: Vec<_> = path.iter().map(|i| i.problem.clone()).collect();
-        let mut path_mirrors = 0;
+        let (mut path_mirrors, mut path_folds) = (0, 0);
         for refine in [None, Some(&RefineOptions::NETWORK)] {
             for (step, p) in solve_path(&solver, &problems, refine)
                 .unwrap()
@@ -381,15 +386,19 @@ fn every_answer_says_how_it_was_picked() {
                     let c = candidate_of(&solver, p, &step.solution);
                     assert_eq!(step.solution.theta, c, "{id:?}: the path's candidate");
                     path_mirrors += usize::from(step.solution.mirror);
+                    path_folds += usize::from(step.solution.fold.is_some());
                 }
             }
         }
         report!(
-            "pick {}: the path takes {path_mirrors} mirrored poses",
+            "pick {}: the path takes {path_mirrors} mirrored poses and {path_folds} folded ones",
             id.name()
         );
         let given = solver.solution([0.1, 0.2, 0.3], &problems[0], 0);
-        assert_eq!((given.pick, given.mirror), (Pick::Given, false));
+        assert_eq!(
+            (given.pick, given.mirror, given.fold),
+            (Pick::Given, false, None)
+        );
     }
     // On `p` (no limits, no obstacles) a reached hypothesis's mirror image reaches too: from a
     // pose on the mirrored branch, the nearest feasible candidate is that mirror.
@@ -406,6 +415,22 @@ fn every_answer_says_how_it_was_picked() {
         }
     }
     assert!(mirrors > 40, "p reaches most goals: {mirrors} of 50");
+    // From a pose with two links folded the other way, a reached hypothesis's fold, the drag
+    // stays within a jump of it: the folds compete where no other candidate is that near.
+    let mut folds = 0;
+    for i in solver.task().sample_many(&arm, 50, 8) {
+        let best = solver.solve(&i.problem).unwrap();
+        if best.outcome.success(REACH_M / 2.0) {
+            let previous = Fold::Outer.apply(&best.theta, &best.points).0;
+            let s = solve_near(&solver, &i.problem, &previous, None).unwrap();
+            assert_eq!(s.pick, Pick::Nearest);
+            assert!(joint_change(&previous, &s.theta) <= JUMP_RAD, "{:?}", s);
+            assert_eq!(s.theta, candidate_of(&solver, &i.problem, &s));
+            folds += usize::from(s.fold.is_some());
+        }
+    }
+    report!("pick p: from 50 outer-folded poses, {folds} answers folded");
+    assert!(folds > 0, "no folded answer");
 }
 
 #[test]

@@ -299,8 +299,8 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(alone.head() < alone.hypotheses(), "{task}");
             assert_eq!(alone.start(), None, "{task}");
             assert_eq!(
-                (alone.pick().as_str(), alone.mirror()),
-                ("best", false),
+                (alone.pick().as_str(), alone.mirror(), alone.fold()),
+                ("best", false, None),
                 "{task}"
             );
             assert_eq!(refined.pick(), "best", "{task}");

@@ -52,6 +52,11 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   // hypothesis's mirrored pose: the row says so rather than claiming the best score.
   assert.equal(hypothesisText(2, 4, undefined, 'nearest'), '3 of 4 (the feasible one nearest the last pose)');
   assert.equal(hypothesisText(2, 4, undefined, 'nearest', true), '3 of 4, mirrored (the feasible one nearest the last pose)');
+  assert.equal(hypothesisText(2, 4, undefined, 'nearest', true, null, 'outer'), '3 of 4, mirrored, links 2–3 folded the other way (the feasible one nearest the last pose)');
+  assert.equal(hypothesisText(0, 8, undefined, 'nearest', false, null, 'inner'), '1 of 8, links 1–2 folded the other way (the feasible one nearest the last pose)');
+  // An unknown word names no fold rather than printing it.
+  assert.equal(hypothesisText(0, 8, undefined, 'best', false, null, '<b>x</b>'), '1 of 8 (the one with the lowest error + violation score)');
+  assert.equal(hypothesisText(0, 8, undefined, 'best', false, null, 'constructor'), '1 of 8 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(0, 4, 'the previous pose', 'nearest'), '1 of 4 (the feasible one nearest the last pose); refined from the previous pose');
   assert.equal(hypothesisText(1, 4, undefined, 'best', false), '2 of 4 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(1, 4, undefined, 'given'), '2 of 4', 'no pick: no reason claimed');

@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use ldl_ik::{
     encode_batch, joint_change, mirrored, refine, sample_path, solve_near, solve_path, Outcome,
-    Problem, RefineOptions, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
+    Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -236,7 +236,7 @@ pub fn run(args: &Args) -> Result<()> {
     for (id, t) in forward_only {
         println!("| {} | {:.2} |", id.label(), 1e6 * t);
     }
-    println!("\nWhy network + dynamic programming (no refinement) still jumps: at each jump, the candidate the path was on (a head, or its mirror), followed on from the jump to where it first stops being a continuation; a jump counts in every column that applies there.\n");
+    println!("\nWhy network + dynamic programming (no refinement) still jumps: at each jump, the candidate the path was on (a head, its mirror, or a fold of either), followed on from the jump to where it first stops being a continuation; a jump counts in every column that applies there.\n");
     println!(
         "| task | jumps | it misses the goal by > 1 cm | it crosses a joint limit | it collides | its own angles jump (at a goal within {} cm of the base) | it never stops (the programme's trade) |",
         100.0 * NEAR_BASE_M
@@ -277,19 +277,23 @@ const NEAR_BASE_M: f32 = 0.05;
 
 impl Causes {
     /// Solves `path` without refinement and, at each jump, follows the candidate the path was
-    /// on before it (same head, same mirror) from the jump on until it first fails: its error
+    /// on before it (same head, same mirror, same fold) from the jump on until it first fails: its error
     /// above `REACH_M`, a violation, or a step of its own above `JUMP_RAD`.
     fn add(&mut self, solver: &Solver, path: &[Problem]) -> Result<()> {
         let (task, arm) = (solver.task(), solver.arm());
         let steps = solve_path(solver, path, None)?;
         let raw = solver.forward_raw(&encode_batch(task, path)?)?;
         let heads = raw.len() / path.len() / DOF;
-        let candidate = |t: usize, head: usize, mirror: bool| {
-            let theta: [f32; DOF] = std::array::from_fn(|j| raw[(t * heads + head) * DOF + j]);
-            if mirror {
+        let candidate = |t: usize, on: &Solution| {
+            let theta: [f32; DOF] = std::array::from_fn(|j| raw[(t * heads + on.head) * DOF + j]);
+            let theta = if on.mirror {
                 mirrored(&theta, path[t].goal)
             } else {
                 theta
+            };
+            match on.fold {
+                Some(fold) => fold.apply(&theta, &arm.joint_positions(&theta)).0,
+                None => theta,
             }
         };
         for t in 1..steps.len() {
@@ -300,7 +304,7 @@ impl Causes {
             let on = steps[t - 1].solution;
             let mut last = on.theta;
             let stop = (t..steps.len()).find_map(|s| {
-                let theta = candidate(s, on.head, on.mirror);
+                let theta = candidate(s, &on);
                 let swing = joint_change(&last, &theta) > JUMP_RAD;
                 last = theta;
                 let o = Outcome::of(task, arm, &theta, &path[s]);

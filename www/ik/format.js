@@ -59,6 +59,12 @@ export function violationText(sol, { nStatic = 0, nDynamic = Infinity, collision
   return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
 }
 
+/** Which links a folded candidate folds the other way, by its `Solution.fold`. */
+const FOLDED = {
+  inner: 'links 1–2 folded the other way',
+  outer: 'links 2–3 folded the other way',
+};
+
 /** Why the core picked a candidate, by its `Solution.pick`. */
 const PICKED = {
   best: 'the one with the lowest error + violation score',
@@ -72,10 +78,13 @@ const PICKED = {
  * `pick` how the core picked it (`Solution.pick`: best score, or nearest the last pose during a
  * drag) and `mirror` whether the network alone's answer is that hypothesis's mirrored pose.
  * `jump`: where the arm shown jumped from the last pose (the core's `Solution.jumped`), `{ rad,
- * pick }` (its `change` and `pick`), else null; the row then says so, and why.
+ * pick }` (its `change` and `pick`), else null; the row then says so, and why. `fold`: the
+ * core's `Solution.fold`, `inner` or `outer` when the answer is that pose with two links folded
+ * the other way, else undefined.
  */
-export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null) {
-  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}`;
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined) {
+  const folded = Object.hasOwn(FOLDED, fold) ? FOLDED[fold] : null;
+  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}`;
   const why = PICKED[pick];
   const chosen = why ? `${which} (${why})` : which;
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;

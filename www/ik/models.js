@@ -107,6 +107,7 @@ export function plainSolution(s, head = s.head) {
     start: s.start,
     pick: s.pick,
     mirror: s.mirror,
+    fold: s.fold,
     change: s.change,
     jumped: s.jumped,
   };
