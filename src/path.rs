@@ -66,8 +66,8 @@ pub struct PathStep {
     /// [`joint_change`] from the previous waypoint's angles (0 at the first).
     pub change: f32,
     /// A jump ([`JUMP_RAD`]) the solver could not avoid: no continuous feasible branch reaches
-    /// this waypoint from the previous one among the network's candidates (nor, refining,
-    /// by tracking one).
+    /// this waypoint from the previous one among the network's candidates and their folds
+    /// (nor, refining, by tracking one).
     pub unavoidable: bool,
 }
 
@@ -294,9 +294,9 @@ fn nearest_refined(
 /// pose, keeping the feasible one nearest to the previous pose, bridges the jumps left
 /// (`bridge_jumps`), and if any still remains solves the path again over refined candidates
 /// (`refined_programme`) when every waypoint is reached, keeping that if it jumps less and
-/// reaches them all. Without `refine`, around each jump or infeasible waypoint the choice is
-/// left with, the programme runs again with the candidates' folds too
-/// (`reprogramme_with_folds`).
+/// reaches them all. Without `refine`, around each jump the choice is left with, and each
+/// infeasible waypoint that some fold would make feasible, the programme runs again with the
+/// candidates' folds too (`reprogramme_with_folds`).
 ///
 /// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
 ///
