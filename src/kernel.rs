@@ -536,7 +536,7 @@ mod tests {
     }
 
     #[test]
-    fn matches_candle_on_odd_shapes_several_heads_and_both_base_frames() {
+    fn matches_candle_on_odd_shapes_several_heads_and_every_base_frame() {
         for (i, (depth, width, heads)) in [
             (1, 1, 1),
             (2, 37, 4),
@@ -552,11 +552,7 @@ mod tests {
                 depth,
                 width,
                 heads,
-                base_angle: if i % 2 == 0 {
-                    BaseAngle::Absolute
-                } else {
-                    BaseAngle::Goal
-                },
+                base_angle: [BaseAngle::Absolute, BaseAngle::Goal, BaseAngle::Mixed][i % 3],
             };
             let mlp = fresh(arch, 10 + i as u64);
             let gap = max_gap(&mlp, &random_rows(9, 3));
@@ -565,7 +561,7 @@ mod tests {
     }
 
     #[test]
-    fn the_goal_frame_adds_the_goals_direction_to_every_base_angle() {
+    fn the_goal_frame_adds_the_goals_direction_to_its_heads_base_angles() {
         let map = VarMap::new();
         let vb = VarBuilder::from_varmap(&map, DType::F32, &Device::Cpu);
         let arch = Architecture {
@@ -573,35 +569,45 @@ mod tests {
             ..Architecture::COMPACT
         };
         let absolute = Mlp::new(vb.clone(), arch).unwrap();
-        let goal_arch = Architecture {
-            base_angle: BaseAngle::Goal,
-            ..arch
-        };
-        // The same variables under the other frame.
-        let goal = Mlp::new(vb, goal_arch).unwrap();
         let mut rows = random_rows(5, 7);
         // A goal on each side of the atan2 cut and one at the base.
         rows[..2].copy_from_slice(&[-1.0, 1e-6]);
         rows[INPUT_DIM..INPUT_DIM + 2].copy_from_slice(&[-1.0, -1e-6]);
         rows[2 * INPUT_DIM..2 * INPUT_DIM + 2].copy_from_slice(&[0.0, 0.0]);
         let a = Kernel::from_mlp(&absolute).unwrap().forward(&rows).unwrap();
-        let g = Kernel::from_mlp(&goal).unwrap().forward(&rows).unwrap();
-        for (i, (row, (a, g))) in rows
-            .chunks_exact(INPUT_DIM)
-            .zip(a.chunks_exact(9).zip(g.chunks_exact(9)))
-            .enumerate()
-        {
-            let direction = row[1].atan2(row[0]);
-            for j in 0..9 {
-                let want = if j % 3 == 0 { a[j] + direction } else { a[j] };
-                assert!(
-                    (g[j] - want).abs() <= 1e-6,
-                    "row {i} output {j}: {} vs {want}",
-                    g[j]
-                );
+        // Every head in the goal frame, and the odd heads only.
+        for (frame, relative) in [
+            (BaseAngle::Goal, [true, true, true]),
+            (BaseAngle::Mixed, [false, true, false]),
+        ] {
+            // The same variables under the other frame.
+            let framed = Mlp::new(
+                vb.clone(),
+                Architecture {
+                    base_angle: frame,
+                    ..arch
+                },
+            )
+            .unwrap();
+            let g = Kernel::from_mlp(&framed).unwrap().forward(&rows).unwrap();
+            for (i, (row, (a, g))) in rows
+                .chunks_exact(INPUT_DIM)
+                .zip(a.chunks_exact(9).zip(g.chunks_exact(9)))
+                .enumerate()
+            {
+                let direction = row[1].atan2(row[0]);
+                for j in 0..9 {
+                    let turned = j % 3 == 0 && relative[j / 3];
+                    let want = if turned { a[j] + direction } else { a[j] };
+                    assert!(
+                        (g[j] - want).abs() <= 1e-6,
+                        "{frame:?} row {i} output {j}: {} vs {want}",
+                        g[j]
+                    );
+                }
             }
+            assert!(max_gap(&framed, &rows) <= TOLERANCE, "{frame:?}");
         }
-        assert!(max_gap(&goal, &rows) <= TOLERANCE);
     }
 
     #[test]

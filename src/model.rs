@@ -24,6 +24,11 @@ pub enum BaseAngle {
     Absolute,
     /// The output is θ0 − atan2(gy, gx): θ0 = output + the goal's direction.
     Goal,
+    /// Both, head by head: even heads (0, 2, …) absolute, odd heads in the goal frame. Their
+    /// cuts lie in different places: the absolute frame's on a curve going round the base,
+    /// the goal frame's at the base itself, where the goal's direction turns fast. A path
+    /// through either can go on along a head of the other frame.
+    Mixed,
 }
 
 impl BaseAngle {
@@ -32,6 +37,7 @@ impl BaseAngle {
         match self {
             BaseAngle::Absolute => "absolute",
             BaseAngle::Goal => "goal",
+            BaseAngle::Mixed => "mixed",
         }
     }
 
@@ -40,12 +46,22 @@ impl BaseAngle {
         *self == BaseAngle::Absolute
     }
 
-    /// What is added to each hypothesis's θ0 for the goal `(gx, gy)` (radians, finite for
-    /// finite input; atan2(0, 0) = 0).
-    pub fn offset(self, gx: f32, gy: f32) -> f32 {
+    /// Whether hypothesis `head`'s θ0 is relative to the goal's direction.
+    pub fn goal_relative(self, head: usize) -> bool {
         match self {
-            BaseAngle::Absolute => 0.0,
-            BaseAngle::Goal => gy.atan2(gx),
+            BaseAngle::Absolute => false,
+            BaseAngle::Goal => true,
+            BaseAngle::Mixed => head % 2 == 1,
+        }
+    }
+
+    /// What is added to hypothesis `head`'s θ0 for the goal `(gx, gy)` (radians, finite for
+    /// finite input; atan2(0, 0) = 0).
+    pub fn offset(self, head: usize, gx: f32, gy: f32) -> f32 {
+        if self.goal_relative(head) {
+            gy.atan2(gx)
+        } else {
+            0.0
         }
     }
 
@@ -59,9 +75,8 @@ impl BaseAngle {
             .chunks_exact(INPUT_DIM)
             .zip(out.chunks_exact_mut(heads * DOF))
         {
-            let offset = self.offset(row[0], row[1]);
-            for theta in hyps.chunks_exact_mut(DOF) {
-                theta[0] += offset;
+            for (head, theta) in hyps.chunks_exact_mut(DOF).enumerate() {
+                theta[0] += self.offset(head, row[0], row[1]);
             }
         }
     }

@@ -40,6 +40,26 @@ pub struct Solution {
     pub fold: Option<Fold>,
 }
 
+impl Solution {
+    /// The network-alone candidate this answer's labels name: hypothesis `head` of `hyps`
+    /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`]),
+    /// its mirrored pose across the base–`goal` line when `mirror`, then folded by `fold`. A
+    /// network-alone answer's `theta` is this candidate; a refined one started from it or
+    /// from `start`.
+    pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
+        let theta: [f32; DOF] = std::array::from_fn(|j| hyps[self.head * DOF + j]);
+        let theta = if self.mirror {
+            mirrored(&theta, goal)
+        } else {
+            theta
+        };
+        match self.fold {
+            Some(fold) => fold.apply(&theta, &arm.joint_positions(&theta)).0,
+            None => theta,
+        }
+    }
+}
+
 /// How a [`Solution`]'s candidate was picked among the network's hypotheses (and their
 /// mirrored poses, and their refined versions when refining).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

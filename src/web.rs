@@ -429,8 +429,8 @@ impl Solver {
         self.inner.model().meta.architecture.width
     }
 
-    /// The frame of the network's base angle: `"absolute"` (the paper's) or `"goal"`
-    /// (relative to the goal's direction).
+    /// The frame of the network's base angle: `"absolute"` (the paper's), `"goal"` (relative
+    /// to the goal's direction) or `"mixed"` (the odd heads relative, the even absolute).
     #[wasm_bindgen(getter, js_name = baseAngle)]
     pub fn base_angle(&self) -> String {
         self.inner

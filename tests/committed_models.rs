@@ -65,7 +65,7 @@ macro_rules! arm_models {
 }
 
 /// Instances in the fresh sample (the recorded metrics used 4,000 others).
-const SAMPLE: usize = 400;
+const SAMPLE: usize = 2_000;
 /// Seed of the fresh sample: a test stream no training run or recorded metric uses.
 const SAMPLE_SEED: u64 = 9_001;
 /// Allowed deviation in standard errors of the sample statistic.
@@ -125,19 +125,21 @@ fn check(dir: &str, task: TaskId, bytes: &[u8]) {
         .collect();
     let fresh = Summary::new(&task.task(), &outcomes);
 
-    // Mean error: Z standard errors of the sample mean (from the sample's own spread).
-    let errs: Vec<f64> = outcomes.iter().map(|o| o.error_m as f64 * 100.0).collect();
-    let var = errs
+    // Error: the share of fresh errors below the recorded median is 50 % within Z binomial
+    // standard errors. Not the mean: the errors have a heavy tail of rare large misses, so a
+    // sample's mean moves more than its own spread says (on the 8-head shelf model, 400 fresh
+    // instances gave 0.182 cm against 0.235 recorded, ± 0.034 by their spread; 4,000 of four
+    // streams give 0.207–0.235 cm), while a quantile's share is binomial whatever the tail.
+    let below = outcomes
         .iter()
-        .map(|e| (e - fresh.pos_err_cm_mean).powi(2))
-        .sum::<f64>()
-        / (SAMPLE - 1) as f64;
-    let tol = Z * (var / SAMPLE as f64).sqrt() + 0.01;
+        .filter(|o| (o.error_m as f64 * 100.0) < recorded.pos_err_cm_median)
+        .count();
+    let share = 100.0 * below as f64 / SAMPLE as f64;
+    let tol = rate_tolerance(50.0, SAMPLE);
     assert!(
-        (fresh.pos_err_cm_mean - recorded.pos_err_cm_mean).abs() <= tol,
-        "{name}: mean error {:.3} cm on a fresh sample, recorded {:.3} cm (± {tol:.3})",
-        fresh.pos_err_cm_mean,
-        recorded.pos_err_cm_mean
+        (share - 50.0).abs() <= tol,
+        "{name}: {share:.1} % of fresh errors below the recorded median {:.3} cm (50 ± {tol:.1} %)",
+        recorded.pos_err_cm_median
     );
     // Files recorded before the whole-arm check existed hold only their own model's rate,
     // which for the paper's tasks is the joints one.

@@ -149,12 +149,16 @@ fn paths_jump_less_than_solving_each_waypoint() {
             "{id:?}: refined paths reach {reached_r} of {total_r}"
         );
         // The target for the network alone, on the tasks whose models meet it here: `p` since
-        // its base angle is relative to the goal (its absolute-frame model jumped 3 times and
-        // reached 99.33 %), `p-jl`, `p-jl-4d` since its 8-head model (4 heads reached
-        // 98.08 %), and `p-jl-1s` since the programme tries the candidates' folds where it
-        // jumps or misses: without them its 8-head model jumped once and reached 98.25 % here.
-        // The README's path table has the rest.
-        if matches!(id, TaskId::P | TaskId::PJl | TaskId::PJl1s | TaskId::PJl4d) {
+        // a head of its model gives the base angle relative to the goal (its absolute-frame
+        // model jumped 3 times and reached 99.33 %), `p-jl`, `p-jl-4d` since its 8-head model
+        // (4 heads reached 98.08 %), `p-jl-1s` since the programme tries the candidates' folds
+        // where it jumps or misses (without them its 8-head model jumped once and reached
+        // 98.25 % here), and the shelf since its 8-head model (0 jumps, 100 %). The README's
+        // path table has the rest.
+        if matches!(
+            id,
+            TaskId::P | TaskId::PJl | TaskId::PJl1s | TaskId::PJl4d | TaskId::PJlShelfArm
+        ) {
             assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
             assert!(
                 reached * 100 >= total * 99,
@@ -306,22 +310,13 @@ fn paths_that_ride_a_joint_limit_leave_no_jump() {
     }
 }
 
-/// The network's hypothesis `s.head`, or its mirrored pose when `s.mirror`, then folded by
-/// `s.fold`, for `problem`.
+/// The network-alone candidate `s`'s labels name for `problem` (`Solution::candidate`, which
+/// builds it from the raw hypothesis, apart from the programme's candidate rows).
 fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f32; DOF] {
     let raw = solver
         .forward_raw(&encode(solver.task(), problem).unwrap())
         .unwrap();
-    let theta: [f32; DOF] = raw[s.head * DOF..][..DOF].try_into().unwrap();
-    let theta = if s.mirror {
-        mirrored(&theta, problem.goal)
-    } else {
-        theta
-    };
-    match s.fold {
-        Some(fold) => fold.apply(&theta, &solver.arm().joint_positions(&theta)).0,
-        None => theta,
-    }
+    s.candidate(solver.arm(), &raw, problem.goal)
 }
 
 /// What the page's readout says (its "Hypothesis" row) comes from `pick` and `mirror`: they

@@ -699,9 +699,9 @@ fn a_model_that_overflows_is_an_error_in_every_js_call() {
 
 #[test]
 fn base_angle_names_the_frame_of_the_networks_first_output() {
-    // `p`'s committed model is in the goal frame (its base angle relative to the goal's
-    // direction); the constrained tasks' are absolute, like the paper's.
-    assert_eq!(solver(TaskId::P).base_angle(), "goal");
+    // `p`'s committed model has both frames (its odd head's base angle relative to the goal's
+    // direction, its even head's absolute); the constrained tasks' are absolute, like the paper's.
+    assert_eq!(solver(TaskId::P).base_angle(), "mixed");
     for task in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4dArm] {
         assert_eq!(solver(task).base_angle(), "absolute", "{task}");
     }

@@ -88,6 +88,9 @@ test('time, other arms and the model line', () => {
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
   assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 1, parameters: 73103, baseAngle: 'goal' }), 'P · 8×100, 1 head, base angle relative to the goal, 73,103 weights');
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, baseAngle: 'absolute' }), 'P · 3×16, 1 head, 931 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 2, parameters: 73406, baseAngle: 'mixed' }), 'P · 8×100, 2 heads, 1 of them with the base angle relative to the goal, 73,406 weights');
+  // An unknown or inherited word names no frame.
+  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, baseAngle: 'constructor' }), 'P · 3×16, 1 head, 931 weights');
   const arm = { taskLabel: 'P + JL + shelf', depth: 3, width: 16, heads: 1, parameters: 931, collisionModel: 'arm', staticObstacles: [], maxDynamicObstacles: 0, scene: [1, 1, 0.2] };
   assert.equal(modelText(arm), 'P + JL + shelf · 3×16, 1 head, 931 weights · collisions checked along every link');
   assert.match(modelText({ ...arm, collisionModel: 'joints' }), /the paper's check\)$/);

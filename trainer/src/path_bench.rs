@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use ldl_ik::{
-    encode_batch, joint_change, mirrored, refine, sample_path, solve_near, solve_path, Outcome,
-    Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
+    encode_batch, joint_change, refine, sample_path, solve_near, solve_path, Outcome, Problem,
+    RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -285,16 +285,7 @@ impl Causes {
         let raw = solver.forward_raw(&encode_batch(task, path)?)?;
         let heads = raw.len() / path.len() / DOF;
         let candidate = |t: usize, on: &Solution| {
-            let theta: [f32; DOF] = std::array::from_fn(|j| raw[(t * heads + on.head) * DOF + j]);
-            let theta = if on.mirror {
-                mirrored(&theta, path[t].goal)
-            } else {
-                theta
-            };
-            match on.fold {
-                Some(fold) => fold.apply(&theta, &arm.joint_positions(&theta)).0,
-                None => theta,
-            }
+            on.candidate(arm, &raw[t * heads * DOF..][..heads * DOF], path[t].goal)
         };
         for t in 1..steps.len() {
             if steps[t].change <= JUMP_RAD {

@@ -96,7 +96,7 @@ export function hypothesisText(head, heads, start, pick = 'best', mirror = false
 /**
  * Whether the hypothesis row is shown: with two heads or more (there is a choice to name), when
  * refined (the row says where refinement started), or when the arm just jumped (the row says by
- * how much and why, one head too: on `p` the arm jumps where the goal passes the base).
+ * how much and why, one head too).
  */
 export function hypothesisShown(heads, refined, jumped) {
   return heads >= 2 || refined || jumped;
@@ -144,10 +144,12 @@ const CHECKED = { joints: "collisions checked at the joints and hand (the paper'
 
 /**
  * The model line: "P + JL + 4D + arm · 8×99, 8 heads, 73,779 weights · collisions checked along every link";
- * a network whose base angle is relative to the goal's direction (`baseAngle` "goal") says so.
+ * a network whose base angle is relative to the goal's direction (`baseAngle` "goal", or "mixed":
+ * the odd heads only) says so.
  */
 export const modelText = ({ taskLabel, depth, width, heads, parameters, baseAngle, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
-  const frame = baseAngle === 'goal' ? ', base angle relative to the goal' : '';
+  const relative = { goal: ', base angle relative to the goal', mixed: `, ${Math.floor(heads / 2)} of them with the base angle relative to the goal` };
+  const frame = Object.hasOwn(relative, baseAngle) ? relative[baseAngle] : '';
   const line = `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}${frame}, ${parameters.toLocaleString('en')} weights`;
   // A task without obstacles has no collision model to speak of.
   const obstacles = (staticObstacles?.length ?? 0) + (maxDynamicObstacles ?? 0) + (scene?.length ?? 0) > 0;
