@@ -9,6 +9,18 @@ chromium_bin=$(command -v chromium || command -v chromium-browser || echo /usr/b
 firefox_bin=$(command -v firefox-esr || command -v firefox || echo /usr/bin/firefox-esr)
 geckodriver_bin=$(command -v geckodriver || echo "$HOME/.cargo/bin/geckodriver")
 
+# JavaScriptCore's options for every WebKit run, as `env` arguments: scripts/webkit.env, which
+# tests/browser/webdriver.mjs reads too, lists them and says why.
+webkit_jsc_env=()
+while IFS= read -r line; do
+  case "$line" in '' | '#'*) continue ;; esac
+  [[ "$line" =~ ^JSC_[A-Za-z0-9_]+=[^[:space:]]+$ ]] || {
+    echo "scripts/webkit.env: not JSC_name=value: $line" >&2
+    return 1
+  }
+  webkit_jsc_env+=("$line")
+done <"$(dirname "${BASH_SOURCE[0]}")/webkit.env"
+
 # What the runner prints in "Running headless tests in <name>" for each browser engine.
 engine_runner_name() {
   case "$1" in
@@ -59,8 +71,8 @@ JSON
         cargo test --release --target wasm32-unknown-unknown "$@" ;;
     webkit)
       # With no capabilities WebKitWebDriver starts MiniBrowser in automation mode; it needs a
-      # display, so Xvfb provides one.
-      "${clear[@]}" SAFARIDRIVER=/usr/bin/WebKitWebDriver WASM_BINDGEN_USE_BROWSER=1 \
+      # display, so Xvfb provides one. MiniBrowser's web process inherits the JSC options.
+      "${clear[@]}" "${webkit_jsc_env[@]}" SAFARIDRIVER=/usr/bin/WebKitWebDriver WASM_BINDGEN_USE_BROWSER=1 \
         xvfb-run -a cargo test --release --target wasm32-unknown-unknown "$@" ;;
   esac
 }

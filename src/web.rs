@@ -442,6 +442,17 @@ impl Solver {
             .to_owned()
     }
 
+    /// How many of the hypotheses have their base angle relative to the goal's direction: 0 in
+    /// the paper's frame, every head in the goal frame, the odd heads in the mixed one (counted
+    /// by the core's rule, so the page need not know it).
+    #[wasm_bindgen(getter, js_name = goalRelativeHeads)]
+    pub fn goal_relative_heads(&self) -> usize {
+        let arch = &self.inner.model().meta.architecture;
+        (0..arch.heads)
+            .filter(|&head| arch.base_angle.goal_relative(head))
+            .count()
+    }
+
     /// Trainable parameters of the network.
     #[wasm_bindgen(getter)]
     pub fn parameters(&self) -> usize {

@@ -154,6 +154,11 @@ async function demo(browser, url) {
   // 1. Task p: drag the target, the drawn end effector must end within 5 cm of it.
   await select(page, 'task', 'p');
   await waitReady(page, EL, `${ORIGIN}/p`);
+  {
+    // The model line counts p's heads in the goal's frame by the core's rule (goalRelativeHeads).
+    const line = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=model]').textContent);
+    check(/2 heads, 1 of them with the base angle relative to the goal/.test(line), `p: the model line names its frames ("${line}")`);
+  }
   for (const target of [[1.4, 1.1], [-0.9, 1.7], [0.5, -2.1]]) {
     const here = await data(page, EL);
     const a = await client(page, EL, Number(here.goalX), Number(here.goalY));

@@ -2,6 +2,7 @@
 // whose driver speaks the protocol: geckodriver (Firefox), WebKitWebDriver (WebKitGTK) and
 // chromedriver. Each driver is started on a free loopback port and stopped with the session.
 import { spawn } from 'node:child_process';
+import { readFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 
 const ELEMENT = 'element-6066-11e4-a52e-4f735466cecf';
@@ -20,10 +21,11 @@ function freePort() {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-/** Starts `command [...args, --port=P]` and waits until it answers /status. */
-async function startDriver(command, args) {
+/** Starts `command [...args, --port=P]` (with `env` added to ours) and waits until it answers /status. */
+async function startDriver(command, args, env) {
   const port = await freePort();
   const child = spawn(command[0], [...command.slice(1), ...args, `--port=${port}`], {
+    env: { ...process.env, ...env },
     stdio: ['ignore', 'ignore', 'pipe'],
     detached: true, // its own process group, so xvfb-run and its children stop together
   });
@@ -44,8 +46,8 @@ async function startDriver(command, args) {
 }
 
 export class Session {
-  static async start({ command, args = [], capabilities = {} }) {
-    const { base, child } = await startDriver(command, args);
+  static async start({ command, args = [], env = {}, capabilities = {} }) {
+    const { base, child } = await startDriver(command, args, env);
     const s = new Session(base, child);
     try {
       const v = await s.call('POST', '/session', { capabilities: { alwaysMatch: capabilities } }, false);
@@ -179,5 +181,22 @@ export const ENGINES = {
     capabilities: { 'moz:firefoxOptions': { binary: process.env.FIREFOX ?? '/usr/bin/firefox-esr', args: ['-headless'] } },
   },
   // With no capabilities WebKitWebDriver starts MiniBrowser in automation mode; it needs a display.
-  webkit: { command: ['xvfb-run', '-a', 'WebKitWebDriver'], capabilities: {} },
+  webkit: { command: ['xvfb-run', '-a', 'WebKitWebDriver'], env: webkitEnv(), capabilities: {} },
 };
+
+/**
+ * The JavaScriptCore options WebKit runs with here, `{ NAME: value }` from scripts/webkit.env (one
+ * `NAME=value` per line, `#` comments): the one list, which scripts/engines.sh reads too and whose
+ * comments say why each option is there.
+ */
+export function webkitEnv(text = readFileSync(new URL('../../scripts/webkit.env', import.meta.url), 'utf8')) {
+  const env = {};
+  for (const [i, raw] of text.split('\n').entries()) {
+    const line = raw.trim();
+    if (line === '' || line.startsWith('#')) continue;
+    const m = /^(JSC_[A-Za-z0-9_]+)=(\S+)$/.exec(line);
+    if (!m) throw new Error(`scripts/webkit.env line ${i + 1}: not JSC_name=value: ${line}`);
+    env[m[1]] = m[2];
+  }
+  return env;
+}

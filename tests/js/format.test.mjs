@@ -86,11 +86,15 @@ test('time, other arms and the model line', () => {
   assert.equal(otherText({ error: 0.0002, feasible: true }), '0.2 mm');
   assert.equal(modelText({ taskLabel: 'P + JL', depth: 8, width: 100, heads: 4, parameters: 74012 }), 'P + JL · 8×100, 4 heads, 74,012 weights');
   assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931 }), 'P · 3×16, 1 head, 931 weights');
-  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 1, parameters: 73103, baseAngle: 'goal' }), 'P · 8×100, 1 head, base angle relative to the goal, 73,103 weights');
-  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, baseAngle: 'absolute' }), 'P · 3×16, 1 head, 931 weights');
-  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 2, parameters: 73406, baseAngle: 'mixed' }), 'P · 8×100, 2 heads, 1 of them with the base angle relative to the goal, 73,406 weights');
-  // An unknown or inherited word names no frame.
-  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, baseAngle: 'constructor' }), 'P · 3×16, 1 head, 931 weights');
+  // The count of heads relative to the goal comes from the core (`goalRelativeHeads`).
+  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 1, parameters: 73103, goalRelativeHeads: 1 }), 'P · 8×100, 1 head, base angle relative to the goal, 73,103 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, goalRelativeHeads: 0 }), 'P · 3×16, 1 head, 931 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 2, parameters: 73406, goalRelativeHeads: 1 }), 'P · 8×100, 2 heads, 1 of them with the base angle relative to the goal, 73,406 weights');
+  assert.equal(modelText({ taskLabel: 'P', depth: 8, width: 100, heads: 4, parameters: 74012, goalRelativeHeads: 4 }), 'P · 8×100, 4 heads, base angle relative to the goal, 74,012 weights');
+  // A count that is not a whole positive number names no frame.
+  for (const goalRelativeHeads of [undefined, -1, 0.5, NaN, '1']) {
+    assert.equal(modelText({ taskLabel: 'P', depth: 3, width: 16, heads: 1, parameters: 931, goalRelativeHeads }), 'P · 3×16, 1 head, 931 weights', String(goalRelativeHeads));
+  }
   const arm = { taskLabel: 'P + JL + shelf', depth: 3, width: 16, heads: 1, parameters: 931, collisionModel: 'arm', staticObstacles: [], maxDynamicObstacles: 0, scene: [1, 1, 0.2] };
   assert.equal(modelText(arm), 'P + JL + shelf · 3×16, 1 head, 931 weights · collisions checked along every link');
   assert.match(modelText({ ...arm, collisionModel: 'joints' }), /the paper's check\)$/);

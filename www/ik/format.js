@@ -144,12 +144,12 @@ const CHECKED = { joints: "collisions checked at the joints and hand (the paper'
 
 /**
  * The model line: "P + JL + 4D + arm · 8×99, 8 heads, 73,779 weights · collisions checked along every link";
- * a network whose base angle is relative to the goal's direction (`baseAngle` "goal", or "mixed":
- * the odd heads only) says so.
+ * a network with heads whose base angle is relative to the goal's direction
+ * (`goalRelativeHeads`, counted by the core) says how many.
  */
-export const modelText = ({ taskLabel, depth, width, heads, parameters, baseAngle, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
-  const relative = { goal: ', base angle relative to the goal', mixed: `, ${Math.floor(heads / 2)} of them with the base angle relative to the goal` };
-  const frame = Object.hasOwn(relative, baseAngle) ? relative[baseAngle] : '';
+export const modelText = ({ taskLabel, depth, width, heads, parameters, goalRelativeHeads, collisionModel, staticObstacles, maxDynamicObstacles, scene }) => {
+  const relative = Number.isInteger(goalRelativeHeads) && goalRelativeHeads > 0 ? goalRelativeHeads : 0;
+  const frame = relative === 0 ? '' : relative >= heads ? ', base angle relative to the goal' : `, ${relative} of them with the base angle relative to the goal`;
   const line = `${taskLabel} · ${depth}×${width}, ${heads} head${heads > 1 ? 's' : ''}${frame}, ${parameters.toLocaleString('en')} weights`;
   // A task without obstacles has no collision model to speak of.
   const obstacles = (staticObstacles?.length ?? 0) + (maxDynamicObstacles ?? 0) + (scene?.length ?? 0) > 0;
