@@ -701,21 +701,15 @@ fn a_model_that_overflows_is_an_error_in_every_js_call() {
 fn base_angle_names_the_frame_of_the_networks_first_output() {
     // `p`'s committed model has both frames (its odd head's base angle relative to the goal's
     // direction, its even head's absolute); the constrained tasks' are absolute, like the paper's.
-    assert_eq!(solver(TaskId::P).base_angle(), "mixed");
-    assert_eq!(
-        (
-            solver(TaskId::P).heads(),
-            solver(TaskId::P).goal_relative_heads()
-        ),
-        (2, 1)
-    );
+    let p = solver(TaskId::P);
+    assert_eq!(p.base_angle(), "mixed");
+    assert_eq!((p.heads(), p.goal_relative_heads()), (2, 1));
     for task in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4dArm] {
         assert_eq!(solver(task).base_angle(), "absolute", "{task}");
         assert_eq!(solver(task).goal_relative_heads(), 0, "{task}");
     }
     // No cut round the base: goals every 5° on two circles are all reached within 1 cm (the
     // absolute-frame `p` model missed by more on a sector of them).
-    let p = solver(TaskId::P);
     for radius in [1.0f32, 2.0] {
         for k in 0..72 {
             let a = (k as f32 * 5.0).to_radians();
