@@ -21,6 +21,10 @@ while IFS= read -r line; do
   webkit_jsc_env+=("$line")
 done <"$(dirname "${BASH_SOURCE[0]}")/webkit.env"
 
+# The wasm test binaries CI runs in every engine (scripts/check.d/20-wasm-tests.sh), and that
+# scripts/webkit-soak.sh repeats in WebKit.
+WASM_TESTS=(--test golden --test web_api --test refine --test path --test train)
+
 # What the runner prints in "Running headless tests in <name>" for each browser engine.
 engine_runner_name() {
   case "$1" in

@@ -14,8 +14,8 @@ mode=${2:-}
 source scripts/engines.sh
 if [ "$mode" = --bare ]; then webkit_jsc_env=(); fi
 
-tests=(--test golden --test web_api --test refine --test path --test train)
-cargo test --release --target wasm32-unknown-unknown "${tests[@]}" --no-run 2>/dev/null
+tests=("${WASM_TESTS[@]}")
+cargo test --release --target wasm32-unknown-unknown "${tests[@]}" --no-run
 out=target/webkit-soak
 mkdir -p "$out"
 work=$(mktemp -d)

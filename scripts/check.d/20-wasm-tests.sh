@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
 source scripts/engines.sh
 
-tests=(--test golden --test web_api --test refine --test path --test train)
+tests=("${WASM_TESTS[@]}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
