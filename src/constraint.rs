@@ -321,31 +321,42 @@ pub const VIOLATION_WEIGHT: f32 = 10.0;
 /// How bad a hypothesis is: end-effector error (m) plus weighted violation amounts, the
 /// score that picks a head ([`Solver`](crate::Solver)) and the best failed refinement start.
 pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> f32 {
-    score_and_success(task, arm, theta, problem, 0.0).0
+    scored(task, arm, theta, problem).score
 }
 
-/// [`selection_score`] and whether the pose succeeds within `reach_m` (error below it, no
-/// constraint violated: what [`crate::Outcome::success`] says), from one evaluation of its
-/// points and constraints. The path solver scores every candidate of every waypoint with it.
-pub fn score_and_success(
-    task: &Task,
-    arm: &Arm,
-    theta: &[f32; DOF],
-    problem: &Problem,
-    reach_m: f32,
-) -> (f32, bool) {
-    score_and_success_at(task, theta, &arm.joint_positions(theta), problem, reach_m)
+/// A pose scored once: its [`selection_score`], its end-effector error, and whether it violates
+/// any constraint. The path solver scores every candidate of every waypoint this way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Scored {
+    /// The selection score.
+    pub score: f32,
+    /// End-effector error (metres).
+    pub error_m: f32,
+    /// Whether some constraint is violated.
+    pub violated: bool,
 }
 
-/// [`score_and_success`] of `theta` whose joint positions `points` the caller already has
-/// (the path solver reflects a hypothesis's points for its mirrored pose).
-pub(crate) fn score_and_success_at(
+impl Scored {
+    /// Whether the pose succeeds within `reach_m`: error below it, no constraint violated (what
+    /// [`crate::Outcome::success`] says).
+    pub fn success(self, reach_m: f32) -> bool {
+        self.error_m < reach_m && !self.violated
+    }
+}
+
+/// `theta` [`Scored`] on `problem`, from one evaluation of its points and constraints.
+pub(crate) fn scored(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Problem) -> Scored {
+    scored_at(task, theta, &arm.joint_positions(theta), problem)
+}
+
+/// [`scored`] of `theta` whose joint positions `points` the caller already has (the path solver
+/// reflects a hypothesis's points for its mirrored pose).
+pub(crate) fn scored_at(
     task: &Task,
     theta: &[f32; DOF],
     points: &[Vec2; DOF],
     problem: &Problem,
-    reach_m: f32,
-) -> (f32, bool) {
+) -> Scored {
     // Only positive amounts count (`score_of`), and adding one keeps `score_of`'s order, so
     // leaving out the parts `Task::for_each_close_clearance` skips changes neither result.
     let mut violation = 0.0f32;
@@ -363,8 +374,11 @@ pub(crate) fn score_and_success_at(
     }
     task.for_each_close_clearance(points, problem, |c| add(-c));
     let error_m = (points[DOF - 1] - problem.goal).length();
-    let score = score_of(error_m, [violation]);
-    (score, error_m < reach_m && !violated)
+    Scored {
+        score: score_of(error_m, [violation]),
+        error_m,
+        violated,
+    }
 }
 
 /// The selection score from its parts: `error_m + VIOLATION_WEIGHT · Σ max(0, v)` over the

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod aim;
 mod arm;
 mod checkpoint;
 mod collision;
@@ -22,6 +23,7 @@ pub mod train;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
+pub use aim::{aimable, reaim_head, AIM_FROM_M, AIM_UP_TO_M};
 pub use arm::{Arm, Fold, DOF};
 pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, Precision, CHECKSUM_KEY, ENCODING,

@@ -22,7 +22,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{wrap_angle, Arm, Fold, DOF};
-use crate::constraint::{score_and_success, score_and_success_at};
+use crate::constraint::{scored, scored_at, Scored};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -44,8 +44,10 @@ pub const REACH_M: f32 = 0.01;
 /// Cost of a jump, on top of its motion, in radians: fewer jumps come before less motion, and
 /// before a short stretch of infeasible waypoints.
 const JUMP_COST: f32 = 1e3;
-/// Cost of an infeasible candidate: a path takes up to ten of them to avoid one jump.
-const INFEASIBLE_COST: f32 = 1e2;
+/// Cost of an infeasible candidate: a path takes up to fifty of them to avoid one jump. On the
+/// 800 unseen paths a task of the README's table (seeds 5000–11000) 100 (ten) left 198 jumps off
+/// the network alone where 20 left 21, at a reach up to 0.8 points lower (`p-jl-4s-arm`).
+const INFEASIBLE_COST: f32 = 20.0;
 /// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
 const SCORE_WEIGHT: f32 = 10.0;
 
@@ -118,12 +120,20 @@ fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>) {
     (base % heads, base >= heads, fold)
 }
 
-/// A [`Solution`] of the network alone's candidate `c` ([`slot`]) at `theta`.
-fn candidate_solution(solver: &Solver, problem: &Problem, theta: [f32; DOF], c: usize) -> Solution {
+/// A [`Solution`] of the network alone's candidate `c` ([`slot`]) at `theta`, its head
+/// re-aimed at `aim` if that is set.
+fn candidate_solution(
+    solver: &Solver,
+    problem: &Problem,
+    theta: [f32; DOF],
+    c: usize,
+    aim: Option<Vec2>,
+) -> Solution {
     let (head, mirror, fold) = slot(c, solver.model().meta.architecture.heads);
     Solution {
         mirror,
         fold,
+        aim,
         ..solver.solution(theta, problem, head)
     }
 }
@@ -179,61 +189,83 @@ pub fn solve_near(
     let mut cands = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * heads];
     candidates_into(solver.arm(), &hyps, problem.goal, &mut cands);
     match refine_with {
-        None => Ok(nearest_candidate(solver, problem, previous, &cands)),
+        None => nearest_candidate(solver, problem, previous, (&row, &hyps), &cands),
         Some(options) => nearest_refined(solver, problem, previous, &cands, options),
     }
 }
 
 /// [`solve_near`] without refinement: candidates scored from the points [`candidates_into`]
 /// already has, and only the answer made a [`Solution`]. Where no feasible candidate is within
-/// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too. The fallback
-/// is [`Solver::solve`]'s pick, the first head of least score.
+/// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too, and where
+/// still none is, the heads that miss are re-aimed ([`crate::aimable`]: a second pass of `row`,
+/// the encoded problem, whose first gave `hyps`) and compete with their mirrors and folds. The
+/// fallback is [`Solver::solve`]'s pick, the first head of least score.
 fn nearest_candidate(
     solver: &Solver,
     problem: &Problem,
     previous: &[f32; DOF],
+    (row, hyps): (&[f32], &[f32]),
     cands: &[Candidate],
-) -> Solution {
+) -> Result<Solution> {
     let heads = cands.len() / 2;
-    let task = solver.task();
-    // (joint change, candidate) of the nearest feasible one, (score, head) of the best head.
-    let mut near: Option<(f32, usize)> = None;
-    let mut top: Option<(f32, usize)> = None;
-    let consider = |near: &mut Option<(f32, usize)>, c: usize, (theta, points): &Candidate| {
-        let (score, success) = score_and_success_at(task, theta, points, problem, REACH_M);
+    let (task, arm) = (solver.task(), solver.arm());
+    // The nearest feasible one: (joint change, candidate, its angles, its aim).
+    type Near = (f32, usize, [f32; DOF], Option<Vec2>);
+    let mut near: Option<Near> = None;
+    let consider = |near: &mut Option<Near>, c: usize, (theta, points): &Candidate, aim| {
+        let scored = scored_at(task, theta, points, problem);
+        let (score, success) = (scored.score, scored.success(REACH_M));
         let d = joint_change(previous, theta);
-        if success && near.is_none_or(|(bd, _)| d < bd) {
-            *near = Some((d, c));
+        if success && near.is_none_or(|(bd, ..)| d < bd) {
+            *near = Some((d, c, *theta, aim));
         }
         score
     };
+    // (score, head) of the best head.
+    let mut top: Option<(f32, usize)> = None;
     for (c, cand) in cands.iter().enumerate() {
-        let score = consider(&mut near, c, cand);
+        let score = consider(&mut near, c, cand, None);
         if c < heads && top.is_none_or(|(bs, _)| score < bs) {
             top = Some((score, c));
         }
     }
-    let mut folds = None;
-    if near.is_none_or(|(d, _)| d > JUMP_RAD) {
-        let mut more = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * cands.len()];
+    let far = |near: &Option<Near>| near.is_none_or(|(d, ..)| d > JUMP_RAD);
+    let mut more = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * cands.len()];
+    if far(&near) {
         folds_into(cands, &mut more);
         for (f, cand) in more.iter().enumerate() {
-            consider(&mut near, cands.len() + f, cand);
+            consider(&mut near, cands.len() + f, cand, None);
         }
-        folds = Some(more);
     }
-    let (pick, c) = near
-        .map(|(_, c)| (Pick::Nearest, c))
-        .or(top.map(|(_, c)| (Pick::Best, c)))
-        .expect("invariant: a model has at least one head");
-    let theta = match &folds {
-        Some(more) if c >= cands.len() => more[c - cands.len()].0,
-        _ => cands[c].0,
+    if far(&near) {
+        let mut again = hyps.to_vec();
+        let mut aims = vec![None; heads];
+        for r in crate::aim::reaim(solver, arm, row, hyps, |_| true)? {
+            if crate::aim::better(task, arm, problem, &r.theta, &cands[r.head].0) {
+                again[r.head * DOF..(r.head + 1) * DOF].copy_from_slice(&r.theta);
+                aims[r.head] = Some(r.aim);
+            }
+        }
+        let mut aimed = cands.to_vec();
+        candidates_into(arm, &again, problem.goal, &mut aimed);
+        folds_into(&aimed, &mut more);
+        for (c, cand) in aimed.iter().chain(&more).enumerate() {
+            if let Some(aim) = aims[slot(c, heads).0] {
+                consider(&mut near, c, cand, Some(aim));
+            }
+        }
+    }
+    let Some((_, c, theta, aim)) = near else {
+        let (_, c) = top.expect("invariant: a model has at least one head");
+        return Ok(Solution {
+            pick: Pick::Best,
+            ..candidate_solution(solver, problem, cands[c].0, c, None)
+        });
     };
-    Solution {
-        pick,
-        ..candidate_solution(solver, problem, theta, c)
-    }
+    Ok(Solution {
+        pick: Pick::Nearest,
+        ..candidate_solution(solver, problem, theta, c, aim)
+    })
 }
 
 /// [`solve_near`] with refinement: the previous pose refined first (a drag's common case ends
@@ -342,24 +374,24 @@ pub fn solve_path(
         candidates_into(arm, hyps, problem.goal, &mut one);
         for (c, (theta, points)) in one.iter().enumerate() {
             cands[t * k + c] = *theta;
-            node[t * k + c] =
-                node_cost(score_and_success_at(task, theta, points, problem, REACH_M));
+            node[t * k + c] = node_cost(scored_at(task, theta, points, problem), REACH_M);
         }
     }
     let chosen = programme(&cands, &node, k);
-    // Without refinement, each candidate's folds join where the choice jumps or misses.
-    let mut picked: Vec<(usize, [f32; DOF])> = (0..n)
-        .map(|t| (chosen[t], cands[t * k + chosen[t]]))
+    // Without refinement, each candidate's folds and the re-aimed heads join where the choice
+    // jumps or misses.
+    let mut picked: Vec<Picked> = (0..n)
+        .map(|t| (chosen[t], cands[t * k + chosen[t]], None))
         .collect();
     if refine_with.is_none() {
-        reprogramme_with_folds(solver, waypoints, &raw, (&cands, &node, k), &mut picked);
+        reprogramme_with_folds(solver, waypoints, (&rows, &raw), (&node, k), &mut picked)?;
     }
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
     for (t, problem) in waypoints.iter().enumerate() {
-        let (c, theta) = picked[t];
+        let (c, theta, aim) = picked[t];
         let solution = match refine_with {
-            None => candidate_solution(solver, problem, theta, c),
+            None => candidate_solution(solver, problem, theta, c, aim),
             Some(options) => {
                 let previous = steps.last().map(|s| s.solution.theta);
                 let start = (theta, c % heads, start_of(c, heads));
@@ -400,48 +432,76 @@ pub fn solve_path(
 /// Waypoints either side of a jump or a miss that [`reprogramme_with_folds`] solves again.
 const FOLD_WINDOW: usize = 50;
 
-/// The programme again, with both folds of every candidate ([`folds_into`]) as well, around
-/// each waypoint where the network's choice (`picked`, among `cands` with their `node` costs,
-/// `k` a waypoint; `raw` the forward pass) jumps in, or is infeasible where some fold is
-/// feasible: over the waypoints within [`FOLD_WINDOW`] of it (overlapping windows merged), held
-/// to the choice's poses just outside. The folds are poses at the same end effector on other
-/// branches (README, path table, for what they end). Three times the candidates and nine times
-/// the edges a waypoint, so only there; a window's answer costs no more than the choice it
+/// A waypoint's choice: its candidate ([`slot`]), angles, and the goal its head was re-aimed at
+/// ([`Solution::aim`]).
+type Picked = (usize, [f32; DOF], Option<Vec2>);
+
+/// The programme again, with the heads that miss re-aimed ([`crate::aimable`]) and both folds of
+/// every candidate ([`folds_into`]) as well, around each waypoint where the network's choice
+/// (`picked`, among candidates with `node` costs, `k` a waypoint; `rows` and `raw` the
+/// encoded waypoints and their forward pass) jumps in, or is infeasible where some fold would be
+/// feasible or some head is re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
+/// (overlapping windows merged), held to the choice's poses just outside. A re-aimed head
+/// replaces the head's own answer where it scores better, all the windows' heads in one second
+/// pass. The folds are poses at the same end effector on other branches (README, path table,
+/// for what they end). Three times the candidates and nine times the edges a waypoint, so only
+/// there; where no head is re-aimed, a window's answer costs no more than the choice it
 /// replaces, which is among its own.
 fn reprogramme_with_folds(
     solver: &Solver,
     waypoints: &[Problem],
-    raw: &[f32],
-    (cands, node, k): (&[[f32; DOF]], &[f32], usize),
-    picked: &mut [(usize, [f32; DOF])],
-) {
+    (rows, raw): (&[f32], &[f32]),
+    (node, k): (&[f32], usize),
+    picked: &mut [Picked],
+) -> Result<()> {
     let (task, arm) = (solver.task(), solver.arm());
     let n = picked.len();
+    let heads = k / 2;
     let wide = 3 * k;
     let mut base = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
     let mut folds = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * k];
-    // Waypoint `t`'s folds, into `folds`.
-    let mut folds_at = |t: usize, folds: &mut [Candidate]| {
-        let hyps = &raw[t * (k / 2) * DOF..(t + 1) * (k / 2) * DOF];
-        candidates_into(arm, hyps, waypoints[t].goal, &mut base);
-        folds_into(&base, folds);
-    };
     let mut windows: Vec<(usize, usize)> = Vec::new();
     for t in 0..n {
         let jump = t > 0 && joint_change(&picked[t - 1].1, &picked[t].1) > JUMP_RAD;
-        // A miss no fold can mend (every candidate far from the goal, say) is left alone.
+        // A miss neither a fold nor a re-aimed head can mend (every candidate far from the
+        // goal, say) is left alone.
         let mut mendable = || {
-            folds_at(t, &mut folds);
-            folds.iter().any(|(theta, points)| {
-                score_and_success_at(task, theta, points, &waypoints[t], REACH_M).1
-            })
+            let hyps = &raw[t * heads * DOF..(t + 1) * heads * DOF];
+            candidates_into(arm, hyps, waypoints[t].goal, &mut base);
+            folds_into(&base, &mut folds);
+            let goal = waypoints[t].goal;
+            base[..heads]
+                .iter()
+                .any(|(_, points)| crate::aimable((points[DOF - 1] - goal).length()))
+                || folds.iter().any(|(theta, points)| {
+                    scored_at(task, theta, points, &waypoints[t]).success(REACH_M)
+                })
         };
-        if jump || (node[t * k + picked[t].0] >= INFEASIBLE_COST && mendable()) {
+        // A feasible candidate costs below `SCORE_WEIGHT * REACH_M` (its score is its error).
+        if jump || (node[t * k + picked[t].0] >= SCORE_WEIGHT * REACH_M && mendable()) {
             let (a, b) = (t.saturating_sub(FOLD_WINDOW), (t + FOLD_WINDOW).min(n - 1));
             match windows.last_mut() {
                 Some(last) if a <= last.1 + 1 => last.1 = b,
                 _ => windows.push((a, b)),
             }
+        }
+    }
+    if windows.is_empty() {
+        return Ok(());
+    }
+    // Every head that misses in a window, re-aimed in one pass; kept where it scores better.
+    let mut inside = vec![false; n];
+    for &(a, b) in &windows {
+        inside[a..=b].fill(true);
+    }
+    let mut hyps = raw.to_vec();
+    let mut aims: Vec<Option<Vec2>> = vec![None; n * heads];
+    for r in crate::aim::reaim(solver, arm, rows, raw, |t| inside[t])? {
+        let at = (r.row * heads + r.head) * DOF;
+        let own: [f32; DOF] = std::array::from_fn(|j| hyps[at + j]);
+        if crate::aim::better(task, arm, &waypoints[r.row], &r.theta, &own) {
+            hyps[at..at + DOF].copy_from_slice(&r.theta);
+            aims[r.row * heads + r.head] = Some(r.aim);
         }
     }
     for (a, b) in windows {
@@ -460,18 +520,20 @@ fn reprogramme_with_folds(
             cost.resize(wide, 0.0);
         }
         for t in a..=b {
-            folds_at(t, &mut folds);
-            all.extend_from_slice(&cands[t * k..(t + 1) * k]);
-            cost.extend_from_slice(&node[t * k..(t + 1) * k]);
-            for (theta, points) in &folds {
+            let goal = waypoints[t].goal;
+            candidates_into(
+                arm,
+                &hyps[t * heads * DOF..(t + 1) * heads * DOF],
+                goal,
+                &mut base,
+            );
+            folds_into(&base, &mut folds);
+            for (theta, points) in base.iter().chain(&folds) {
                 all.push(*theta);
-                cost.push(node_cost(score_and_success_at(
-                    task,
-                    theta,
-                    points,
-                    &waypoints[t],
+                cost.push(node_cost(
+                    scored_at(task, theta, points, &waypoints[t]),
                     REACH_M,
-                )));
+                ));
             }
         }
         if let Some(pose) = after {
@@ -481,14 +543,22 @@ fn reprogramme_with_folds(
         let chosen = programme(&all, &cost, wide);
         let first = usize::from(before.is_some());
         for (t, &c) in (a..=b).zip(&chosen[first..]) {
-            picked[t] = (c, all[(first + t - a) * wide + c]);
+            let aim = aims[t * heads + slot(c, heads).0];
+            picked[t] = (c, all[(first + t - a) * wide + c], aim);
         }
     }
+    Ok(())
 }
 
-/// A candidate's cost in the programme, from its selection score and whether it succeeds.
-fn node_cost((score, success): (f32, bool)) -> f32 {
-    SCORE_WEIGHT * score + if success { 0.0 } else { INFEASIBLE_COST }
+/// A candidate's cost in the programme, from its score and whether it succeeds within
+/// `reach_m`.
+pub(crate) fn node_cost(scored: Scored, reach_m: f32) -> f32 {
+    SCORE_WEIGHT * scored.score
+        + if scored.success(reach_m) {
+            0.0
+        } else {
+            INFEASIBLE_COST
+        }
 }
 
 /// The programme again, over refined candidates, for a path that still jumps after the
@@ -530,13 +600,7 @@ fn refined_programme(
             if let Some(from) = from {
                 let r = refine(task, arm, problem, &[from], &quick)?;
                 poses[i] = r.theta;
-                node[i] = node_cost(score_and_success(
-                    task,
-                    arm,
-                    &r.theta,
-                    problem,
-                    options.tolerance_m,
-                ));
+                node[i] = node_cost(scored(task, arm, &r.theta, problem), options.tolerance_m);
             }
         }
     }

@@ -38,12 +38,18 @@ pub struct Solution {
     /// `mirror`) with two links folded the other way ([`Fold`]): a candidate the path programme
     /// and [`solve_near`](crate::solve_near) try only where the others would jump.
     pub fold: Option<Fold>,
+    /// The goal the network was asked for this answer's hypothesis when it is not the
+    /// problem's: the problem's goal moved against the head's miss there, a second pass
+    /// ([`reaim_head`](crate::reaim_head)) the path programme and [`solve_near`](crate::solve_near) make, without
+    /// refinement, where the heads they follow miss. `None`: the network at the problem's goal.
+    pub aim: Option<Vec2>,
 }
 
 impl Solution {
     /// The network-alone candidate this answer's labels name: hypothesis `head` of `hyps`
-    /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`]),
-    /// its mirrored pose across the base–`goal` line when `mirror`, then folded by `fold`. A
+    /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`], at
+    /// `aim` when that is set: the problem with its goal replaced), its mirrored pose across the
+    /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`. A
     /// network-alone answer's `theta` is this candidate; a refined one started from it or
     /// from `start`.
     pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
@@ -207,6 +213,7 @@ impl Solver {
             pick: Pick::Given,
             mirror: false,
             fold: None,
+            aim: None,
         }
     }
 

@@ -659,6 +659,8 @@ pub struct Solution {
     circles: u8,
     /// After `solveNear`, the [`path::joint_change`] from the previous pose.
     change: Option<f32>,
+    /// How far the goal the network was asked ([`CoreSolution::aim`]) is from the problem's.
+    aim_offset: Option<f32>,
 }
 
 impl Solution {
@@ -689,6 +691,7 @@ impl Solution {
             crossings,
             circles,
             change: None,
+            aim_offset: inner.aim.map(|aim| (aim - problem.goal).length()),
         }
     }
 }
@@ -844,6 +847,15 @@ impl Solution {
     #[wasm_bindgen(getter)]
     pub fn fold(&self) -> Option<String> {
         self.inner.fold.map(|f| f.name().to_owned())
+    }
+
+    /// How far from the goal the network was asked for this answer's hypothesis (metres): the
+    /// goal moved against the head's miss, a second pass `solveNear` and `solvePath` make
+    /// without refinement where the heads they follow miss; `undefined` when the network was
+    /// asked for the goal itself.
+    #[wasm_bindgen(getter, js_name = aimOffset)]
+    pub fn aim_offset(&self) -> Option<f32> {
+        self.aim_offset
     }
 
     /// After `solveRefined`, the start refinement succeeded from, readable and 1-based

@@ -6,8 +6,9 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    encode, joint_change, mirrored, sample_path, solve_near, solve_path, Arm, Error, Fold, Outcome,
-    Pick, RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+    aimable, encode, joint_change, mirrored, reaim_head, sample_path, solve_near, solve_path, Arm,
+    Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD,
+    MAX_WAYPOINTS, REACH_M,
 };
 
 #[macro_use]
@@ -148,18 +149,14 @@ fn paths_jump_less_than_solving_each_waypoint() {
             reached_r * 100 >= total_r * 99,
             "{id:?}: refined paths reach {reached_r} of {total_r}"
         );
-        // The target for the network alone, on the tasks whose models meet it here: `p` since
-        // a head of its model gives the base angle relative to the goal (its absolute-frame
-        // model jumped 3 times and reached 99.33 %), `p-jl`, `p-jl-4d` since its 8-head model
-        // (4 heads reached 98.08 %), `p-jl-1s` since the programme tries the candidates' folds
-        // where it jumps or misses (without them its 8-head model jumped once and reached
-        // 98.25 % here), and the shelf since its 8-head model (0 jumps, 100 %). The README's
-        // path table has the rest.
-        if matches!(
-            id,
-            TaskId::P | TaskId::PJl | TaskId::PJl1s | TaskId::PJl4d | TaskId::PJlShelfArm
-        ) {
-            assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
+        // The target for the network alone: no jump on any task since the heads that miss
+        // are re-aimed and a jump costs fifty infeasible waypoints (before, `p-jl-4s-arm`
+        // jumped once here and `p-jl-1s-arm` twice); ≥ 99 % within 1 cm and feasible on the
+        // tasks whose models reach it here, not `p-jl-1s-arm` and `p-jl-4s-arm` (97.58 and
+        // 97.08 %; `p-jl-1s-arm` reached 99.75 % with its two jumps and the 4-head model). The
+        // README's path table has the rest.
+        assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
+        if !matches!(id, TaskId::PJl1sArm | TaskId::PJl4sArm) {
             assert!(
                 reached * 100 >= total * 99,
                 "{id:?}: the network alone reaches {reached} of {total}"
@@ -311,10 +308,15 @@ fn paths_that_ride_a_joint_limit_leave_no_jump() {
 }
 
 /// The network-alone candidate `s`'s labels name for `problem` (`Solution::candidate`, which
-/// builds it from the raw hypothesis, apart from the programme's candidate rows).
+/// builds it from the raw hypothesis, apart from the programme's candidate rows): the network
+/// asked at `s.aim` when its head was re-aimed there, else at the problem's goal.
 fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f32; DOF] {
+    let asked = ldl_ik::Problem {
+        goal: s.aim.unwrap_or(problem.goal),
+        ..problem.clone()
+    };
     let raw = solver
-        .forward_raw(&encode(solver.task(), problem).unwrap())
+        .forward_raw(&encode(solver.task(), &asked).unwrap())
         .unwrap();
     s.candidate(solver.arm(), &raw, problem.goal)
 }
@@ -324,10 +326,11 @@ fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f3
 #[test]
 fn every_answer_says_how_it_was_picked() {
     let arm = Arm::default();
+    let mut all_aims = 0;
     for id in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4sArm] {
         let solver = ours(id);
         let path = sample_path(solver.task(), &arm, WAYPOINTS, 2001);
-        let (mut nearest, mut not_best, mut mirrors, mut folded) = (0, 0, 0, 0);
+        let (mut nearest, mut not_best, mut mirrors, mut folded, mut aimed) = (0, 0, 0, 0, 0);
         let mut prev = solver.solve(&path[0].problem).unwrap().theta;
         for i in &path[1..] {
             let p = &i.problem;
@@ -345,6 +348,7 @@ fn every_answer_says_how_it_was_picked() {
                 not_best += usize::from(s.theta != best.theta);
                 mirrors += usize::from(s.mirror);
                 folded += usize::from(s.fold.is_some());
+                aimed += usize::from(s.aim.is_some());
             } else {
                 assert_eq!(
                     s, best,
@@ -360,7 +364,7 @@ fn every_answer_says_how_it_was_picked() {
             prev = s.theta;
         }
         report!(
-            "pick {}: {nearest} of {} drag steps nearest the last pose, {not_best} of them not the best-scoring hypothesis, {mirrors} mirrored, {folded} folded",
+            "pick {}: {nearest} of {} drag steps nearest the last pose, {not_best} of them not the best-scoring hypothesis, {mirrors} mirrored, {folded} folded, {aimed} re-aimed",
             id.name(),
             WAYPOINTS - 1
         );
@@ -369,7 +373,7 @@ fn every_answer_says_how_it_was_picked() {
             "{id:?}: a drag mostly continues its branch"
         );
         let problems: Vec<_> = path.iter().map(|i| i.problem.clone()).collect();
-        let (mut path_mirrors, mut path_folds) = (0, 0);
+        let (mut path_mirrors, mut path_folds, mut path_aims) = (0, 0, 0);
         for refine in [None, Some(&RefineOptions::NETWORK)] {
             for (step, p) in solve_path(&solver, &problems, refine)
                 .unwrap()
@@ -382,19 +386,46 @@ fn every_answer_says_how_it_was_picked() {
                     assert_eq!(step.solution.theta, c, "{id:?}: the path's candidate");
                     path_mirrors += usize::from(step.solution.mirror);
                     path_folds += usize::from(step.solution.fold.is_some());
+                    path_aims += usize::from(step.solution.aim.is_some());
+                } else {
+                    assert_eq!(step.solution.aim, None, "{id:?}: refined, nothing re-aimed");
                 }
             }
         }
         report!(
-            "pick {}: the path takes {path_mirrors} mirrored poses and {path_folds} folded ones",
+            "pick {}: the path takes {path_mirrors} mirrored poses, {path_folds} folded ones and {path_aims} re-aimed heads",
             id.name()
         );
+        all_aims += path_aims;
         let given = solver.solution([0.1, 0.2, 0.3], &problems[0], 0);
         assert_eq!(
-            (given.pick, given.mirror, given.fold),
-            (Pick::Given, false, None)
+            (given.pick, given.mirror, given.fold, given.aim),
+            (Pick::Given, false, None, None)
         );
     }
+    // Re-aimed heads are where a head misses: rare on the three tasks above, so every task's
+    // path is checked for them too.
+    for id in TaskId::ALL {
+        let solver = ours(id);
+        let problems: Vec<_> = sample_path(solver.task(), &arm, WAYPOINTS, 2002)
+            .into_iter()
+            .map(|i| i.problem)
+            .collect();
+        for (step, p) in solve_path(&solver, &problems, None)
+            .unwrap()
+            .iter()
+            .zip(&problems)
+        {
+            let c = candidate_of(&solver, p, &step.solution);
+            assert_eq!(step.solution.theta, c, "{id:?}: the path's candidate");
+            all_aims += usize::from(step.solution.aim.is_some());
+        }
+    }
+    report!("pick: {all_aims} re-aimed heads on the paths");
+    assert!(
+        all_aims > 0,
+        "no path took a re-aimed head: the checks above checked none"
+    );
     // On `p` (no limits, no obstacles) a reached hypothesis's mirror image reaches too: from a
     // pose on the mirrored branch, the nearest feasible candidate is that mirror.
     let solver = ours(TaskId::P);
@@ -426,6 +457,56 @@ fn every_answer_says_how_it_was_picked() {
     }
     report!("pick p: from 50 outer-folded poses, {folds} answers folded");
     assert!(folds > 0, "no folded answer");
+}
+
+/// A head that misses, asked again at the goal moved against its miss, lands nearer: on fresh
+/// goals the best head of most misses then reaches within 1 cm, and the answer is the network's
+/// own output at the aim it names.
+#[test]
+fn reaiming_brings_a_missing_head_nearer() {
+    let (mut all_misses, mut all_mended) = (0, 0);
+    for id in [TaskId::PJl4d, TaskId::PJl4sArm, TaskId::PJl4dArm] {
+        let solver = ours(id);
+        let (task, arm) = (solver.task(), solver.arm());
+        let (mut misses, mut mended) = (0, 0);
+        for i in task.sample_many(arm, 2000, 11) {
+            let p = &i.problem;
+            let best = solver.solve(p).unwrap();
+            if !aimable(best.outcome.error_m) {
+                continue;
+            }
+            misses += 1;
+            let hyps = solver.forward_raw(&encode(task, p).unwrap()).unwrap();
+            let Some((theta, aim)) = reaim_head(&solver, p, &hyps, best.head).unwrap() else {
+                continue;
+            };
+            let asked = ldl_ik::Problem {
+                goal: aim,
+                ..p.clone()
+            };
+            let again = solver.forward_raw(&encode(task, &asked).unwrap()).unwrap();
+            assert_eq!(&again[best.head * DOF..][..DOF], &theta, "{id:?}");
+            let o = Outcome::of(task, arm, &theta, p);
+            assert!(
+                o.error_m < best.outcome.error_m || o.violations.none(),
+                "{id:?}"
+            );
+            mended += usize::from(o.success(REACH_M));
+        }
+        report!(
+            "re-aim {}: of {misses} best heads that miss by 1–10 cm, {mended} reach within 1 cm re-aimed",
+            id.name()
+        );
+        (all_misses, all_mended) = (all_misses + misses, all_mended + mended);
+        let hyps = vec![0.0; solver.model().meta.architecture.heads * DOF];
+        let goal = task.sample_many(arm, 1, 12).remove(0).problem;
+        assert!(reaim_head(&solver, &goal, &hyps, hyps.len()).is_err());
+        assert!(reaim_head(&solver, &goal, &hyps[1..], 0).is_err());
+    }
+    assert!(
+        all_misses >= 20 && 2 * all_mended > all_misses,
+        "{all_mended} of {all_misses} mended"
+    );
 }
 
 #[test]

@@ -287,8 +287,10 @@ fn constraint_names_label_every_multiplier() {
 
 #[test]
 fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
+    let mut aimed = 0;
     for task in TaskId::ALL {
         let s = solver(task);
+        let core = ldl_ik::Solver::from_bytes(case_of(task).1, None).unwrap();
         let instances = task.task().sample_many(&Arm::default(), 50, 3);
         for i in &instances {
             let triples = dynamic_triples(&i.problem);
@@ -299,8 +301,13 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(alone.head() < alone.hypotheses(), "{task}");
             assert_eq!(alone.start(), None, "{task}");
             assert_eq!(
-                (alone.pick().as_str(), alone.mirror(), alone.fold()),
-                ("best", false, None),
+                (
+                    alone.pick().as_str(),
+                    alone.mirror(),
+                    alone.fold(),
+                    alone.aim_offset()
+                ),
+                ("best", false, None, None),
                 "{task}"
             );
             assert_eq!(refined.pick(), "best", "{task}");
@@ -323,6 +330,11 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             let moved = ldl_ik::joint_change(&pose(&opposite), &pose(&far.theta()));
             assert_eq!(far.change(), Some(moved), "{task}");
             assert_eq!(far.jumped(), moved > jump_rad(), "{task}");
+            // Where the core re-aimed the answer's head, the offset is its aim's from the goal.
+            let from = ldl_ik::solve_near(&core, &i.problem, &pose(&opposite), None).unwrap();
+            let offset = from.aim.map(|aim| (aim - i.problem.goal).length());
+            assert_eq!(far.aim_offset(), offset, "{task}");
+            aimed += usize::from(offset.is_some());
             // The refined answer keeps the network's choice as its head.
             assert_eq!(refined.head(), alone.head(), "{task}");
             let (kind, index) = (
@@ -338,6 +350,11 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
         }
     }
+    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed");
+    assert!(
+        aimed > 0,
+        "no answer re-aimed: the offsets above were all checked against None"
+    );
 }
 
 #[test]

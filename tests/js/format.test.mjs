@@ -57,6 +57,12 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   // An unknown word names no fold rather than printing it.
   assert.equal(hypothesisText(0, 8, undefined, 'best', false, null, '<b>x</b>'), '1 of 8 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(0, 8, undefined, 'best', false, null, 'constructor'), '1 of 8 (the one with the lowest error + violation score)');
+  // A head the network was asked again for, at a goal moved against its miss, says how far.
+  assert.equal(hypothesisText(2, 8, undefined, 'nearest', true, null, undefined, 0.0214), '3 of 8, mirrored, asked again 2.1 cm from the goal (the feasible one nearest the last pose)');
+  assert.equal(hypothesisText(2, 8, undefined, 'path', false, null, 'inner', 0.0123), '3 of 8, links 1–2 folded the other way, asked again 1.2 cm from the goal (chosen along the path)');
+  for (const bad of [undefined, null, 0, -0.01, NaN, Infinity, '0.02', {}]) {
+    assert.equal(hypothesisText(0, 8, undefined, 'nearest', false, null, undefined, bad), '1 of 8 (the feasible one nearest the last pose)', String(bad));
+  }
   assert.equal(hypothesisText(0, 4, 'the previous pose', 'nearest'), '1 of 4 (the feasible one nearest the last pose); refined from the previous pose');
   assert.equal(hypothesisText(1, 4, undefined, 'best', false), '2 of 4 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(1, 4, undefined, 'given'), '2 of 4', 'no pick: no reason claimed');

@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use ldl_ik::{
-    encode_batch, joint_change, refine, sample_path, solve_near, solve_path, Outcome, Problem,
-    RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
+    encode_batch, joint_change, reaim_head, refine, sample_path, solve_near, solve_path, Outcome,
+    Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -284,8 +284,14 @@ impl Causes {
         let steps = solve_path(solver, path, None)?;
         let raw = solver.forward_raw(&encode_batch(task, path)?)?;
         let heads = raw.len() / path.len() / DOF;
-        let candidate = |t: usize, on: &Solution| {
-            on.candidate(arm, &raw[t * heads * DOF..][..heads * DOF], path[t].goal)
+        // The candidate as the programme could have had it at waypoint `t`: its head re-aimed
+        // where that head misses and the second pass does better (`reaim_head`).
+        let candidate = |t: usize, on: &Solution| -> Result<[f32; DOF]> {
+            let mut hyps = raw[t * heads * DOF..][..heads * DOF].to_vec();
+            if let Some((theta, _)) = reaim_head(solver, &path[t], &hyps, on.head)? {
+                hyps[on.head * DOF..][..DOF].copy_from_slice(&theta);
+            }
+            Ok(on.candidate(arm, &hyps, path[t].goal))
         };
         for t in 1..steps.len() {
             if steps[t].change <= JUMP_RAD {
@@ -294,13 +300,17 @@ impl Causes {
             self.jumps += 1;
             let on = steps[t - 1].solution;
             let mut last = on.theta;
-            let stop = (t..steps.len()).find_map(|s| {
-                let theta = candidate(s, &on);
+            let mut stop = None;
+            for (s, problem) in path.iter().enumerate().skip(t) {
+                let theta = candidate(s, &on)?;
                 let swing = joint_change(&last, &theta) > JUMP_RAD;
                 last = theta;
-                let o = Outcome::of(task, arm, &theta, &path[s]);
-                (swing || !o.success(REACH_M)).then_some((swing, o))
-            });
+                let o = Outcome::of(task, arm, &theta, problem);
+                if swing || !o.success(REACH_M) {
+                    stop = Some((swing, o));
+                    break;
+                }
+            }
             match stop {
                 None => self.never += 1,
                 Some((swing, o)) => {

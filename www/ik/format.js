@@ -80,11 +80,14 @@ const PICKED = {
  * `jump`: where the arm shown jumped from the last pose (the core's `Solution.jumped`), `{ rad,
  * pick }` (its `change` and `pick`), else null; the row then says so, and why. `fold`: the
  * core's `Solution.fold`, `inner` or `outer` when the answer is that pose with two links folded
- * the other way, else undefined.
+ * the other way, else undefined. `aimOffset`: the core's `Solution.aimOffset`, how far from the
+ * goal (metres) the network was asked again for that head because it missed; a positive finite
+ * number, else the network was asked for the goal itself.
  */
-export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined) {
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined, aimOffset = undefined) {
   const folded = Object.hasOwn(FOLDED, fold) ? FOLDED[fold] : null;
-  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}`;
+  const aimed = Number.isFinite(aimOffset) && aimOffset > 0 ? `, asked again ${fmtLen(aimOffset)} from the goal` : '';
+  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}${aimed}`;
   const why = PICKED[pick];
   const chosen = why ? `${which} (${why})` : which;
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;

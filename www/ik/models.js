@@ -108,6 +108,7 @@ export function plainSolution(s, head = s.head) {
     pick: s.pick,
     mirror: s.mirror,
     fold: s.fold,
+    aimOffset: s.aimOffset,
     change: s.change,
     jumped: s.jumped,
   };
