@@ -55,7 +55,9 @@ run('train', async (browser, url) => {
   await click(page, 'Start');
   await page.waitForFunction(() => Number(document.querySelector('ik-train').dataset.records ?? 0) >= 2, null, { timeout: 60000 });
   const work0 = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).length;
-  const ee0 = await page.evaluate(() => document.querySelector('ik-demo').dataset.eeX);
+  // The pose, not the hand: a network that reaches the goal early and late puts the hand at the
+  // same x to 0.1 mm (CI once saw 1.5503 both times), while its joint angles still differ.
+  const theta0 = await page.evaluate(() => document.querySelector('ik-demo').dataset.theta);
   const heat0 = Number(await page.evaluate(() => document.querySelector('ik-demo').dataset.heatmapCount ?? 0));
   await page.waitForTimeout(TRAIN_SECONDS * 1000);
   const h = await history(page);
@@ -75,7 +77,7 @@ run('train', async (browser, url) => {
   check(rows.every((r) => r.rise >= 0), 'our rule never lowers a multiplier');
   const demo = await page.evaluate(() => ({ ...document.querySelector('ik-demo').dataset }));
   check(demo.model === 'trained/p-jl', `the arm uses the network being trained (data-model ${demo.model})`);
-  check(demo.eeX !== ee0, `the arm moved as the network trained (x ${ee0} → ${demo.eeX})`);
+  check(demo.theta !== theta0, `the arm moved as the network trained (θ ${theta0} → ${demo.theta})`);
   check(Number(demo.heatmapCount ?? 0) > heat0, `the heat map was recomputed for the new networks (${heat0} → ${demo.heatmapCount} grids)`);
   const work = (await page.evaluate(() => document.querySelector('ik-demo').frameTimes())).slice(work0);
   console.log(`     main-thread work per frame while training: n ${work.length}, p99 ${quantile(work, 0.99).toFixed(2)} ms, max ${Math.max(...work).toFixed(2)} ms`);
