@@ -51,7 +51,8 @@ pub(crate) struct Reaimed {
 pub const AIM_PASSES: usize = 3;
 
 /// Re-aims every head of `rows` (encoded problems) whose miss in `raw` (their forward pass,
-/// `heads × DOF` values a row) is [`aimable`], for the rows `wanted` says: one batched pass over
+/// `heads × DOF` values a row) is [`aimable`], of the rows and heads `wanted` says (`wanted(row,
+/// head)`): one batched pass over
 /// their moved goals, then again for the heads still [`aimable`], up to [`AIM_PASSES`]. Each
 /// head's answer is the pass that missed least. Nothing to re-aim is no pass at all.
 pub(crate) fn reaim(
@@ -59,7 +60,7 @@ pub(crate) fn reaim(
     arm: &Arm,
     rows: &[f32],
     raw: &[f32],
-    wanted: impl Fn(usize) -> bool,
+    wanted: impl Fn(usize, usize) -> bool,
 ) -> Result<Vec<Reaimed>> {
     let n = rows.len() / INPUT_DIM;
     let heads = raw.len() / n.max(1) / DOF;
@@ -70,10 +71,10 @@ pub(crate) fn reaim(
     // The next pass: which entry of `best` each row is for, and the aim it asks.
     let mut asking: Vec<(usize, Vec2)> = Vec::new();
     for (t, hyps) in raw.chunks_exact(heads * DOF).enumerate() {
-        if !wanted(t) {
-            continue;
-        }
         for (head, theta) in hyps.chunks_exact(DOF).enumerate() {
+            if !wanted(t, head) {
+                continue;
+            }
             let theta: [f32; DOF] = std::array::from_fn(|j| theta[j]);
             let miss = arm.end_effector(&theta) - goal_of(t);
             if aimable(miss.length()) {
@@ -158,9 +159,9 @@ pub fn reaim_head(
     let (task, arm) = (solver.task(), solver.arm());
     let row = encode(task, problem)?;
     let own: [f32; DOF] = std::array::from_fn(|j| hyps[head * DOF + j]);
-    Ok(reaim(solver, arm, &row, hyps, |_| true)?
+    Ok(reaim(solver, arm, &row, hyps, |_, h| h == head)?
         .into_iter()
-        .find(|r| r.head == head)
+        .next()
         .filter(|r| better(task, arm, problem, &r.theta, &own))
         .map(|r| (r.theta, r.aim)))
 }

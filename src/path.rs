@@ -230,8 +230,10 @@ fn nearest_candidate(
         }
     }
     let far = |near: &Option<Near>| near.is_none_or(|(d, ..)| d > JUMP_RAD);
-    let mut more = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * cands.len()];
+    // The folds' slots, allocated only where they are needed (a drag's frames mostly do not).
+    let mut more = Vec::new();
     if far(&near) {
+        more.resize(2 * cands.len(), ([0.0; DOF], [Vec2::ZERO; DOF]));
         folds_into(cands, &mut more);
         for (f, cand) in more.iter().enumerate() {
             consider(&mut near, cands.len() + f, cand, None);
@@ -240,7 +242,7 @@ fn nearest_candidate(
     if far(&near) {
         let mut again = hyps.to_vec();
         let mut aims = vec![None; heads];
-        for r in crate::aim::reaim(solver, arm, row, hyps, |_| true)? {
+        for r in crate::aim::reaim(solver, arm, row, hyps, |_, _| true)? {
             if crate::aim::better(task, arm, problem, &r.theta, &cands[r.head].0) {
                 again[r.head * DOF..(r.head + 1) * DOF].copy_from_slice(&r.theta);
                 aims[r.head] = Some(r.aim);
@@ -248,6 +250,7 @@ fn nearest_candidate(
         }
         let mut aimed = cands.to_vec();
         candidates_into(arm, &again, problem.goal, &mut aimed);
+        more.resize(2 * cands.len(), ([0.0; DOF], [Vec2::ZERO; DOF]));
         folds_into(&aimed, &mut more);
         for (c, cand) in aimed.iter().chain(&more).enumerate() {
             if let Some(aim) = aims[slot(c, heads).0] {
@@ -496,7 +499,7 @@ fn reprogramme_with_folds(
     }
     let mut hyps = raw.to_vec();
     let mut aims: Vec<Option<Vec2>> = vec![None; n * heads];
-    for r in crate::aim::reaim(solver, arm, rows, raw, |t| inside[t])? {
+    for r in crate::aim::reaim(solver, arm, rows, raw, |t, _| inside[t])? {
         let at = (r.row * heads + r.head) * DOF;
         let own: [f32; DOF] = std::array::from_fn(|j| hyps[at + j]);
         if crate::aim::better(task, arm, &waypoints[r.row], &r.theta, &own) {
