@@ -48,6 +48,9 @@ const JUMP_COST: f32 = 1e3;
 /// 800 unseen paths a task of the README's table (seeds 5000–11000) 100 (ten) left 198 jumps off
 /// the network alone where 20 left 21, at a reach up to 0.8 points lower (`p-jl-4s-arm`).
 const INFEASIBLE_COST: f32 = 20.0;
+/// The stretches, in waypoints either side of a jump, over which `bridge_jumps` tries to spread
+/// it last.
+const SPREAD_WAYPOINTS: [usize; 3] = [4, 16, 64];
 /// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
 const SCORE_WEIGHT: f32 = 10.0;
 
@@ -725,8 +728,12 @@ impl WithSimd for Relax<'_> {
 /// is on, elbow up or down, cannot continue), then each of the network's candidates (`cands`,
 /// `k` per waypoint) at the waypoints either side of the jump, refined (for where the path
 /// rides a joint limit into a dead end and no neighbour's pose leads out). A tracked pose must
-/// succeed and move at most [`JUMP_RAD`] from its neighbour; a bridge that cannot is dropped
-/// and the jump stays.
+/// succeed and move at most [`JUMP_RAD`] from its neighbour. Last, the jump is spread over a
+/// stretch of waypoints either side ([`SPREAD_WAYPOINTS`]): each start a share of the way from
+/// the last tracked pose to the pose after the stretch, refined (for where the goals leave a
+/// joint free, as a goal on the base does with the links folded onto it: the arm turns there
+/// rather than at the waypoint where the freedom ends). A bridge that cannot is dropped and the
+/// jump stays.
 fn bridge_jumps(
     solver: &Solver,
     waypoints: &[Problem],
@@ -793,6 +800,31 @@ fn bridge_jumps(
                 back.push((at, tracked(seed, at, steps[at].solution.head)));
                 back.extend(ahead);
                 bridge = Some(back);
+            }
+        }
+        // Last, the arm turned over a stretch around the jump: from the pose before it towards
+        // the pose after, a share of what is left per waypoint, each refined.
+        for w in SPREAD_WAYPOINTS {
+            if bridge.is_some() {
+                break;
+            }
+            let (a, b) = (t.saturating_sub(w + 1), (t + w).min(n - 1));
+            let to = steps[b].solution.theta;
+            let mut pose = steps[a].solution.theta;
+            let mut out = Vec::with_capacity(b - a);
+            for (k, step) in steps.iter().enumerate().take(b).skip(a + 1) {
+                let left = (b - k + 1) as f32;
+                let from = std::array::from_fn(|j| pose[j] + wrap_angle(to[j] - pose[j]) / left);
+                match refined(from, k)? {
+                    Some(theta) if joint_change(&pose, &theta) <= JUMP_RAD => {
+                        out.push((k, tracked(theta, k, step.solution.head)));
+                        pose = theta;
+                    }
+                    _ => break,
+                }
+            }
+            if out.len() == b - a - 1 && joint_change(&pose, &to) <= JUMP_RAD {
+                bridge = Some(out);
             }
         }
         for (k, s) in bridge.into_iter().flatten() {

@@ -307,6 +307,35 @@ fn paths_that_ride_a_joint_limit_leave_no_jump() {
     }
 }
 
+/// A path (`trainer path-bench --paths 200 --seed 13000`, its 13004) whose goal rests on the
+/// base twice (45 waypoints in all) while the arm, its outer links folded onto the first at
+/// the joint limits, turns about the base (0.52 rad over waypoints 157–173). Refined, the
+/// answer stood still there and turned 0.93 rad at once where the goal left the base (`p-jl`;
+/// 1.12 rad on `p-jl-1s-arm`): no neighbour's pose, mirror or candidate tracked through.
+/// Spread over the waypoints either side, the turn leaves no jump.
+#[test]
+fn a_turn_on_the_base_is_spread_over_the_waypoints() {
+    for id in [TaskId::PJl, TaskId::PJl1sArm] {
+        let solver = ours(id);
+        let waypoints = problems(&solver, 13004);
+        let on_base = waypoints.iter().filter(|p| p.goal.length() < 1e-4).count();
+        assert!(
+            on_base >= 10,
+            "{id:?}: the goal rests on the base ({on_base} waypoints)"
+        );
+        let steps = solve_path(&solver, &waypoints, Some(&RefineOptions::NETWORK)).unwrap();
+        let largest = steps.iter().map(|s| s.change).fold(0.0, f32::max);
+        assert!(largest <= JUMP_RAD, "{id:?}: a step of {largest} rad");
+        assert!(
+            steps.iter().all(|s| s.solution.outcome.success(1e-3)),
+            "{id:?}"
+        );
+        report!(
+            "{id:?} seed 13004: {on_base} waypoints on the base, largest step {largest:.3} rad"
+        );
+    }
+}
+
 /// The network-alone candidate `s`'s labels name for `problem` (`Solution::candidate`, which
 /// builds it from the raw hypothesis, apart from the programme's candidate rows): the network
 /// asked at `s.aim` when its head was re-aimed there, else at the problem's goal.
