@@ -44,10 +44,11 @@ pub const REACH_M: f32 = 0.01;
 /// Cost of a jump, on top of its motion, in radians: fewer jumps come before less motion, and
 /// before a short stretch of infeasible waypoints.
 const JUMP_COST: f32 = 1e3;
-/// Cost of an infeasible candidate: a path takes up to fifty of them to avoid one jump. On the
-/// 800 unseen paths a task of the README's table (seeds 5000–11000) 100 (ten) left 198 jumps off
-/// the network alone where 20 left 21, at a reach up to 0.8 points lower (`p-jl-4s-arm`).
-const INFEASIBLE_COST: f32 = 20.0;
+/// Cost of an infeasible candidate: a path takes up to a hundred of them to avoid one jump. On
+/// the README's 1,400 unseen paths a task (seeds 5000–17000), 20 (fifty) left 24 jumps off the
+/// network alone where 10 left 6, at a reach up to 0.4 points lower (`p-jl-4s-arm`); 7 and 5
+/// left 6 too, at lower reach. 100 (ten) had left 198 on the first 800 of them.
+const INFEASIBLE_COST: f32 = 10.0;
 /// The stretches, in waypoints either side of a jump, over which `bridge_jumps` tries to spread
 /// it last.
 const SPREAD_WAYPOINTS: [usize; 3] = [4, 16, 64];
