@@ -99,6 +99,37 @@ impl Fold {
     }
 }
 
+/// How near a limit (radians, either side of it) a joint must be for [`at_limits`] to put it
+/// there: twice the margin (0.02 rad) by which the `ours` recipe's hinge penalty holds joints
+/// inside their limits.
+pub const LIMIT_BAND_RAD: f32 = 0.04;
+
+/// `theta` with every joint within [`LIMIT_BAND_RAD`] of a limit `±max` put at it; `None` if no
+/// joint is that near one. The network learnt to keep its joints a margin inside their limits,
+/// so where a goal needs a joint at its limit (the edge of the workspace the limits leave) its
+/// hypotheses miss by that margin times the joint's lever, up to a few cm: this is the
+/// hypothesis without the margin, another candidate for the path programme and
+/// [`solve_near`](crate::solve_near) where the others miss or jump.
+///
+/// ```
+/// use ldl_ik::{at_limits, LIMIT_BAND_RAD};
+/// let max = 2.0;
+/// assert_eq!(at_limits(&[0.3, -1.98, 2.01], max), Some([0.3, -2.0, 2.0]));
+/// assert_eq!(at_limits(&[0.3, -1.9, 1.0], max), None);
+/// assert!(at_limits(&[max - LIMIT_BAND_RAD - 1e-3, 0.0, 0.0], max).is_none());
+/// ```
+pub fn at_limits(theta: &[f32; DOF], max: f32) -> Option<[f32; DOF]> {
+    let mut out = *theta;
+    let mut any = false;
+    for a in &mut out {
+        if (a.abs() - max).abs() < LIMIT_BAND_RAD {
+            *a = max.copysign(*a);
+            any = true;
+        }
+    }
+    any.then_some(out)
+}
+
 /// A planar serial arm with its base at the origin and relative joint angles.
 ///
 /// Joint `j`'s absolute angle is `θ0 + … + θj`; link `j` has length `lengths[j]` metres.

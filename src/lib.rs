@@ -24,7 +24,7 @@ pub mod train;
 pub mod web;
 
 pub use aim::{aimable, reaim_head, AIM_FROM_M, AIM_UP_TO_M};
-pub use arm::{Arm, Fold, DOF};
+pub use arm::{at_limits, Arm, Fold, DOF, LIMIT_BAND_RAD};
 pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, Precision, CHECKSUM_KEY, ENCODING,
     FORMAT, LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,

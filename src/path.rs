@@ -12,7 +12,9 @@
 //!
 //! Without refinement both also try each candidate's [`Fold`]s (two links folded the other
 //! way, the end effector where it was) where the other candidates would jump or, on a path,
-//! miss: other branches at no cost of the network's.
+//! miss: other branches at no cost of the network's; then each of those with its joints near a
+//! limit put at it ([`at_limits`]: the network holds its joints a margin inside their limits),
+//! and the heads that miss asked again ([`crate::reaim_head`]).
 
 use std::f32::consts::{PI, TAU};
 
@@ -21,7 +23,7 @@ use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{wrap_angle, Arm, Fold, DOF};
+use crate::arm::{at_limits, wrap_angle, Arm, Fold, DOF};
 use crate::constraint::{scored, scored_at, Scored};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
@@ -113,15 +115,25 @@ fn folds_into(base: &[Candidate], out: &mut [Candidate]) {
     }
 }
 
-/// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]) or `6 × heads` (then
-/// [`folds_into`]): its head, whether it is the head's mirrored pose, and its fold.
-fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>) {
+/// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]), `6 × heads` (then
+/// [`folds_into`]) or `12 × heads` (then each of those [`limited`]): its head, whether it is the
+/// head's mirrored pose, its fold, and whether its joints near a limit are put at it.
+fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>, bool) {
+    let limited = c >= 6 * heads;
+    let c = c % (6 * heads);
     let base = c % (2 * heads);
     let fold = match c / (2 * heads) {
         0 => None,
         f => Some(Fold::BOTH[f - 1]),
     };
-    (base % heads, base >= heads, fold)
+    (base % heads, base >= heads, fold, limited)
+}
+
+/// A candidate with its joints near a limit put at it ([`at_limits`]), and its points; `None`
+/// where no joint is near one, or the task has no limits.
+fn limited(task: &Task, arm: &Arm, (theta, _): &Candidate) -> Option<Candidate> {
+    let theta = at_limits(theta, task.joint_limit()?)?;
+    Some((theta, arm.joint_positions(&theta)))
 }
 
 /// A [`Solution`] of the network alone's candidate `c` ([`slot`]) at `theta`, its head
@@ -133,11 +145,12 @@ fn candidate_solution(
     c: usize,
     aim: Option<Vec2>,
 ) -> Solution {
-    let (head, mirror, fold) = slot(c, solver.model().meta.architecture.heads);
+    let (head, mirror, fold, at_limit) = slot(c, solver.model().meta.architecture.heads);
     Solution {
         mirror,
         fold,
         aim,
+        at_limit: solver.task().joint_limit().filter(|_| at_limit),
         ..solver.solution(theta, problem, head)
     }
 }
@@ -175,9 +188,11 @@ fn push_step(steps: &mut Vec<PathStep>, solution: Solution) {
 /// `previous` itself are refined first and the feasible results compete the same way. Only when
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
 /// [`Solver::solve_refined`]). Without `refine`, where no feasible candidate is within
-/// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too. The answer's [`Solution::pick`]
-/// says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`] and
-/// [`Solution::fold`] whether the network alone's answer is a mirrored or folded pose.
+/// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too, then those poses with their joints
+/// near a limit put at it ([`at_limits`]), then re-aimed heads. The answer's [`Solution::pick`]
+/// says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`],
+/// [`Solution::fold`], [`Solution::at_limit`] and [`Solution::aim`] how the network alone's
+/// answer was made from its hypothesis.
 pub fn solve_near(
     solver: &Solver,
     problem: &Problem,
@@ -200,9 +215,10 @@ pub fn solve_near(
 
 /// [`solve_near`] without refinement: candidates scored from the points [`candidates_into`]
 /// already has, and only the answer made a [`Solution`]. Where no feasible candidate is within
-/// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too, and where
-/// still none is, the heads that miss are re-aimed ([`crate::aimable`]: a second pass of `row`,
-/// the encoded problem, whose first gave `hyps`) and compete with their mirrors and folds. The
+/// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too, then each of
+/// those [`limited`], and where still none is, the heads that miss are re-aimed
+/// ([`crate::aimable`]: a second pass of `row`, the encoded problem, whose first gave `hyps`)
+/// and compete with their mirrors and folds, each also [`limited`]. The
 /// fallback is [`Solver::solve`]'s pick, the first head of least score.
 fn nearest_candidate(
     solver: &Solver,
@@ -243,6 +259,14 @@ fn nearest_candidate(
             consider(&mut near, cands.len() + f, cand, None);
         }
     }
+    // Then each of those with its joints near a limit put at it.
+    if far(&near) {
+        for (c, cand) in cands.iter().chain(&more).enumerate() {
+            if let Some(at) = limited(task, arm, cand) {
+                consider(&mut near, 6 * heads + c, &at, None);
+            }
+        }
+    }
     if far(&near) {
         let mut again = hyps.to_vec();
         let mut aims = vec![None; heads];
@@ -259,6 +283,9 @@ fn nearest_candidate(
         for (c, cand) in aimed.iter().chain(&more).enumerate() {
             if let Some(aim) = aims[slot(c, heads).0] {
                 consider(&mut near, c, cand, Some(aim));
+                if let Some(at) = limited(task, arm, cand) {
+                    consider(&mut near, 6 * heads + c, &at, Some(aim));
+                }
             }
         }
     }
@@ -443,16 +470,18 @@ const FOLD_WINDOW: usize = 50;
 /// ([`Solution::aim`]).
 type Picked = (usize, [f32; DOF], Option<Vec2>);
 
-/// The programme again, with the heads that miss re-aimed ([`crate::aimable`]) and both folds of
-/// every candidate ([`folds_into`]) as well, around each waypoint where the network's choice
-/// (`picked`, among candidates with `node` costs, `k` a waypoint; `rows` and `raw` the
-/// encoded waypoints and their forward pass) jumps in, or is infeasible where some fold would be
-/// feasible or some head is re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
+/// The programme again, with the heads that miss re-aimed ([`crate::aimable`]), both folds of
+/// every candidate ([`folds_into`]) and, on a task with joint limits, each of those [`limited`]
+/// as well, around each waypoint where the network's choice (`picked`, among candidates with
+/// `node` costs, `k` a waypoint; `rows` and `raw` the encoded waypoints and their forward pass)
+/// jumps in, or is infeasible where some fold or limited pose would be feasible or some head is
+/// re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
 /// (overlapping windows merged), held to the choice's poses just outside. A re-aimed head
 /// replaces the head's own answer where it scores better, all the windows' heads in one second
 /// pass. The folds are poses at the same end effector on other branches (README, path table,
-/// for what they end). Three times the candidates and nine times the edges a waypoint, so only
-/// there; where no head is re-aimed, a window's answer costs no more than the choice it
+/// for what they end); the limited poses reach the goals at the edge of the workspace the
+/// limits leave, which the network misses by its margin. Three (six) times the candidates and
+/// nine (36) times the edges a waypoint, so only there; where no head is re-aimed, a window's answer costs no more than the choice it
 /// replaces, which is among its own.
 fn reprogramme_with_folds(
     solver: &Solver,
@@ -464,7 +493,13 @@ fn reprogramme_with_folds(
     let (task, arm) = (solver.task(), solver.arm());
     let n = picked.len();
     let heads = k / 2;
-    let wide = 3 * k;
+    // Base candidates and their folds, then, on a task with joint limits, each of those with
+    // its joints near a limit put at it (the same pose at infinite cost where none is near).
+    let wide = if task.joint_limit().is_some() {
+        6 * k
+    } else {
+        3 * k
+    };
     let mut base = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
     let mut folds = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * k];
     let mut windows: Vec<(usize, usize)> = Vec::new();
@@ -482,6 +517,11 @@ fn reprogramme_with_folds(
                 .any(|(_, points)| crate::aimable((points[DOF - 1] - goal).length()))
                 || folds.iter().any(|(theta, points)| {
                     scored_at(task, theta, points, &waypoints[t]).success(REACH_M)
+                })
+                || base.iter().chain(&folds).any(|cand| {
+                    limited(task, arm, cand).is_some_and(|(theta, points)| {
+                        scored_at(task, &theta, &points, &waypoints[t]).success(REACH_M)
+                    })
                 })
         };
         // A feasible candidate costs below `SCORE_WEIGHT * REACH_M` (its score is its error).
@@ -541,6 +581,19 @@ fn reprogramme_with_folds(
                     scored_at(task, theta, points, &waypoints[t]),
                     REACH_M,
                 ));
+            }
+            if wide > 3 * k {
+                for cand in base.iter().chain(&folds) {
+                    let (theta, cost_of) = match limited(task, arm, cand) {
+                        Some((theta, points)) => (
+                            theta,
+                            node_cost(scored_at(task, &theta, &points, &waypoints[t]), REACH_M),
+                        ),
+                        None => (cand.0, f32::INFINITY),
+                    };
+                    all.push(theta);
+                    cost.push(cost_of);
+                }
             }
         }
         if let Some(pose) = after {

@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use crate::arm::{Arm, Fold, DOF};
+use crate::arm::{at_limits, Arm, Fold, DOF};
 use crate::checkpoint::Model;
 use crate::constraint::selection_score;
 use crate::encoding::{decode, encode, INPUT_DIM};
@@ -43,15 +43,20 @@ pub struct Solution {
     /// ([`reaim_head`](crate::reaim_head)) the path programme and [`solve_near`](crate::solve_near) make, without
     /// refinement, where the heads they follow miss. `None`: the network at the problem's goal.
     pub aim: Option<Vec2>,
+    /// `Some(max)` where the network alone's answer is that candidate (hypothesis `head`'s,
+    /// mirrored, folded) with its joints near a limit `±max` put at it ([`at_limits`]): a
+    /// candidate the path programme and [`solve_near`](crate::solve_near) try only where the
+    /// others would miss or jump.
+    pub at_limit: Option<f32>,
 }
 
 impl Solution {
     /// The network-alone candidate this answer's labels name: hypothesis `head` of `hyps`
     /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`], at
     /// `aim` when that is set: the problem with its goal replaced), its mirrored pose across the
-    /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`. A
-    /// network-alone answer's `theta` is this candidate; a refined one started from it or
-    /// from `start`.
+    /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`, then its
+    /// joints near a limit put at it when `at_limit`. A network-alone answer's `theta` is this
+    /// candidate; a refined one started from it or from `start`.
     pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
         let theta: [f32; DOF] = std::array::from_fn(|j| hyps[self.head * DOF + j]);
         let theta = if self.mirror {
@@ -59,10 +64,13 @@ impl Solution {
         } else {
             theta
         };
-        match self.fold {
+        let theta = match self.fold {
             Some(fold) => fold.apply(&theta, &arm.joint_positions(&theta)).0,
             None => theta,
-        }
+        };
+        self.at_limit
+            .and_then(|max| at_limits(&theta, max))
+            .unwrap_or(theta)
     }
 }
 
@@ -214,6 +222,7 @@ impl Solver {
             mirror: false,
             fold: None,
             aim: None,
+            at_limit: None,
         }
     }
 

@@ -858,6 +858,16 @@ impl Solution {
         self.aim_offset
     }
 
+    /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored, folded,
+    /// asked again) with its joints within 0.04 rad of a joint limit put at it: the
+    /// network keeps its joints a margin inside their limits, so at the edge of the workspace
+    /// they leave it misses by a few cm. `solveNear` and `solvePath` try these without
+    /// refinement where the other candidates miss or jump.
+    #[wasm_bindgen(getter, js_name = atLimit)]
+    pub fn at_limit(&self) -> bool {
+        self.inner.at_limit.is_some()
+    }
+
     /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
     /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
     #[wasm_bindgen(getter)]

@@ -355,7 +355,7 @@ fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f3
 #[test]
 fn every_answer_says_how_it_was_picked() {
     let arm = Arm::default();
-    let mut all_aims = 0;
+    let (mut all_aims, mut all_limited) = (0, 0);
     for id in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4sArm] {
         let solver = ours(id);
         let path = sample_path(solver.task(), &arm, WAYPOINTS, 2001);
@@ -418,6 +418,10 @@ fn every_answer_says_how_it_was_picked() {
                     path_aims += usize::from(step.solution.aim.is_some());
                 } else {
                     assert_eq!(step.solution.aim, None, "{id:?}: refined, nothing re-aimed");
+                    assert_eq!(
+                        step.solution.at_limit, None,
+                        "{id:?}: refined, nothing put at a limit"
+                    );
                 }
             }
         }
@@ -428,32 +432,60 @@ fn every_answer_says_how_it_was_picked() {
         all_aims += path_aims;
         let given = solver.solution([0.1, 0.2, 0.3], &problems[0], 0);
         assert_eq!(
-            (given.pick, given.mirror, given.fold, given.aim),
-            (Pick::Given, false, None, None)
+            (
+                given.pick,
+                given.mirror,
+                given.fold,
+                given.aim,
+                given.at_limit
+            ),
+            (Pick::Given, false, None, None, None)
         );
     }
     // Re-aimed heads are where a head misses: rare on the three tasks above, so every task's
     // path is checked for them too.
     for id in TaskId::ALL {
         let solver = ours(id);
-        let problems: Vec<_> = sample_path(solver.task(), &arm, WAYPOINTS, 2002)
-            .into_iter()
-            .map(|i| i.problem)
-            .collect();
-        for (step, p) in solve_path(&solver, &problems, None)
-            .unwrap()
-            .iter()
-            .zip(&problems)
-        {
-            let c = candidate_of(&solver, p, &step.solution);
-            assert_eq!(step.solution.theta, c, "{id:?}: the path's candidate");
-            all_aims += usize::from(step.solution.aim.is_some());
+        for seed in SEEDS {
+            let problems: Vec<_> = sample_path(solver.task(), &arm, WAYPOINTS, seed)
+                .into_iter()
+                .map(|i| i.problem)
+                .collect();
+            for (step, p) in solve_path(&solver, &problems, None)
+                .unwrap()
+                .iter()
+                .zip(&problems)
+            {
+                // To float rounding: the programme folds a mirrored pose from its reflected
+                // points, `candidate` from its forward kinematics.
+                let c = candidate_of(&solver, p, &step.solution);
+                assert!(
+                    joint_change(&step.solution.theta, &c) < 1e-5,
+                    "{id:?}: the path's candidate {:?}, named {c:?}",
+                    step.solution.theta
+                );
+                all_aims += usize::from(step.solution.aim.is_some());
+                if let Some(max) = step.solution.at_limit {
+                    assert_eq!(Some(max), solver.task().joint_limit(), "{id:?}");
+                    assert!(
+                        step.solution.theta.iter().any(|a| a.abs() == max),
+                        "{id:?}: a joint at its limit"
+                    );
+                    all_limited += 1;
+                }
+            }
         }
     }
-    report!("pick: {all_aims} re-aimed heads on the paths");
+    report!(
+        "pick: {all_aims} re-aimed heads and {all_limited} poses put at a joint limit on the paths"
+    );
     assert!(
         all_aims > 0,
         "no path took a re-aimed head: the checks above checked none"
+    );
+    assert!(
+        all_limited > 0,
+        "no path took a pose put at a joint limit: the checks above checked none"
     );
     // On `p` (no limits, no obstacles) a reached hypothesis's mirror image reaches too: from a
     // pose on the mirrored branch, the nearest feasible candidate is that mirror.

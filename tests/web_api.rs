@@ -287,7 +287,7 @@ fn constraint_names_label_every_multiplier() {
 
 #[test]
 fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
-    let mut aimed = 0;
+    let (mut aimed, mut limited) = (0, 0);
     for task in TaskId::ALL {
         let s = solver(task);
         let core = ldl_ik::Solver::from_bytes(case_of(task).1, None).unwrap();
@@ -305,9 +305,10 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
                     alone.pick().as_str(),
                     alone.mirror(),
                     alone.fold(),
-                    alone.aim_offset()
+                    alone.aim_offset(),
+                    alone.at_limit()
                 ),
-                ("best", false, None, None),
+                ("best", false, None, None, false),
                 "{task}"
             );
             assert_eq!(refined.pick(), "best", "{task}");
@@ -334,7 +335,9 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             let from = ldl_ik::solve_near(&core, &i.problem, &pose(&opposite), None).unwrap();
             let offset = from.aim.map(|aim| (aim - i.problem.goal).length());
             assert_eq!(far.aim_offset(), offset, "{task}");
+            assert_eq!(far.at_limit(), from.at_limit.is_some(), "{task}");
             aimed += usize::from(offset.is_some());
+            limited += usize::from(far.at_limit());
             // The refined answer keeps the network's choice as its head.
             assert_eq!(refined.head(), alone.head(), "{task}");
             let (kind, index) = (
@@ -350,7 +353,7 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
         }
     }
-    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed");
+    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed, {limited} put at a joint limit");
     assert!(
         aimed > 0,
         "no answer re-aimed: the offsets above were all checked against None"

@@ -60,6 +60,11 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   // A head the network was asked again for, at a goal moved against its miss, says how far.
   assert.equal(hypothesisText(2, 8, undefined, 'nearest', true, null, undefined, 0.0214), '3 of 8, mirrored, asked again 2.1 cm from the goal (the feasible one nearest the last pose)');
   assert.equal(hypothesisText(2, 8, undefined, 'path', false, null, 'inner', 0.0123), '3 of 8, links 1–2 folded the other way, asked again 1.2 cm from the goal (chosen along the path)');
+  // A pose with its joints near a limit put at it says so; only `true` counts.
+  assert.equal(hypothesisText(4, 8, undefined, 'path', true, null, 'outer', 0.015, true), '5 of 8, mirrored, links 2–3 folded the other way, asked again 1.5 cm from the goal, joints near a limit put at it (chosen along the path)');
+  for (const bad of [false, undefined, 1, 'true', {}]) {
+    assert.equal(hypothesisText(0, 8, undefined, 'path', false, null, undefined, undefined, bad), '1 of 8 (chosen along the path)', String(bad));
+  }
   for (const bad of [undefined, null, 0, -0.01, NaN, Infinity, '0.02', {}]) {
     assert.equal(hypothesisText(0, 8, undefined, 'nearest', false, null, undefined, bad), '1 of 8 (the feasible one nearest the last pose)', String(bad));
   }

@@ -82,12 +82,15 @@ const PICKED = {
  * core's `Solution.fold`, `inner` or `outer` when the answer is that pose with two links folded
  * the other way, else undefined. `aimOffset`: the core's `Solution.aimOffset`, how far from the
  * goal (metres) the network was asked again for that head because it missed; a positive finite
- * number, else the network was asked for the goal itself.
+ * number, else the network was asked for the goal itself. `atLimit`: the core's
+ * `Solution.atLimit`, `true` when the answer is that pose with its joints near a limit put at
+ * it (anything else: not).
  */
-export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined, aimOffset = undefined) {
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined, aimOffset = undefined, atLimit = false) {
   const folded = Object.hasOwn(FOLDED, fold) ? FOLDED[fold] : null;
   const aimed = Number.isFinite(aimOffset) && aimOffset > 0 ? `, asked again ${fmtLen(aimOffset)} from the goal` : '';
-  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}${aimed}`;
+  const limited = atLimit === true ? ', joints near a limit put at it' : '';
+  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}${aimed}${limited}`;
   const why = PICKED[pick];
   const chosen = why ? `${which} (${why})` : which;
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;

@@ -109,6 +109,7 @@ export function plainSolution(s, head = s.head) {
     mirror: s.mirror,
     fold: s.fold,
     aimOffset: s.aimOffset,
+    atLimit: s.atLimit,
     change: s.change,
     jumped: s.jumped,
   };

@@ -46,7 +46,7 @@ export function renderFrame(ui, f) {
   // The hypothesis is the network's (netSol), not the refinement's start index.
   ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(f.heads, !!netSol, !!sol.jumped)));
   const network = netSol ?? sol;
-  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick } : null, network.fold, network.aimOffset);
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick } : null, network.fold, network.aimOffset, network.atLimit);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
