@@ -37,7 +37,8 @@ use crate::task::{Instance, Problem, Task};
 pub const JUMP_RAD: f32 = 0.5;
 
 /// The most waypoints one [`solve_path`] call takes (about 10 MB of work buffers with 8 heads,
-/// and up to 30 MB more where the folds' programme covers the whole path).
+/// and up to 40 MB more where the folds' programme covers the whole path, as it does once on a
+/// path that still jumps: every candidate, its two folds, and each of those put at a limit).
 pub const MAX_WAYPOINTS: usize = 20_000;
 
 /// Without refinement, a candidate counts as feasible within this end-effector error (metres).
@@ -551,7 +552,15 @@ fn reprogramme_with_folds(
             aims[r.row * heads + r.head] = Some(r.aim);
         }
     }
-    for (a, b) in windows {
+    // Each window, then, where a jump is left and the windows did not cover the path, the whole
+    // path once: a window is held to the choice's poses outside it, and where the branch that
+    // goes on without the jump is a fold (outside every window, no candidate) that runs past the
+    // window's end, the window could only move its jump (`p`'s last jump on seed 7000).
+    let whole = (0, n - 1);
+    let mut todo = windows;
+    let mut next = 0;
+    while let Some(&(a, b)) = todo.get(next) {
+        next += 1;
         // Rows: the pose before the window (if any), its waypoints, the pose after (if any);
         // a held pose fills its row, at no cost. Every fold stays, the infeasible too: many
         // that end a jump pass a waypoint or two where they collide or meet a limit (kept
@@ -605,6 +614,10 @@ fn reprogramme_with_folds(
         for (t, &c) in (a..=b).zip(&chosen[first..]) {
             let aim = aims[t * heads + slot(c, heads).0];
             picked[t] = (c, all[(first + t - a) * wide + c], aim);
+        }
+        let jumps = || (1..n).any(|t| joint_change(&picked[t - 1].1, &picked[t].1) > JUMP_RAD);
+        if next == todo.len() && !todo.contains(&whole) && jumps() {
+            todo.push(whole);
         }
     }
     Ok(())

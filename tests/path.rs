@@ -336,6 +336,24 @@ fn a_turn_on_the_base_is_spread_over_the_waypoints() {
     }
 }
 
+/// A path (`trainer path-bench --task p --paths 200 --seed 7000`, its 7093) whose goal passes
+/// 4–10 cm from the base with the arm folded: the branch that goes on there without a jump is a
+/// fold that runs past the 50 waypoints of the programme's window, so the window, held to the
+/// choice's poses outside it, jumped 2.2 rad; solved again over the whole path it does not.
+#[test]
+fn a_branch_past_the_window_is_followed() {
+    let solver = ours(TaskId::P);
+    let steps = solve_path(&solver, &problems(&solver, 7093), None).unwrap();
+    let largest = steps.iter().map(|s| s.change).fold(0.0, f32::max);
+    assert!(largest <= JUMP_RAD, "a step of {largest} rad");
+    let folded = steps.iter().filter(|s| s.solution.fold.is_some()).count();
+    assert!(
+        folded > 50,
+        "the path goes on along a fold past a window's 50 waypoints ({folded})"
+    );
+    report!("p seed 7093: largest step {largest:.3} rad, {folded} folded waypoints");
+}
+
 /// The network-alone candidate `s`'s labels name for `problem` (`Solution::candidate`, which
 /// builds it from the raw hypothesis, apart from the programme's candidate rows): the network
 /// asked at `s.aim` when its head was re-aimed there, else at the problem's goal.
