@@ -482,8 +482,8 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 /// pass. The folds are poses at the same end effector on other branches (README, path table,
 /// for what they end); the limited poses reach the goals at the edge of the workspace the
 /// limits leave, which the network misses by its margin. Three (six) times the candidates and
-/// nine (36) times the edges a waypoint, so only there; where no head is re-aimed, a window's answer costs no more than the choice it
-/// replaces, which is among its own.
+/// nine (36) times the edges a waypoint, so only there; where no head is re-aimed, a window's
+/// answer costs no more than the choice it replaces, which is among its own.
 fn reprogramme_with_folds(
     solver: &Solver,
     waypoints: &[Problem],
