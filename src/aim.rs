@@ -24,7 +24,8 @@ pub const AIM_FROM_M: f32 = REACH_M;
 
 /// ... and by less than this (metres). A head further off is in a part of the goal space it was
 /// not trained to cover, where its miss says little about what it does at the moved goal. Up to
-/// 0.3 m re-aimed no more paths (README, "Continuity and paths").
+/// 0.3 m reached fewer waypoints on `p-jl-4s-arm`'s unseen paths (`trainer path-bench --paths
+/// 200 --seed S`, S = 7000, 9000, 11000, 2026-12-24).
 pub const AIM_UP_TO_M: f32 = 0.1;
 
 /// Whether a head whose hand is `error_m` from the goal is re-aimed.

@@ -879,7 +879,7 @@ fn bridge_jumps(
             let to = steps[b].solution.theta;
             let mut pose = steps[a].solution.theta;
             let mut out = Vec::with_capacity(b - a);
-            for (k, step) in steps.iter().enumerate().take(b).skip(a + 1) {
+            for (k, step) in (a + 1..b).zip(&steps[a + 1..b]) {
                 let left = (b - k + 1) as f32;
                 let from = std::array::from_fn(|j| pose[j] + wrap_angle(to[j] - pose[j]) / left);
                 match refined(from, k)? {

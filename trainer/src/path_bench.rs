@@ -277,8 +277,9 @@ const NEAR_BASE_M: f32 = 0.05;
 
 impl Causes {
     /// Solves `path` without refinement and, at each jump, follows the candidate the path was
-    /// on before it (same head, same mirror, same fold) from the jump on until it first fails: its error
-    /// above `REACH_M`, a violation, or a step of its own above `JUMP_RAD`.
+    /// on before it (same head, same mirror, same fold, put at a limit or not) from the jump on
+    /// until it first fails: its error above `REACH_M`, a violation, or a step of its own above
+    /// `JUMP_RAD`.
     fn add(&mut self, solver: &Solver, path: &[Problem]) -> Result<()> {
         let (task, arm) = (solver.task(), solver.arm());
         let steps = solve_path(solver, path, None)?;
@@ -301,7 +302,7 @@ impl Causes {
             let on = steps[t - 1].solution;
             let mut last = on.theta;
             let mut stop = None;
-            for (s, problem) in path.iter().enumerate().skip(t) {
+            for (s, problem) in (t..).zip(&path[t..]) {
                 let theta = candidate(s, &on)?;
                 let swing = joint_change(&last, &theta) > JUMP_RAD;
                 last = theta;
@@ -324,5 +325,50 @@ impl Causes {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The cause table follows each jump's candidate to where it fails: on the two jumps of the
+    //! README's fresh sets it must find where and why, and on a path with no jump count nothing.
+
+    use super::*;
+    use std::path::Path;
+
+    fn problems(id: TaskId, seed: u64) -> (Solver, Vec<Problem>) {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../www/models/ours/{}.safetensors", id.name()));
+        let solver = Solver::from_bytes(&std::fs::read(file).unwrap(), None).unwrap();
+        let path = sample_path(solver.task(), solver.arm(), 200, seed)
+            .into_iter()
+            .map(|i| i.problem)
+            .collect();
+        (solver, path)
+    }
+
+    #[test]
+    fn each_jump_is_followed_to_its_cause() {
+        // `path-bench --task p-jl-1s-arm --paths 200 --seed 27000`, its path 27014 (jump at
+        // waypoint 137): the candidate's own angles swing near the base.
+        let (solver, path) = problems(TaskId::PJl1sArm, 27014);
+        let mut c = Causes::default();
+        c.add(&solver, &path).unwrap();
+        assert_eq!((c.jumps, c.never), (1, 0), "{c:?}");
+        assert_eq!((c.swings, c.swings_near_base), (1, 1), "{c:?}");
+        // `--task p-jl-4d-arm --seed 29000`, its 29012 (jump at 22): the branch meets a limit.
+        let (solver, path) = problems(TaskId::PJl4dArm, 29012);
+        let mut c = Causes::default();
+        c.add(&solver, &path).unwrap();
+        assert_eq!((c.jumps, c.never, c.swings), (1, 0, 0), "{c:?}");
+        assert_eq!(c.limit, 1, "{c:?}");
+        // The first bench path of `p-jl-4d` has no jump: nothing is counted.
+        let (solver, path) = problems(TaskId::PJl4d, 0);
+        let mut c = Causes::default();
+        c.add(&solver, &path).unwrap();
+        assert_eq!(
+            (c.jumps, c.misses, c.limit, c.collides, c.swings, c.never),
+            (0, 0, 0, 0, 0, 0)
+        );
     }
 }
