@@ -67,6 +67,50 @@ pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
         .fold(0.0, f32::max)
 }
 
+/// Base angles [`nearest_pose`] scans, evenly round the circle: 0.0015 rad apart.
+pub const NEAREST_POSE_STEPS: usize = 4096;
+
+/// The feasible pose of the arm nearest `previous` that puts the end effector exactly on
+/// `problem`'s goal, with its [`joint_change`] from `previous`; `None` if no pose is feasible.
+///
+/// Not a solver: a witness of what any pose could do, so a readout can say whether a jump was
+/// the network's (some pose was within [`JUMP_RAD`]) or the goal's (none was: the branch the arm
+/// was on ends there, at a joint limit or an obstacle). It scans the goal's whole solution
+/// family: the base joint at [`NEAREST_POSE_STEPS`] angles round the circle, the other two in
+/// closed form ([`Arm::with_joint_at`], both bends), each pose checked as the task checks
+/// (limits, collisions).
+///
+/// ```
+/// use ldl_ik::{nearest_pose, Arm, TaskId, JUMP_RAD};
+/// let (task, arm) = (TaskId::PJl.task(), Arm::default());
+/// // The goal 2 cm from where the last pose put the hand: a pose a little away reaches it.
+/// let last = [0.3, 0.5, 0.2];
+/// let goal = arm.end_effector(&last) + glam::Vec2::new(0.02, 0.0);
+/// let problem = task.problem(goal, &[]).unwrap();
+/// let (change, pose) = nearest_pose(&task, &arm, &problem, &last).unwrap();
+/// assert!(change < JUMP_RAD);
+/// assert!((arm.end_effector(&pose) - goal).length() < 1e-4);
+/// ```
+pub fn nearest_pose(
+    task: &Task,
+    arm: &Arm,
+    problem: &Problem,
+    previous: &[f32; DOF],
+) -> Option<(f32, [f32; DOF])> {
+    (0..NEAREST_POSE_STEPS)
+        .filter_map(|i| {
+            arm.with_joint_at(
+                0,
+                -PI + TAU * i as f32 / NEAREST_POSE_STEPS as f32,
+                problem.goal,
+            )
+        })
+        .flatten()
+        .filter(|pose| Outcome::of(task, arm, pose, problem).success(REACH_M))
+        .map(|pose| (joint_change(previous, &pose), pose))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
 /// One waypoint of a solved path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathStep {

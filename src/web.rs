@@ -235,8 +235,15 @@ impl Solver {
         })?;
         let options = refine.then(RefineOptions::default);
         let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
+        let change = path::joint_change(&previous, &s.theta);
+        // Only a jump pays for the witness's scan.
+        let witness = (change > path::JUMP_RAD).then(|| {
+            let (task, arm) = (self.inner.task(), self.inner.arm());
+            path::nearest_pose(task, arm, &problem, &previous).map(|(d, _)| d)
+        });
         Ok(Solution {
-            change: Some(path::joint_change(&previous, &s.theta)),
+            change: Some(change),
+            witness,
             ..Solution::new(s, self.inner.task(), &problem)
         })
     }
@@ -659,6 +666,9 @@ pub struct Solution {
     circles: u8,
     /// After `solveNear`, the [`path::joint_change`] from the previous pose.
     change: Option<f32>,
+    /// After a `solveNear` that jumped, the [`path::nearest_pose`] witness: `Some(None)` where no
+    /// pose of the arm is feasible at the goal, else the nearest one's change.
+    witness: Option<Option<f32>>,
     /// How far the goal the network was asked ([`CoreSolution::aim`]) is from the problem's.
     aim_offset: Option<f32>,
 }
@@ -691,6 +701,7 @@ impl Solution {
             crossings,
             circles,
             change: None,
+            witness: None,
             aim_offset: inner.aim.map(|aim| (aim - problem.goal).length()),
         }
     }
@@ -829,6 +840,25 @@ impl Solution {
     #[wasm_bindgen(getter)]
     pub fn jumped(&self) -> bool {
         self.change.is_some_and(|c| c > path::JUMP_RAD)
+    }
+
+    /// After a `solveNear` that jumped, how far (radians, like `change`) the feasible pose of the
+    /// arm nearest the previous one is, among all that put the hand exactly on the goal (the
+    /// core's `nearest_pose`, a scan of the goal's whole solution family, not the network's);
+    /// `undefined` where the arm did not jump, or where no pose is feasible at all.
+    #[wasm_bindgen(getter, js_name = nearestPoseChange)]
+    pub fn nearest_pose_change(&self) -> Option<f32> {
+        self.witness.flatten()
+    }
+
+    /// After a `solveNear` that jumped, whether the jump was the goal's, not the network's: no
+    /// feasible pose of the arm is within `jumpRad` of the previous one (the branch it was on
+    /// ends here, at a joint limit or an obstacle), so any choice made frame by frame jumps.
+    /// `false` where some pose was within it (the network had no hypothesis there), `undefined`
+    /// where the arm did not jump.
+    #[wasm_bindgen(getter, js_name = branchEnded)]
+    pub fn branch_ended(&self) -> Option<bool> {
+        self.witness.map(|w| w.is_none_or(|d| d > path::JUMP_RAD))
     }
 
     /// Whether the network alone's answer is hypothesis `head`'s mirrored pose (the arm

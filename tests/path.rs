@@ -6,9 +6,9 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    aimable, encode, joint_change, mirrored, reaim_head, sample_path, solve_near, solve_path, Arm,
-    Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver, Start, TaskId, DOF, JUMP_RAD,
-    MAX_WAYPOINTS, REACH_M,
+    aimable, encode, joint_change, mirrored, nearest_pose, reaim_head, sample_path, solve_near,
+    solve_path, Arm, Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver, Start, TaskId,
+    DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
 };
 
 #[macro_use]
@@ -212,59 +212,77 @@ fn solving_near_a_pose_stays_on_its_branch() {
     }
 }
 
-/// The feasible exact pose nearest `prev` for `problem`, by a scan of the goal's whole solution
-/// family: the base joint in `steps` even steps round the circle, the other two joints in closed
-/// form (both bends); `None` if no pose is feasible.
-fn nearest_exact_pose(
-    task: &ldl_ik::Task,
-    arm: &Arm,
-    problem: &ldl_ik::Problem,
-    prev: &[f32; DOF],
-    steps: usize,
-) -> Option<(f32, [f32; DOF])> {
-    (0..steps)
-        .filter_map(|i| {
-            let base = -std::f32::consts::PI + std::f32::consts::TAU * i as f32 / steps as f32;
-            arm.with_joint_at(0, base, problem.goal)
-        })
-        .flatten()
-        .filter(|pose| Outcome::of(task, arm, pose, problem).success(1e-3))
-        .map(|pose| (joint_change(prev, &pose), pose))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-}
-
 /// Why a drag can flip with any choice made frame by frame: a branch can end. The page's
-/// 60-step circle drag on `p-jl-4d` (`tests/browser/demo.test.mjs`: centre (0.9, 0.9), radius 1 m,
-/// its obstacles), refined, with a `p-jl-4d` model trained longer (docs/training, "Every head a
-/// solver"), started on a branch where joint 3 rides its limit while p2 nears obstacle 2, and
-/// flipped at step 23. These are that drag's poses at steps 21 and 22: from step 21 the branch
-/// goes on, from step 22 no feasible pose is within a jump.
+/// 60-step circle drag on `p-jl-4d` (`tests/browser/demo.test.mjs`: centre (0.9, 0.9), radius
+/// 1 m, its obstacles, the last one moved by the test before) flipped at step 23 twice:
+/// - refined, with a `p-jl-4d` model trained longer (docs/training, "Every head a solver"),
+///   started on a branch where joint 3 rides its limit while p2 nears obstacle 2;
+/// - the network alone with today's model, started on the same branch, where the base joint
+///   reaches its limit.
+///
+/// These are each drag's poses at steps 21 and 22: from step 21 the branch goes on, from step
+/// 22 no feasible pose of the arm ([`nearest_pose`], the witness the page's row quotes) is
+/// within a jump, so no choice made frame by frame could have avoided the flip.
 #[test]
 fn a_branch_can_end_where_a_drag_must_flip() {
     let task = TaskId::PJl4d.task();
-    let obstacles = [
-        (1.36, -1.35, 0.42),
-        (-0.6, 1.45, 0.4),
-        (-1.25, -0.7, 0.4),
-        (0.35, -1.45, 0.4),
-    ]
-    .map(|(x, y, r)| ldl_ik::Circle::try_new(glam::Vec2::new(x, y), r).unwrap());
-    let on_circle = |k: usize| {
+    let arm = Arm::default();
+    let on_circle = |k: usize, moved: (f32, f32)| {
+        let obstacles = [
+            (moved.0, moved.1, 0.42),
+            (-0.6, 1.45, 0.4),
+            (-1.25, -0.7, 0.4),
+            (0.35, -1.45, 0.4),
+        ]
+        .map(|(x, y, r)| ldl_ik::Circle::try_new(glam::Vec2::new(x, y), r).unwrap());
         let a = std::f32::consts::TAU * k as f32 / 60.0;
         task.problem(glam::Vec2::new(0.9 + a.cos(), 0.9 + a.sin()), &obstacles)
             .unwrap()
     };
-    let step21 = [1.9108, 0.0057, -2.092];
-    let step22 = [2.0256, -0.1415, -2.0921];
-    let arm = Arm::default();
-    assert!(Outcome::of(&task, &arm, &step22, &on_circle(22)).success(1e-3));
-    let (on, _) = nearest_exact_pose(&task, &arm, &on_circle(22), &step21, 50_000).unwrap();
-    let (ended, pose) = nearest_exact_pose(&task, &arm, &on_circle(23), &step22, 50_000).unwrap();
-    report!(
-        "drag branch: step 21 -> 22 the nearest feasible pose is {on:.3} rad away; step 22 -> 23, {ended:.3} rad ({pose:?})"
+    for (drag, moved, step21, step22) in [
+        (
+            "refined, longer-trained model",
+            (1.36, -1.35),
+            [1.9108, 0.0057, -2.092],
+            [2.0256, -0.1415, -2.0921],
+        ),
+        (
+            "network alone, today's model",
+            (-0.356, -1.706),
+            [1.9531, -0.0745, -2.0473],
+            [2.0542, -0.1871, -2.0623],
+        ),
+    ] {
+        assert!(Outcome::of(&task, &arm, &step22, &on_circle(22, moved)).success(0.01));
+        let (on, _) = nearest_pose(&task, &arm, &on_circle(22, moved), &step21).unwrap();
+        let (ended, pose) = nearest_pose(&task, &arm, &on_circle(23, moved), &step22).unwrap();
+        report!(
+            "drag branch ({drag}): step 21 -> 22 the nearest feasible pose is {on:.3} rad away; step 22 -> 23, {ended:.3} rad ({pose:?})"
+        );
+        assert!(
+            on < JUMP_RAD,
+            "{drag}: the branch goes on to step 22 ({on} rad)"
+        );
+        assert!(
+            ended > JUMP_RAD,
+            "{drag}: the branch ends at step 23 ({ended} rad)"
+        );
+        let goal = on_circle(23, moved).goal;
+        assert!(
+            (arm.end_effector(&pose) - goal).length() < 1e-4,
+            "{drag}: the witness is on the goal"
+        );
+    }
+    // Beyond the arm's reach there is no pose at all.
+    assert_eq!(
+        nearest_pose(
+            &task,
+            &arm,
+            &task.problem(glam::Vec2::new(2.9, 0.9), &[]).unwrap(),
+            &[0.0; DOF]
+        ),
+        None
     );
-    assert!(on < JUMP_RAD, "the branch goes on to step 22 ({on} rad)");
-    assert!(ended > JUMP_RAD, "the branch ends at step 23 ({ended} rad)");
 }
 
 /// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion

@@ -287,7 +287,7 @@ fn constraint_names_label_every_multiplier() {
 
 #[test]
 fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
-    let (mut aimed, mut limited) = (0, 0);
+    let (mut aimed, mut limited, mut witnessed) = (0, 0, 0);
     for task in TaskId::ALL {
         let s = solver(task);
         let core = ldl_ik::Solver::from_bytes(case_of(task).1, None).unwrap();
@@ -331,6 +331,26 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             let moved = ldl_ik::joint_change(&pose(&opposite), &pose(&far.theta()));
             assert_eq!(far.change(), Some(moved), "{task}");
             assert_eq!(far.jumped(), moved > jump_rad(), "{task}");
+            // A jump carries the core's witness (the nearest pose of the arm that reaches the
+            // goal) and whose the jump was; no jump, neither.
+            let witness = far.jumped().then(|| {
+                ldl_ik::nearest_pose(core.task(), core.arm(), &i.problem, &pose(&opposite))
+                    .map(|(d, _)| d)
+            });
+            assert_eq!(far.nearest_pose_change(), witness.flatten(), "{task}");
+            assert_eq!(
+                far.branch_ended(),
+                witness.map(|w| w.is_none_or(|d| d > jump_rad())),
+                "{task}"
+            );
+            witnessed += usize::from(far.nearest_pose_change().is_some());
+            if alone.feasible() && alone.error() < 0.01 {
+                assert_eq!(
+                    (near.nearest_pose_change(), near.branch_ended()),
+                    (None, None),
+                    "{task}"
+                );
+            }
             // Where the core re-aimed the answer's head, the offset is its aim's from the goal.
             let from = ldl_ik::solve_near(&core, &i.problem, &pose(&opposite), None).unwrap();
             let offset = from.aim.map(|aim| (aim - i.problem.goal).length());
@@ -353,7 +373,11 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
         }
     }
-    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed, {limited} put at a joint limit");
+    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed, {limited} put at a joint limit, {witnessed} jumps with a witness pose");
+    assert!(
+        witnessed > 0,
+        "no jump carried a witness: the checks above compared None"
+    );
     assert!(
         aimed > 0,
         "no answer re-aimed: the offsets above were all checked against None"

@@ -20,7 +20,8 @@
 // data-error (metres), data-feasible, data-collision, data-obstacle-hits, data-theta,
 // data-obstacles, data-heads, data-head, data-pick (best | nearest | path | given: how the
 // core picked the arm), data-change (rad the arm moved from the last frame's pose, while it
-// carries one; the hypothesis row says when that is a jump), data-start and data-network-pick
+// carries one; the hypothesis row says when that is a jump), data-branch-ended (after a jump:
+// true where no pose of the arm within 0.5 rad reaches the goal), data-start and data-network-pick
 // (when refined), data-heatmap-count,
 // data-notice, data-solve-us (µs per solve, from a timed batch), data-heat-mode (worker | main),
 // data-load-error; in path mode (ik/pathmode.js) data-path (the shape), data-path-waypoints,

@@ -230,6 +230,7 @@ async function demo(browser, url) {
     let nearest = 0;
     let untrue = 0;
     let unsaid = 0;
+    let ended = 0;
     let largestSaid = '';
     for (let k = 1; k <= 60; k += 1) {
       const c = await client(page, EL, ...at(k));
@@ -245,6 +246,9 @@ async function demo(browser, url) {
       const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
       if (change > largest) [largest, largestSaid] = [change, headText];
       flips += change > 0.5 ? 1 : 0;
+      // Whose a flip was: the goal's where the core's witness finds no pose of the arm within
+      // 0.5 rad of the last one (the branch ends; any choice made frame by frame flips there).
+      ended += change > 0.5 && d.branchEnded === 'true' && headText.includes('the branch ends here') ? 1 : 0;
       // The page says how far its arm moved, and says so in words where that is a jump.
       const said = Number(d.change);
       unsaid += Math.abs(said - change) < 1e-3 && headText.includes('the arm jumped') === said > 0.5 ? 0 : 1;
@@ -255,15 +259,16 @@ async function demo(browser, url) {
     const timeRow = () => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent;
     const timedNear = await eventually(page, () => /µs per solve \(.*from the last pose\)/.test(document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent));
     check(timedNear, `the solve-time row times the drag's solve, from the last pose: "${await page.evaluate(timeRow)}"`);
-    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad, largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose; the row there: "${largestSaid}"`);
+    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad (${flips - ended} where a pose of the arm within 0.5 rad reached the goal, ${ended} where none did), largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose; the row there: "${largestSaid}"`);
     check(nearest >= 50, `while dragging the arm is the feasible pose nearest the last one (${nearest} of 60 frames)`);
     check(untrue === 0, `the hypothesis row says how each frame's arm was picked (${untrue} of 60 frames say otherwise)`);
     check(unsaid === 0, `data-change is the arm's move from the last frame, and the hypothesis row says where it jumped (${unsaid} of 60 frames say otherwise)`);
-    // Refined, a continuous feasible answer exists at every step: no flip at all. The network
-    // alone flips only where none of its feasible hypotheses continues the branch (the issue
-    // measured 35 of 60 before continuity); a regression toward that fails here.
+    // Refined, no flip at all. The network alone starts this drag on a branch that ends at
+    // step 23 (the base joint at its limit; tests/path.rs, a_branch_can_end_where_a_drag_must_flip):
+    // it may flip only there, where no pose of the arm could go on, never where one could (the
+    // issue measured 35 flips of 60 before continuity).
     if (refine) check(flips === 0, `refined, the arm follows the circle without flipping branch: ${flips} flips`);
-    else check(flips <= 5, `network alone, the arm flips only where no feasible hypothesis continues: ${flips} flips (35 without continuity)`);
+    else check(flips - ended === 0 && flips <= 1, `network alone, the arm flips only where its branch ends: ${flips} flips, ${flips - ended} where a pose within 0.5 rad reached the goal (35 flips without continuity)`);
   }
   await setRefine(page, false);
   {

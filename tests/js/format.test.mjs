@@ -83,6 +83,31 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
     hypothesisText(1, 4, undefined, 'best', false, { rad: 1.5, pick: 'best' }),
     '2 of 4 (the one with the lowest error + violation score); the arm jumped 1.50 rad: no candidate was feasible',
   );
+  // Whose the jump was, from the core's witness: the goal's (the branch ended) or the network's.
+  assert.equal(
+    hypothesisText(1, 8, undefined, 'nearest', false, { rad: 2.158, pick: 'nearest', nearest: 2.127, ended: true }),
+    '2 of 8 (the feasible one nearest the last pose); the arm jumped 2.16 rad: no feasible candidate was nearer the last pose; the branch ends here: the nearest pose of the arm that reaches the goal is 2.13 rad away',
+  );
+  assert.equal(
+    hypothesisText(1, 8, undefined, 'nearest', false, { rad: 0.93, pick: 'nearest', nearest: 0.071, ended: false }),
+    '2 of 8 (the feasible one nearest the last pose); the arm jumped 0.93 rad: no feasible candidate was nearer the last pose, though a pose 0.07 rad away reaches the goal',
+  );
+  assert.equal(
+    hypothesisText(1, 4, undefined, 'best', false, { rad: 1.5, pick: 'best', nearest: undefined, ended: true }),
+    '2 of 4 (the one with the lowest error + violation score); the arm jumped 1.50 rad: no candidate was feasible; no pose of the arm reaches the goal feasibly',
+  );
+  // Without a boolean verdict the row claims nothing about whose the jump was.
+  for (const ended of [undefined, null, 'true', 1]) {
+    assert.equal(
+      hypothesisText(1, 4, undefined, 'nearest', false, { rad: 0.7, pick: 'nearest', nearest: 0.1, ended }),
+      '2 of 4 (the feasible one nearest the last pose); the arm jumped 0.70 rad: no feasible candidate was nearer the last pose',
+      String(ended),
+    );
+  }
+  assert.equal(
+    hypothesisText(1, 4, undefined, 'nearest', false, { rad: 0.7, pick: 'nearest', nearest: NaN, ended: false }),
+    '2 of 4 (the feasible one nearest the last pose); the arm jumped 0.70 rad: no feasible candidate was nearer the last pose',
+  );
 });
 
 test('time, other arms and the model line', () => {

@@ -78,7 +78,10 @@ const PICKED = {
  * `pick` how the core picked it (`Solution.pick`: best score, or nearest the last pose during a
  * drag) and `mirror` whether the network alone's answer is that hypothesis's mirrored pose.
  * `jump`: where the arm shown jumped from the last pose (the core's `Solution.jumped`), `{ rad,
- * pick }` (its `change` and `pick`), else null; the row then says so, and why. `fold`: the
+ * pick, nearest, ended }` (its `change`, `pick`, `nearestPoseChange` and `branchEnded`), else
+ * null; the row then says so, and why: whose the jump was, the network's (a pose of the arm
+ * `nearest` radians from the last one reaches the goal) or the goal's (`ended`: none is within
+ * a jump, the branch ends there; any choice made frame by frame jumps). `fold`: the
  * core's `Solution.fold`, `inner` or `outer` when the answer is that pose with two links folded
  * the other way, else undefined. `aimOffset`: the core's `Solution.aimOffset`, how far from the
  * goal (metres) the network was asked again for that head because it missed; a positive finite
@@ -96,7 +99,22 @@ export function hypothesisText(head, heads, start, pick = 'best', mirror = false
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;
   if (jump === null) return from;
   const cause = jump.pick === 'nearest' ? 'no feasible candidate was nearer the last pose' : 'no candidate was feasible';
-  return `${from}; the arm jumped ${jump.rad.toFixed(2)} rad: ${cause}`;
+  return `${from}; the arm jumped ${jump.rad.toFixed(2)} rad: ${cause}${witnessText(jump.nearest, jump.ended)}`;
+}
+
+/**
+ * Whose a jump was, from the core's witness (`Solution.nearestPoseChange`, `branchEnded`): the
+ * goal's where the branch ended (the nearest pose that reaches the goal is `nearest` radians
+ * away, or there is none), the network's where a pose within a jump reached it. Anything but a
+ * boolean `ended` says nothing.
+ */
+function witnessText(nearest, ended) {
+  const away = Number.isFinite(nearest) && nearest >= 0 ? nearest.toFixed(2) : null;
+  if (ended === true) {
+    return away === null ? '; no pose of the arm reaches the goal feasibly' : `; the branch ends here: the nearest pose of the arm that reaches the goal is ${away} rad away`;
+  }
+  if (ended === false && away !== null) return `, though a pose ${away} rad away reaches the goal`;
+  return '';
 }
 
 /**

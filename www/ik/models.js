@@ -112,6 +112,8 @@ export function plainSolution(s, head = s.head) {
     atLimit: s.atLimit,
     change: s.change,
     jumped: s.jumped,
+    nearestPoseChange: s.nearestPoseChange,
+    branchEnded: s.branchEnded,
   };
   s.free();
   return out;

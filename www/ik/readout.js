@@ -46,7 +46,7 @@ export function renderFrame(ui, f) {
   // The hypothesis is the network's (netSol), not the refinement's start index.
   ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(f.heads, !!netSol, !!sol.jumped)));
   const network = netSol ?? sol;
-  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick } : null, network.fold, network.aimOffset, network.atLimit);
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick, nearest: sol.nearestPoseChange, ended: sol.branchEnded } : null, network.fold, network.aimOffset, network.atLimit);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
@@ -99,6 +99,8 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   d.pick = String(sol.pick);
   if (sol.change !== undefined) d.change = sol.change.toFixed(4);
   else delete d.change;
+  if (sol.branchEnded !== undefined) d.branchEnded = String(sol.branchEnded);
+  else delete d.branchEnded;
   if (netSol) {
     d.start = String(sol.start);
     d.networkEeX = netSol.points[4].toFixed(4);
