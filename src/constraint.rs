@@ -326,7 +326,7 @@ pub fn selection_score(task: &Task, arm: &Arm, theta: &[f32; DOF], problem: &Pro
 
 /// A pose scored once: its [`selection_score`], its end-effector error, and whether it violates
 /// any constraint. The path solver scores every candidate of every waypoint this way.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Scored {
     /// The selection score.
     pub score: f32,
@@ -381,6 +381,129 @@ pub(crate) fn scored_at(
     }
 }
 
+/// Candidates [`scored_many`] scores at once: lanes of the SIMD its loops compile to (AVX-512
+/// holds them in one register, AVX2 in two).
+const LANES: usize = 16;
+
+/// [`scored_at`] of many poses of one problem (angles and joint positions), into `out` (one
+/// slot each), with the same results bit for bit: the same operations in the same order, lane
+/// by lane, on the poses gathered sixteen at a time into one array per coordinate, so the
+/// loops over them vectorise (`pulp` compiles them for the widest SIMD the CPU has). Where
+/// `scored_at` skips a part its bounds clear, this computes its clearance and adds nothing: the
+/// bounds clear it by a margin ([`crate::collision`]), so the clearance is positive there. A
+/// task with a scene (the shelf) keeps `scored_at`, whose bounds skip whole runs of circles.
+/// The path solver scores every candidate of every waypoint this way.
+pub(crate) fn scored_many(
+    task: &Task,
+    poses: &[([f32; DOF], [Vec2; DOF])],
+    problem: &Problem,
+    out: &mut [Scored],
+) {
+    debug_assert_eq!(poses.len(), out.len());
+    if !task.scene.is_empty() {
+        for ((theta, points), o) in poses.iter().zip(out.iter_mut()) {
+            *o = scored_at(task, theta, points, problem);
+        }
+        return;
+    }
+    pulp::Arch::new().dispatch(ScoreMany {
+        task,
+        poses,
+        problem,
+        out,
+    });
+}
+
+/// [`scored_many`]'s loops, dispatched by `pulp`.
+struct ScoreMany<'a> {
+    task: &'a Task,
+    poses: &'a [([f32; DOF], [Vec2; DOF])],
+    problem: &'a Problem,
+    out: &'a mut [Scored],
+}
+
+impl pulp::WithSimd for ScoreMany<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let ScoreMany {
+            task,
+            poses,
+            problem,
+            out,
+        } = self;
+        let (goal, link_radius) = (problem.goal, task.link_radius);
+        for (chunk, out) in poses.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            // One array per angle and coordinate; unused lanes hold zeros and are dropped.
+            let mut th = [[0.0f32; LANES]; DOF];
+            let (mut px, mut py) = ([[0.0f32; LANES]; DOF], [[0.0f32; LANES]; DOF]);
+            for (l, (theta, points)) in chunk.iter().enumerate() {
+                for j in 0..DOF {
+                    th[j][l] = theta[j];
+                    px[j][l] = points[j].x;
+                    py[j][l] = points[j].y;
+                }
+            }
+            let mut violation = [0.0f32; LANES];
+            let mut violated = [false; LANES];
+            // `scored_at`'s `add`: only positive amounts count; adding zero elsewhere changes
+            // nothing.
+            let add =
+                |violation: &mut [f32; LANES], violated: &mut [bool; LANES], v: &[f32; LANES]| {
+                    for l in 0..LANES {
+                        let positive = v[l] > 0.0;
+                        violation[l] += if positive { v[l] } else { 0.0 };
+                        violated[l] |= positive;
+                    }
+                };
+            if let Some(max) = task.joint_limit() {
+                for t in &th {
+                    let v: [f32; LANES] = std::array::from_fn(|l| joint_limit_violation(t[l], max));
+                    add(&mut violation, &mut violated, &v);
+                }
+            }
+            for circle in problem.obstacles.iter().map(|o| &o.circle) {
+                let (cx, cy, r) = (circle.center.x, circle.center.y, circle.radius);
+                for j in 0..DOF {
+                    // The clearance of part j, negated (`add`'s amount), lane by lane.
+                    let minus: [f32; LANES] = match task.collision {
+                        CollisionModel::Joints => std::array::from_fn(|l| {
+                            let (dx, dy) = (px[j][l] - cx, py[j][l] - cy);
+                            -((dx * dx + dy * dy).sqrt() - r)
+                        }),
+                        // `segment_clearance` of link j, from a (the joint before it) to b.
+                        CollisionModel::Arm => std::array::from_fn(|l| {
+                            let (ax, ay) = if j == 0 {
+                                (0.0, 0.0)
+                            } else {
+                                (px[j - 1][l], py[j - 1][l])
+                            };
+                            let (abx, aby) = (px[j][l] - ax, py[j][l] - ay);
+                            let len2 = abx * abx + aby * aby;
+                            let t = ((cx - ax) * abx + (cy - ay) * aby) / len2;
+                            let t = t.clamp(0.0, 1.0);
+                            let t = if len2 > 0.0 { t } else { 0.0 };
+                            let (qx, qy) = (ax + t * abx - cx, ay + t * aby - cy);
+                            -((qx * qx + qy * qy).sqrt() - r - link_radius)
+                        }),
+                    };
+                    add(&mut violation, &mut violated, &minus);
+                }
+            }
+            for (l, o) in out.iter_mut().enumerate() {
+                let (ex, ey) = (px[DOF - 1][l] - goal.x, py[DOF - 1][l] - goal.y);
+                let error_m = (ex * ex + ey * ey).sqrt();
+                *o = Scored {
+                    score: score_of(error_m, [violation[l]]),
+                    error_m,
+                    violated: violated[l],
+                };
+            }
+        }
+    }
+}
+
 /// The selection score from its parts: `error_m + VIOLATION_WEIGHT · Σ max(0, v)` over the
 /// violation amounts `v` (radians or metres, positive where violated). Training's validation
 /// picks heads with it too, from the raw constraint values.
@@ -392,6 +515,49 @@ pub fn score_of(error_m: f32, violations: impl IntoIterator<Item = f32>) -> f32 
 mod tests {
     use super::*;
     use crate::task::TaskId;
+
+    #[test]
+    fn many_poses_score_as_one_at_a_time_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let arm = Arm::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut violated = 0;
+        for id in TaskId::ALL {
+            let task = id.task();
+            for instance in task.sample_many(&arm, 20, 11) {
+                // 37 poses: two full chunks of sixteen and a part one; near the true pose and
+                // anywhere, so some collide and some break a limit.
+                let poses: Vec<([f32; DOF], [Vec2; DOF])> = (0..37)
+                    .map(|i| {
+                        let spread = if i % 2 == 0 {
+                            0.3
+                        } else {
+                            std::f32::consts::PI
+                        };
+                        let theta: [f32; DOF] = std::array::from_fn(|j| {
+                            instance.theta[j] + rng.random_range(-spread..spread)
+                        });
+                        (theta, arm.joint_positions(&theta))
+                    })
+                    .collect();
+                let mut many = vec![Scored::default(); poses.len()];
+                scored_many(&task, &poses, &instance.problem, &mut many);
+                for ((theta, points), got) in poses.iter().zip(&many) {
+                    let one = scored_at(&task, theta, points, &instance.problem);
+                    assert_eq!(
+                        (got.score.to_bits(), got.error_m.to_bits(), got.violated),
+                        (one.score.to_bits(), one.error_m.to_bits(), one.violated),
+                        "{id}: {theta:?}"
+                    );
+                    violated += usize::from(one.violated);
+                }
+            }
+        }
+        assert!(
+            violated > 100,
+            "only {violated} poses violated a constraint"
+        );
+    }
 
     #[test]
     fn order_and_names_of_every_task() {

@@ -24,7 +24,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::arm::{at_limits, wrap_angle, Arm, Fold, DOF};
-use crate::constraint::{scored, scored_at, Scored};
+use crate::constraint::{scored, scored_at, scored_many, Scored};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
 use crate::metrics::Outcome;
@@ -445,15 +445,17 @@ pub fn solve_path(
     let mut cands = vec![[0.0f32; DOF]; n * k];
     let mut node = vec![0.0f32; n * k];
     let mut one = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
+    let mut scores = vec![Scored::default(); k];
     for (t, (problem, hyps)) in waypoints
         .iter()
         .zip(raw.chunks_exact(heads * DOF))
         .enumerate()
     {
         candidates_into(arm, hyps, problem.goal, &mut one);
-        for (c, (theta, points)) in one.iter().enumerate() {
+        scored_many(task, &one, problem, &mut scores);
+        for (c, ((theta, _), &scored)) in one.iter().zip(&scores).enumerate() {
             cands[t * k + c] = *theta;
-            node[t * k + c] = node_cost(scored_at(task, theta, points, problem), REACH_M);
+            node[t * k + c] = node_cost(scored, REACH_M);
         }
     }
     let chosen = programme(&cands, &node, k);
@@ -547,6 +549,8 @@ fn reprogramme_with_folds(
     };
     let mut base = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
     let mut folds = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * k];
+    let (mut base_scores, mut fold_scores) =
+        (vec![Scored::default(); k], vec![Scored::default(); 2 * k]);
     let mut windows: Vec<(usize, usize)> = Vec::new();
     for t in 0..n {
         let jump = t > 0 && joint_change(&picked[t - 1].1, &picked[t].1) > JUMP_RAD;
@@ -628,12 +632,15 @@ fn reprogramme_with_folds(
                 &mut base,
             );
             folds_into(&base, &mut folds);
-            for (theta, points) in base.iter().chain(&folds) {
+            scored_many(task, &base, &waypoints[t], &mut base_scores);
+            scored_many(task, &folds, &waypoints[t], &mut fold_scores);
+            for ((theta, _), &scored) in base
+                .iter()
+                .chain(&folds)
+                .zip(base_scores.iter().chain(&fold_scores))
+            {
                 all.push(*theta);
-                cost.push(node_cost(
-                    scored_at(task, theta, points, &waypoints[t]),
-                    REACH_M,
-                ));
+                cost.push(node_cost(scored, REACH_M));
             }
             if wide > 3 * k {
                 for cand in base.iter().chain(&folds) {
