@@ -78,11 +78,16 @@ fn rate_tolerance(recorded_pct: f64, n: usize) -> f64 {
     100.0 * (Z * (p * (1.0 - p) / n as f64).sqrt() + 2.0 / n as f64)
 }
 
+/// The page's budget per model file, 300 KB of 1,024 bytes: the one `scripts/build-wasm.sh`
+/// enforces on every shipped model. (This test used to allow 300,000 bytes, less than the
+/// 75,000 weights allowed below take with the metadata.)
+const MODEL_BUDGET_BYTES: usize = 300 * 1024;
+
 fn check(dir: &str, task: TaskId, bytes: &[u8]) {
     let name = format!("{dir}/{task}");
     assert!(
-        bytes.len() <= 300_000,
-        "{name}: {} bytes > 300 KB",
+        bytes.len() <= MODEL_BUDGET_BYTES,
+        "{name}: {} bytes > 300 KB ({MODEL_BUDGET_BYTES} B)",
         bytes.len()
     );
     let solver = Solver::from_bytes(bytes, Some(task)).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -152,11 +152,11 @@ fn paths_jump_less_than_solving_each_waypoint() {
         // The target for the network alone: no jump on any task since the heads that miss
         // are re-aimed and a jump costs fifty infeasible waypoints (before, `p-jl-4s-arm`
         // jumped once here and `p-jl-1s-arm` twice); ≥ 99 % within 1 cm and feasible on the
-        // tasks whose models reach it here, not `p-jl-1s-arm` and `p-jl-4s-arm` (97.58 and
-        // 97.08 %; `p-jl-1s-arm` reached 99.75 % with its two jumps and the 4-head model). The
-        // README's path table has the rest.
+        // tasks whose models reach it here: since `p-jl-4s-arm` got 16 heads (97.08 % with 8),
+        // all but `p-jl-1s-arm` (97.67 % with 12 heads, 97.58 with 8, on these six paths; ≥
+        // 99 % on every set of 200 in the README's table, which has the rest).
         assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
-        if !matches!(id, TaskId::PJl1sArm | TaskId::PJl4sArm) {
+        if id != TaskId::PJl1sArm {
             assert!(
                 reached * 100 >= total * 99,
                 "{id:?}: the network alone reaches {reached} of {total}"

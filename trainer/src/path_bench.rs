@@ -330,15 +330,16 @@ impl Causes {
 
 #[cfg(test)]
 mod tests {
-    //! The cause table follows each jump's candidate to where it fails: on the two jumps of the
-    //! README's fresh sets it must find where and why, and on a path with no jump count nothing.
+    //! The cause table follows each jump's candidate to where it fails: on jumps of the compact
+    //! models (www/models/compact, whose paths still jump; the `ours` models' no longer do on
+    //! the README's sets) it must find where and why, and on a path with no jump count nothing.
 
     use super::*;
     use std::path::Path;
 
-    fn problems(id: TaskId, seed: u64) -> (Solver, Vec<Problem>) {
+    fn problems(id: TaskId, models: &str, seed: u64) -> (Solver, Vec<Problem>) {
         let file = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join(format!("../www/models/ours/{}.safetensors", id.name()));
+            .join(format!("../www/models/{models}/{}.safetensors", id.name()));
         let solver = Solver::from_bytes(&std::fs::read(file).unwrap(), None).unwrap();
         let path = sample_path(solver.task(), solver.arm(), 200, seed)
             .into_iter()
@@ -349,21 +350,27 @@ mod tests {
 
     #[test]
     fn each_jump_is_followed_to_its_cause() {
-        // `path-bench --task p-jl-1s-arm --paths 200 --seed 27000`, its path 27014 (jump at
-        // waypoint 137): the candidate's own angles swing near the base.
-        let (solver, path) = problems(TaskId::PJl1sArm, 27014);
+        // `p`'s compact model on path 18: one jump, where the candidate's own angles swing
+        // with the goal near the base.
+        let (solver, path) = problems(TaskId::P, "compact", 18);
         let mut c = Causes::default();
         c.add(&solver, &path).unwrap();
         assert_eq!((c.jumps, c.never), (1, 0), "{c:?}");
         assert_eq!((c.swings, c.swings_near_base), (1, 1), "{c:?}");
-        // `--task p-jl-4d-arm --seed 29000`, its 29012 (jump at 22): the branch meets a limit.
-        let (solver, path) = problems(TaskId::PJl4dArm, 29012);
+        // `p-jl-4d-arm`'s on path 48: the branch runs into an obstacle.
+        let (solver, path) = problems(TaskId::PJl4dArm, "compact", 48);
         let mut c = Causes::default();
         c.add(&solver, &path).unwrap();
         assert_eq!((c.jumps, c.never, c.swings), (1, 0, 0), "{c:?}");
-        assert_eq!(c.limit, 1, "{c:?}");
+        assert_eq!((c.collides, c.misses, c.limit), (1, 0, 0), "{c:?}");
+        // `p-jl-4s`'s on path 8: the branch stops reaching the goal.
+        let (solver, path) = problems(TaskId::PJl4s, "compact", 8);
+        let mut c = Causes::default();
+        c.add(&solver, &path).unwrap();
+        assert_eq!((c.jumps, c.never, c.swings), (1, 0, 0), "{c:?}");
+        assert_eq!((c.misses, c.collides), (1, 0), "{c:?}");
         // The first bench path of `p-jl-4d` has no jump: nothing is counted.
-        let (solver, path) = problems(TaskId::PJl4d, 0);
+        let (solver, path) = problems(TaskId::PJl4d, "ours", 0);
         let mut c = Causes::default();
         c.add(&solver, &path).unwrap();
         assert_eq!(
