@@ -40,10 +40,7 @@ async function runEngine(name, hosts) {
       await s.run(`window.__hostKeys = 0; document.addEventListener('keydown', () => (window.__hostKeys += 1));`);
       const before = await settled(s, STATE);
       const canvas = await s.shadowElement('ik-demo', 'canvas');
-      await s.sendKeys(canvas, KEYS.ArrowLeft.repeat(3));
-      // The keys reach the element's frame loop asynchronously (a loaded machine can take more
-      // than settled()'s 100 ms): wait until the target moved, or 5 s, then for it to settle.
-      await waitFor(s, `return Number(document.querySelector('ik-demo').dataset.goalX) !== ${before.goalX};`, 5000, 'the target to move').catch(() => {});
+      await s.sendKeys(canvas, KEYS.ArrowLeft.repeat(3)); // returns once the keys reached the canvas and a frame was drawn
       const after = await settled(s, STATE);
       check(name, before.mode === mode, `host on ${where}: heat map computed ${before.mode === 'worker' ? 'in a worker' : 'on the main thread'} (expected ${mode})`);
       check(name, Math.abs(before.goalX - after.goalX - 0.06) < 1e-4 && after.hostKeys === 0,

@@ -20,6 +20,7 @@ function freePort() {
 }
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const DELIVERY_MS = 10000; // how long input may take to reach the page
 
 /** Starts `command [...args, --port=P]` (with `env` added to ours) and waits until it answers /status. */
 async function startDriver(command, args, env) {
@@ -120,14 +121,44 @@ export class Session {
       if (what === 'down') actions.push({ type: 'pointerDown', button: 0 });
       if (what === 'up') actions.push({ type: 'pointerUp', button: 0 });
     }
-    await this.call('POST', '/actions', {
-      actions: [{ type: 'pointer', id: `${type}1`, parameters: { pointerType: type }, actions }],
+    const ups = steps.filter(([, , what]) => what === 'up').length;
+    await this.delivered(element, 'pointerup', ups, async () => {
+      await this.call('POST', '/actions', {
+        actions: [{ type: 'pointer', id: `${type}1`, parameters: { pointerType: type }, actions }],
+      });
+      await this.call('DELETE', '/actions');
     });
-    await this.call('DELETE', '/actions');
   }
 
   /** Types `text` into `element` (WebDriver focuses it first); special keys from `KEYS`. */
-  sendKeys(element, text) { return this.call('POST', `/element/${element}/value`, { text }); }
+  sendKeys(element, text) {
+    return this.delivered(element, 'keydown', [...text].length,
+      () => this.call('POST', `/element/${element}/value`, { text }));
+  }
+
+  /**
+   * Runs `send` (input aimed at `element`), then waits until `n` events of `type` reached the
+   * element and the page drew a frame after them. A driver may answer before its input arrives
+   * (WebKitWebDriver on a loaded machine: a check read the page before the first key got there),
+   * so without this fence a reading could be of the page before the input. Input that never
+   * arrives is an error, not a wait that passes.
+   */
+  async delivered(element, type, n, send) {
+    const count = `const [e, t] = arguments; const k = '__delivered_' + t;
+      if (!(k in e)) { e[k] = 0; e.addEventListener(t, () => { e[k] += 1; }, true); }
+      return e[k];`;
+    const ref = { [ELEMENT]: element };
+    const before = await this.run(count, ref, type);
+    await send();
+    const t0 = Date.now();
+    for (;;) {
+      const seen = (await this.run(count, ref, type)) - before;
+      if (seen >= n) break;
+      if (Date.now() - t0 > DELIVERY_MS) throw new Error(`${n} ${type} event(s) sent, ${seen} reached the page in ${DELIVERY_MS} ms`);
+      await sleep(50);
+    }
+    await this.runAsync('await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));');
+  }
 
   async screenshot() { return Buffer.from(await this.call('GET', '/screenshot'), 'base64'); }
 
