@@ -28,6 +28,15 @@ pub(crate) fn wrap_angle(a: f32) -> f32 {
     }
 }
 
+/// The largest change of any joint from `a` to `b` (radians), each joint's change taken the
+/// short way round (a joint turned by 2π is where it was).
+pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(y - x).abs())
+        .fold(0.0, f32::max)
+}
+
 /// One of the two reflections of a pose that keep its end effector where it is: two links in a
 /// row folded the other way across the line between their ends. With the mirror image across
 /// the base–goal line these give up to six poses per hypothesis at its end effector, on other
@@ -231,6 +240,46 @@ impl Arm {
         }
     }
 
+    /// [`at_limits`] of `theta`, and where that puts one joint at its limit, the other two
+    /// re-closed on `goal` by the closed-form two-link solution ([`Arm::with_joint_at`]), the
+    /// bend nearer the pose: the pose the network meant there, without its margin. Putting the
+    /// joint at the limit alone leaves the hand off the goal by the margin times the joint's
+    /// lever (the other joints were set for the joint where the network held it); re-closed,
+    /// the hand is on the goal. With two or three joints near a limit (no freedom left to
+    /// re-close), or the goal beyond the other two links' reach, it is [`at_limits`] itself.
+    /// `None` where no joint is near a limit.
+    ///
+    /// ```
+    /// use glam::Vec2;
+    /// let arm = ldl_ik::Arm::default();
+    /// let max = 2.0;
+    /// // A goal that needs the base joint at its limit, and a pose the network might give
+    /// // for it: the base joint held 0.02 rad inside, the hand centimetres off.
+    /// let goal = arm.end_effector(&[max, -0.35, -0.2]);
+    /// let network = [1.98, -0.34, -0.2];
+    /// assert!((arm.end_effector(&network) - goal).length() > 0.02);
+    /// let pose = arm.at_limits_on(&network, max, goal).unwrap();
+    /// assert_eq!(pose[0], max);
+    /// assert!((arm.end_effector(&pose) - goal).length() < 1e-4);
+    /// assert!(ldl_ik::joint_change(&pose, &network) < 0.5);
+    /// assert_eq!(arm.at_limits_on(&[0.3, -1.9, 1.0], max, goal), None);
+    /// ```
+    pub fn at_limits_on(&self, theta: &[f32; DOF], max: f32, goal: Vec2) -> Option<[f32; DOF]> {
+        let at = at_limits(theta, max)?;
+        let mut near = (0..DOF).filter(|&j| (theta[j].abs() - max).abs() < LIMIT_BAND_RAD);
+        let (Some(j), None) = (near.next(), near.next()) else {
+            return Some(at);
+        };
+        let Some([a, b]) = self.with_joint_at(j, at[j], goal) else {
+            return Some(at);
+        };
+        Some(if joint_change(&a, theta) <= joint_change(&b, theta) {
+            a
+        } else {
+            b
+        })
+    }
+
     /// The checked points of [`Arm::joint_positions`] and their Jacobians (metres per radian):
     /// `jacobians[i][j] = ∂p_i/∂θ_j`, zero for `j > i`.
     ///
@@ -304,7 +353,7 @@ mod tests {
 
     use glam::Vec2;
 
-    use super::{wrap_angle, Arm, Fold, DOF};
+    use super::{at_limits, joint_change, wrap_angle, Arm, Fold, DOF, LIMIT_BAND_RAD};
 
     #[test]
     fn a_joint_held_at_an_angle_leaves_two_poses_that_reach_the_goal() {
@@ -338,6 +387,51 @@ mod tests {
         // Beyond the reach of the links left free: none.
         assert_eq!(arm.with_joint_at(0, 0.0, Vec2::new(-3.0, 0.0)), None);
         assert_eq!(arm.with_joint_at(3, 0.0, Vec2::new(1.0, 0.0)), None);
+    }
+
+    #[test]
+    fn a_pose_put_at_a_limit_is_re_closed_on_its_goal() {
+        let arm = Arm::new([1.0, 0.8, 0.6]);
+        let max = 2.0;
+        let mut reclosed = 0;
+        for i in 0..300 {
+            // A pose with joint `j` a little inside (or past) its limit; its own hand is the goal,
+            // moved by up to 3 cm as a network's miss would be.
+            let j = i % DOF;
+            let mut pose = [
+                0.7 * (i as f32 * 0.61).sin(),
+                -1.1 * (i as f32 * 0.23).cos(),
+                0.4,
+            ];
+            pose[j] = (max - LIMIT_BAND_RAD * ((i % 7) as f32 / 7.0 - 0.3))
+                .copysign((i as f32 * 1.3).sin());
+            let goal = arm.end_effector(&pose) + 0.03 * Vec2::from_angle(i as f32);
+            let out = arm
+                .at_limits_on(&pose, max, goal)
+                .expect("a joint is near its limit");
+            assert_eq!(out[j], max.copysign(pose[j]), "{pose:?} -> {out:?}");
+            let miss = (arm.end_effector(&out) - goal).length();
+            if arm.with_joint_at(j, out[j], goal).is_some() {
+                assert!(miss < 1e-4, "{pose:?} -> {out:?} misses {goal} by {miss}");
+                assert!(
+                    joint_change(&out, &pose) < 0.5,
+                    "{pose:?} -> {out:?}: the nearer bend"
+                );
+                reclosed += 1;
+            } else {
+                assert_eq!(
+                    Some(out),
+                    at_limits(&pose, max),
+                    "beyond reach: only put at the limit"
+                );
+            }
+        }
+        assert!(reclosed > 250, "most are in reach: {reclosed}");
+        // Two joints at a limit leave one free: no re-closing; none near one: None.
+        let two = [1.99, -2.01, 0.3];
+        let goal = arm.end_effector(&two);
+        assert_eq!(arm.at_limits_on(&two, max, goal), at_limits(&two, max));
+        assert_eq!(arm.at_limits_on(&[0.1, 0.2, 0.3], max, goal), None);
     }
 
     #[test]

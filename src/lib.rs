@@ -24,7 +24,7 @@ pub mod train;
 pub mod web;
 
 pub use aim::{aimable, reaim_head, AIM_FROM_M, AIM_UP_TO_M};
-pub use arm::{at_limits, Arm, Fold, DOF, LIMIT_BAND_RAD};
+pub use arm::{at_limits, joint_change, Arm, Fold, DOF, LIMIT_BAND_RAD};
 pub use checkpoint::{
     dims_bytes, field_digest, Integrity, Model, ModelMeta, Precision, CHECKSUM_KEY, ENCODING,
     FORMAT, LEGACY_FORMAT, MAX_FILE_BYTES, MAX_HEADER_BYTES, MAX_TENSORS, META_KEY, MULTIPLIERS,
@@ -46,8 +46,8 @@ pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, BaseAngle, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use path::{
-    joint_change, nearest_pose, sample_path, solve_near, solve_path, PathStep, JUMP_RAD,
-    MAX_WAYPOINTS, NEAREST_POSE_STEPS, REACH_M,
+    nearest_pose, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS,
+    NEAREST_POSE_STEPS, REACH_M,
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};

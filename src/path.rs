@@ -13,8 +13,9 @@
 //! Without refinement both also try each candidate's [`Fold`]s (two links folded the other
 //! way, the end effector where it was) where the other candidates would jump or, on a path,
 //! miss: other branches at no cost of the network's; then each of those with its joints near a
-//! limit put at it ([`at_limits`]: the network holds its joints a margin inside their limits),
-//! and the heads that miss asked again ([`crate::reaim_head`]).
+//! limit put at it and, where that is one joint, the other two re-closed on the goal
+//! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), and the
+//! heads that miss asked again ([`crate::reaim_head`]).
 
 use std::f32::consts::{PI, TAU};
 
@@ -23,7 +24,7 @@ use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{at_limits, wrap_angle, Arm, Fold, DOF};
+use crate::arm::{joint_change, wrap_angle, Arm, Fold, DOF};
 use crate::constraint::{scored, scored_at, scored_many, Scored};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
@@ -57,15 +58,6 @@ const INFEASIBLE_COST: f32 = 10.0;
 const SPREAD_WAYPOINTS: [usize; 3] = [4, 16, 64];
 /// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
 const SCORE_WEIGHT: f32 = 10.0;
-
-/// The largest change of any joint from `a` to `b` (radians), each joint's change taken the
-/// short way round (a joint turned by 2π is where it was).
-pub fn joint_change(a: &[f32; DOF], b: &[f32; DOF]) -> f32 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| wrap_angle(y - x).abs())
-        .fold(0.0, f32::max)
-}
 
 /// Base angles [`nearest_pose`] scans, evenly round the circle: 0.0015 rad apart.
 pub const NEAREST_POSE_STEPS: usize = 4096;
@@ -174,10 +166,12 @@ fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>, bool) {
     (base % heads, base >= heads, fold, limited)
 }
 
-/// A candidate with its joints near a limit put at it ([`at_limits`]), and its points; `None`
-/// where no joint is near one, or the task has no limits.
-fn limited(task: &Task, arm: &Arm, (theta, _): &Candidate) -> Option<Candidate> {
-    let theta = at_limits(theta, task.joint_limit()?)?;
+/// A candidate with its joints near a limit put at it, the others re-closed on `goal`
+/// ([`Arm::at_limits_on`]), and its points; `None` where no joint is near one, or the task has
+/// no limits.
+fn limited(task: &Task, arm: &Arm, (theta, _): &Candidate, goal: Vec2) -> Option<Candidate> {
+    let max = task.joint_limit()?;
+    let theta = arm.at_limits_on(theta, max, goal)?;
     Some((theta, arm.joint_positions(&theta)))
 }
 
@@ -234,10 +228,10 @@ fn push_step(steps: &mut Vec<PathStep>, solution: Solution) {
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
 /// [`Solver::solve_refined`]). Without `refine`, where no feasible candidate is within
 /// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too, then those poses with their joints
-/// near a limit put at it ([`at_limits`]), then re-aimed heads. The answer's [`Solution::pick`]
-/// says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`],
-/// [`Solution::fold`], [`Solution::at_limit`] and [`Solution::aim`] how the network alone's
-/// answer was made from its hypothesis.
+/// near a limit put at it ([`Arm::at_limits_on`]), then re-aimed heads. The answer's
+/// [`Solution::pick`] says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and
+/// [`Solution::mirror`], [`Solution::fold`], [`Solution::at_limit`] and [`Solution::aim`] how the
+/// network alone's answer was made from its hypothesis.
 pub fn solve_near(
     solver: &Solver,
     problem: &Problem,
@@ -307,7 +301,7 @@ fn nearest_candidate(
     // Then each of those with its joints near a limit put at it.
     if far(&near) {
         for (c, cand) in cands.iter().chain(&more).enumerate() {
-            if let Some(at) = limited(task, arm, cand) {
+            if let Some(at) = limited(task, arm, cand, problem.goal) {
                 consider(&mut near, 6 * heads + c, &at, None);
             }
         }
@@ -328,7 +322,7 @@ fn nearest_candidate(
         for (c, cand) in aimed.iter().chain(&more).enumerate() {
             if let Some(aim) = aims[slot(c, heads).0] {
                 consider(&mut near, c, cand, Some(aim));
-                if let Some(at) = limited(task, arm, cand) {
+                if let Some(at) = limited(task, arm, cand, problem.goal) {
                     consider(&mut near, 6 * heads + c, &at, Some(aim));
                 }
             }
@@ -568,7 +562,7 @@ fn reprogramme_with_folds(
                     scored_at(task, theta, points, &waypoints[t]).success(REACH_M)
                 })
                 || base.iter().chain(&folds).any(|cand| {
-                    limited(task, arm, cand).is_some_and(|(theta, points)| {
+                    limited(task, arm, cand, waypoints[t].goal).is_some_and(|(theta, points)| {
                         scored_at(task, &theta, &points, &waypoints[t]).success(REACH_M)
                     })
                 })
@@ -644,7 +638,7 @@ fn reprogramme_with_folds(
             }
             if wide > 3 * k {
                 for cand in base.iter().chain(&folds) {
-                    let (theta, cost_of) = match limited(task, arm, cand) {
+                    let (theta, cost_of) = match limited(task, arm, cand, waypoints[t].goal) {
                         Some((theta, points)) => (
                             theta,
                             node_cost(scored_at(task, &theta, &points, &waypoints[t]), REACH_M),

@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use crate::arm::{at_limits, Arm, Fold, DOF};
+use crate::arm::{Arm, Fold, DOF};
 use crate::checkpoint::Model;
 use crate::constraint::selection_score;
 use crate::encoding::{decode, encode, INPUT_DIM};
@@ -44,7 +44,8 @@ pub struct Solution {
     /// refinement, where the heads they follow miss. `None`: the network at the problem's goal.
     pub aim: Option<Vec2>,
     /// `Some(max)` where the network alone's answer is that candidate (hypothesis `head`'s,
-    /// mirrored, folded) with its joints near a limit `±max` put at it ([`at_limits`]): a
+    /// mirrored, folded) with its joints near a limit `±max` put at it and the others re-closed
+    /// on the goal ([`Arm::at_limits_on`]): a
     /// candidate the path programme and [`solve_near`](crate::solve_near) try only where the
     /// others would miss or jump.
     pub at_limit: Option<f32>,
@@ -55,8 +56,9 @@ impl Solution {
     /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`], at
     /// `aim` when that is set: the problem with its goal replaced), its mirrored pose across the
     /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`, then its
-    /// joints near a limit put at it when `at_limit`. A network-alone answer's `theta` is this
-    /// candidate; a refined one started from it or from `start`.
+    /// joints near a limit put at it (the others re-closed on `goal`, [`Arm::at_limits_on`]) when
+    /// `at_limit`. A network-alone answer's `theta` is this candidate; a refined one started from
+    /// it or from `start`.
     pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
         let theta: [f32; DOF] = std::array::from_fn(|j| hyps[self.head * DOF + j]);
         let theta = if self.mirror {
@@ -69,7 +71,7 @@ impl Solution {
             None => theta,
         };
         self.at_limit
-            .and_then(|max| at_limits(&theta, max))
+            .and_then(|max| arm.at_limits_on(&theta, max, goal))
             .unwrap_or(theta)
     }
 }

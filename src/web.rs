@@ -235,7 +235,7 @@ impl Solver {
         })?;
         let options = refine.then(RefineOptions::default);
         let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
-        let change = path::joint_change(&previous, &s.theta);
+        let change = crate::arm::joint_change(&previous, &s.theta);
         // Only a jump pays for the witness's scan.
         let witness = (change > path::JUMP_RAD).then(|| {
             let (task, arm) = (self.inner.task(), self.inner.arm());
@@ -664,7 +664,7 @@ pub struct Solution {
     crossings: u128,
     /// Circles checked: the problem's obstacles and the task's scene.
     circles: u8,
-    /// After `solveNear`, the [`path::joint_change`] from the previous pose.
+    /// After `solveNear`, the [`joint_change`](crate::joint_change) from the previous pose.
     change: Option<f32>,
     /// After a `solveNear` that jumped, the [`path::nearest_pose`] witness: `Some(None)` where no
     /// pose of the arm is feasible at the goal, else the nearest one's change.
@@ -889,9 +889,9 @@ impl Solution {
     }
 
     /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored, folded,
-    /// asked again) with its joints within 0.04 rad of a joint limit put at it: the
-    /// network keeps its joints a margin inside their limits, so at the edge of the workspace
-    /// they leave it misses by a few cm. `solveNear` and `solvePath` try these without
+    /// asked again) with its joints within 0.04 rad of a joint limit put at it, and where that
+    /// is one joint the other two re-closed on the goal: the network keeps its joints a margin
+    /// inside their limits, so at the edge of the workspace they leave it misses by a few cm. `solveNear` and `solvePath` try these without
     /// refinement where the other candidates miss or jump.
     #[wasm_bindgen(getter, js_name = atLimit)]
     pub fn at_limit(&self) -> bool {
