@@ -131,12 +131,17 @@ pub fn at_limits(theta: &[f32; DOF], max: f32) -> Option<[f32; DOF]> {
     let mut out = *theta;
     let mut any = false;
     for a in &mut out {
-        if (a.abs() - max).abs() < LIMIT_BAND_RAD {
+        if near_limit(*a, max) {
             *a = max.copysign(*a);
             any = true;
         }
     }
     any.then_some(out)
+}
+
+/// Whether joint angle `a` is within [`LIMIT_BAND_RAD`] of a limit `±max`.
+fn near_limit(a: f32, max: f32) -> bool {
+    (a.abs() - max).abs() < LIMIT_BAND_RAD
 }
 
 /// A planar serial arm with its base at the origin and relative joint angles.
@@ -266,7 +271,7 @@ impl Arm {
     /// ```
     pub fn at_limits_on(&self, theta: &[f32; DOF], max: f32, goal: Vec2) -> Option<[f32; DOF]> {
         let at = at_limits(theta, max)?;
-        let mut near = (0..DOF).filter(|&j| (theta[j].abs() - max).abs() < LIMIT_BAND_RAD);
+        let mut near = (0..DOF).filter(|&j| near_limit(theta[j], max));
         let (Some(j), None) = (near.next(), near.next()) else {
             return Some(at);
         };
