@@ -166,8 +166,8 @@ fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>, bool) {
     (base % heads, base >= heads, fold, limited)
 }
 
-/// A candidate with its joints near a limit put at it, the others re-closed on `goal`
-/// ([`Arm::at_limits_on`]), and its points; `None` where no joint is near one, or the task has
+/// A candidate with its joints near a limit put at it (where that is one joint, the other two
+/// re-closed on `goal`: [`Arm::at_limits_on`]), and its points; `None` where no joint is near one, or the task has
 /// no limits.
 fn limited(task: &Task, arm: &Arm, (theta, _): &Candidate, goal: Vec2) -> Option<Candidate> {
     let max = task.joint_limit()?;

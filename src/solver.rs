@@ -44,10 +44,10 @@ pub struct Solution {
     /// refinement, where the heads they follow miss. `None`: the network at the problem's goal.
     pub aim: Option<Vec2>,
     /// `Some(max)` where the network alone's answer is that candidate (hypothesis `head`'s,
-    /// mirrored, folded) with its joints near a limit `±max` put at it and the others re-closed
-    /// on the goal ([`Arm::at_limits_on`]): a
-    /// candidate the path programme and [`solve_near`](crate::solve_near) try only where the
-    /// others would miss or jump.
+    /// mirrored, folded) with its joints near a limit `±max` put at it and, where that is one
+    /// joint, the other two re-closed on the goal ([`Arm::at_limits_on`]): a candidate the path
+    /// programme and [`solve_near`](crate::solve_near) try only where the others would miss or
+    /// jump.
     pub at_limit: Option<f32>,
 }
 
@@ -56,8 +56,8 @@ impl Solution {
     /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`], at
     /// `aim` when that is set: the problem with its goal replaced), its mirrored pose across the
     /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`, then its
-    /// joints near a limit put at it (the others re-closed on `goal`, [`Arm::at_limits_on`]) when
-    /// `at_limit`. A network-alone answer's `theta` is this candidate; a refined one started from
+    /// joints near a limit put at it (where that is one joint, the other two re-closed on `goal`:
+    /// [`Arm::at_limits_on`]) when `at_limit`. A network-alone answer's `theta` is this candidate; a refined one started from
     /// it or from `start`.
     pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
         let theta: [f32; DOF] = std::array::from_fn(|j| hyps[self.head * DOF + j]);

@@ -891,8 +891,9 @@ impl Solution {
     /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored, folded,
     /// asked again) with its joints within 0.04 rad of a joint limit put at it, and where that
     /// is one joint the other two re-closed on the goal: the network keeps its joints a margin
-    /// inside their limits, so at the edge of the workspace they leave it misses by a few cm. `solveNear` and `solvePath` try these without
-    /// refinement where the other candidates miss or jump.
+    /// inside their limits, so at the edge of the workspace they leave it misses by a few cm.
+    /// `solveNear` and `solvePath` try these without refinement where the other candidates miss
+    /// or jump.
     #[wasm_bindgen(getter, js_name = atLimit)]
     pub fn at_limit(&self) -> bool {
         self.inner.at_limit.is_some()
