@@ -46,8 +46,8 @@ pub use metrics::{quantile, Outcome, Summary, Violations};
 pub use model::{Architecture, BaseAngle, Mlp};
 pub use obstacle::{collides, Circle, Obstacle};
 pub use path::{
-    nearest_pose, sample_path, solve_near, solve_path, PathStep, JUMP_RAD, MAX_WAYPOINTS,
-    NEAREST_POSE_STEPS, REACH_M,
+    nearest_pose, sample_path, solve_drag, solve_near, solve_path, PathStep, JUMP_RAD,
+    MAX_WAYPOINTS, NEAREST_POSE_STEPS, REACH_M, SWING_RAD,
 };
 pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slopes};
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};

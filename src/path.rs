@@ -42,6 +42,10 @@ pub const JUMP_RAD: f32 = 0.5;
 /// path that still jumps: every candidate, its two folds, and each of those put at a limit).
 pub const MAX_WAYPOINTS: usize = 20_000;
 
+/// The most any joint turns in one frame of a drag's swing to another branch ([`solve_drag`]),
+/// radians: a 2 rad change of branch takes 20 frames, a third of a second at 60 frames a second.
+pub const SWING_RAD: f32 = 0.1;
+
 /// Without refinement, a candidate counts as feasible within this end-effector error (metres).
 pub const REACH_M: f32 = 0.01;
 
@@ -390,6 +394,69 @@ fn nearest_refined(
             Ok(solver.refined_solution(&r, problem))
         }
     }
+}
+
+/// [`solve_near`] for a drag, where the arm must move continuously: where `solve_near`'s answer
+/// is a jump (more than [`JUMP_RAD`] from `previous`: the branch the arm is on ends, or the
+/// candidates offer nothing nearer), the arm swings toward it instead, every joint a share of
+/// its way round so that none turns more than [`SWING_RAD`] ([`Pick::Swing`]; the other labels
+/// name the answer it swings to). Called again from there, frame after frame, it arrives in
+/// `change / SWING_RAD` frames, the hand off the goal on the way. A joint with limits swings
+/// within them (not the short way round, which could leave them); a swing that would run into a
+/// violation the previous pose does not have is not taken, and the jump stands.
+///
+/// Returns the answer and, while swinging, the change still to go to the answer it swings to.
+///
+/// ```
+/// use ldl_ik::{joint_change, solve_drag, Solver, SWING_RAD};
+/// let solver = Solver::from_bytes(include_bytes!("../www/models/ours/p-jl.safetensors"), None)?;
+/// let problem = solver.task().problem(glam::Vec2::new(-1.2, 0.4), &[])?;
+/// let previous = [0.3, 0.2, 0.1]; // far from every pose that reaches the goal
+/// let (step, to_go) = solve_drag(&solver, &problem, &previous, None)?;
+/// assert!(to_go.is_some() && joint_change(&previous, &step.theta) <= SWING_RAD + 1e-6);
+/// # Ok::<(), ldl_ik::Error>(())
+/// ```
+pub fn solve_drag(
+    solver: &Solver,
+    problem: &Problem,
+    previous: &[f32; DOF],
+    refine_with: Option<&RefineOptions>,
+) -> Result<(Solution, Option<f32>)> {
+    let near = solve_near(solver, problem, previous, refine_with)?;
+    if joint_change(previous, &near.theta) <= JUMP_RAD {
+        return Ok((near, None));
+    }
+    let limited = solver.task().joint_limit().is_some();
+    let way: [f32; DOF] = std::array::from_fn(|j| {
+        let d = near.theta[j] - previous[j];
+        if limited {
+            d
+        } else {
+            wrap_angle(d)
+        }
+    });
+    let longest = way.iter().fold(0.0f32, |m, d| m.max(d.abs()));
+    let share = SWING_RAD / longest;
+    let theta: [f32; DOF] = std::array::from_fn(|j| previous[j] + share * way[j]);
+    // The answer's labels (head, mirror, fold, …) stay: they name where the arm swings to.
+    let scored = solver.solution(theta, problem, near.head);
+    let step = Solution {
+        pick: Pick::Swing,
+        theta,
+        points: scored.points,
+        outcome: scored.outcome,
+        ..near
+    };
+    let was_free = solver
+        .solution(*previous, problem, 0)
+        .outcome
+        .violations
+        .none();
+    if was_free && !step.outcome.violations.none() {
+        return Ok((near, None));
+    }
+    let to_go = joint_change(&theta, &near.theta);
+    Ok((step, Some(to_go)))
 }
 
 /// Solves a path of waypoints with one batched forward pass and dynamic programming over the

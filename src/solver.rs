@@ -87,17 +87,22 @@ pub enum Pick {
     Nearest,
     /// The path's dynamic programme ([`solve_path`](crate::solve_path)).
     Path,
+    /// A drag's swing to another branch ([`solve_drag`](crate::solve_drag)): the previous pose
+    /// moved part of the way to the answer [`solve_near`](crate::solve_near) picked, which was
+    /// a jump away; the other labels name that answer.
+    Swing,
     /// No pick: angles the caller gave, scored ([`Solver::solution`]).
     Given,
 }
 
 impl Pick {
-    /// One word: `best`, `nearest`, `path` or `given`.
+    /// One word: `best`, `nearest`, `path`, `swing` or `given`.
     pub fn name(self) -> &'static str {
         match self {
             Pick::Best => "best",
             Pick::Nearest => "nearest",
             Pick::Path => "path",
+            Pick::Swing => "swing",
             Pick::Given => "given",
         }
     }

@@ -225,27 +225,24 @@ impl Solver {
         previous: &[f32],
         refine: bool,
     ) -> Result<Solution, JsError> {
-        let problem = self.problem(goal_x, goal_y, obstacles)?;
-        let previous: [f32; DOF] = previous.try_into().map_err(|_| {
-            js(Error::BadLength {
-                what: "previous pose",
-                expected: DOF.to_string(),
-                found: previous.len(),
-            })
-        })?;
-        let options = refine.then(RefineOptions::default);
-        let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?;
-        let change = crate::arm::joint_change(&previous, &s.theta);
-        // Only a jump pays for the witness's scan.
-        let witness = (change > path::JUMP_RAD).then(|| {
-            let (task, arm) = (self.inner.task(), self.inner.arm());
-            path::nearest_pose(task, arm, &problem, &previous).map(|(d, _)| d)
-        });
-        Ok(Solution {
-            change: Some(change),
-            witness,
-            ..Solution::new(s, self.inner.task(), &problem)
-        })
+        self.solved_from((goal_x, goal_y), obstacles, previous, refine, false)
+    }
+
+    /// `solveNear` for a drag, where the arm moves continuously (the core's `solve_drag`):
+    /// where `solveNear`'s answer is a jump away, the arm swings toward it instead, no joint
+    /// more than `swingRad` a call (`pick` `swing`, `swing` the change still to go; the other
+    /// labels name the answer it swings to). A drag calls this with the last frame's pose, frame
+    /// after frame, until `swing` is `undefined`.
+    #[wasm_bindgen(js_name = solveDrag)]
+    pub fn solve_drag(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+        previous: &[f32],
+        refine: bool,
+    ) -> Result<Solution, JsError> {
+        self.solved_from((goal_x, goal_y), obstacles, previous, refine, true)
     }
 
     /// The per-goal path without allocation: solves like `solve` (or `solveRefined` with
@@ -545,6 +542,46 @@ impl Solver {
 }
 
 impl Solver {
+    /// `solveNear`, or `solveDrag` with `drag`, from `previous` (3 angles): the answer with its
+    /// change from it and, where the answer (or the one it swings to) was a jump, the
+    /// [`path::nearest_pose`] witness.
+    fn solved_from(
+        &self,
+        (goal_x, goal_y): (f32, f32),
+        obstacles: &[f32],
+        previous: &[f32],
+        refine: bool,
+        drag: bool,
+    ) -> Result<Solution, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let previous: [f32; DOF] = previous.try_into().map_err(|_| {
+            js(Error::BadLength {
+                what: "previous pose",
+                expected: DOF.to_string(),
+                found: previous.len(),
+            })
+        })?;
+        let options = refine.then(RefineOptions::default);
+        let (s, to_go) = if drag {
+            path::solve_drag(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?
+        } else {
+            let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref());
+            (s.map_err(js)?, None)
+        };
+        let change = crate::arm::joint_change(&previous, &s.theta);
+        // Only a jump pays for the witness's scan.
+        let witness = (change > path::JUMP_RAD || to_go.is_some()).then(|| {
+            let (task, arm) = (self.inner.task(), self.inner.arm());
+            path::nearest_pose(task, arm, &problem, &previous).map(|(d, _)| d)
+        });
+        Ok(Solution {
+            change: Some(change),
+            witness,
+            swing: to_go,
+            ..Solution::new(s, self.inner.task(), &problem)
+        })
+    }
+
     /// The checked problem for a goal and JS obstacle triples.
     fn problem(&self, goal_x: f32, goal_y: f32, obstacles: &[f32]) -> Result<Problem, JsError> {
         let dynamic = self.dynamic(obstacles)?;
@@ -671,6 +708,8 @@ pub struct Solution {
     witness: Option<Option<f32>>,
     /// How far the goal the network was asked ([`CoreSolution::aim`]) is from the problem's.
     aim_offset: Option<f32>,
+    /// After a `solveDrag` that swings, the change still to go to the answer it swings to.
+    swing: Option<f32>,
 }
 
 impl Solution {
@@ -702,6 +741,7 @@ impl Solution {
             circles,
             change: None,
             witness: None,
+            swing: None,
             aim_offset: inner.aim.map(|aim| (aim - problem.goal).length()),
         }
     }
@@ -820,7 +860,8 @@ impl Solution {
 
     /// How the answer was picked: `best` (the lowest error + violation score: `solve`,
     /// `solveRefined`, and `solveNear` when nothing is feasible), `nearest` (`solveNear`: the
-    /// feasible candidate nearest the previous pose), `path` or `given` (`pose`).
+    /// feasible candidate nearest the previous pose), `swing` (`solveDrag` on its way to
+    /// another branch), `path` or `given` (`pose`).
     #[wasm_bindgen(getter)]
     pub fn pick(&self) -> String {
         self.inner.pick.name().to_owned()
@@ -833,6 +874,13 @@ impl Solution {
     #[wasm_bindgen(getter)]
     pub fn change(&self) -> Option<f32> {
         self.change
+    }
+
+    /// After `solveDrag`, while the arm swings to another branch (`pick` `swing`), the change
+    /// (radians, like `change`) still to go to the answer it swings to; `undefined` otherwise.
+    #[wasm_bindgen(getter)]
+    pub fn swing(&self) -> Option<f32> {
+        self.swing
     }
 
     /// After `solveNear`, whether `change` is above `jumpRad` (the arm jumped); `false` after
@@ -1016,6 +1064,12 @@ pub fn dof() -> usize {
 #[wasm_bindgen(js_name = jumpRad)]
 pub fn jump_rad() -> f32 {
     path::JUMP_RAD
+}
+
+/// The most any joint turns in one `solveDrag` call that swings ([`path::SWING_RAD`]).
+#[wasm_bindgen(js_name = swingRad)]
+pub fn swing_rad() -> f32 {
+    path::SWING_RAD
 }
 
 /// Signed clearance (metres) between the capsule of radius `link_radius` around the segment

@@ -6,9 +6,9 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::{
-    aimable, encode, joint_change, mirrored, nearest_pose, reaim_head, sample_path, solve_near,
-    solve_path, Arm, Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver, Start, TaskId,
-    DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M,
+    aimable, encode, joint_change, mirrored, nearest_pose, reaim_head, sample_path, solve_drag,
+    solve_near, solve_path, Arm, Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver,
+    Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M, SWING_RAD,
 };
 
 #[macro_use]
@@ -223,22 +223,26 @@ fn solving_near_a_pose_stays_on_its_branch() {
 /// These are each drag's poses at steps 21 and 22: from step 21 the branch goes on, from step
 /// 22 no feasible pose of the arm ([`nearest_pose`], the witness the page's row quotes) is
 /// within a jump, so no choice made frame by frame could have avoided the flip.
+/// Step `k` of the browser test's 60-step circle drag on `p-jl-4d`, with its first obstacle
+/// where that test had `moved` it.
+fn drag_circle(task: &ldl_ik::Task, k: usize, moved: (f32, f32)) -> ldl_ik::Problem {
+    let obstacles = [
+        (moved.0, moved.1, 0.42),
+        (-0.6, 1.45, 0.4),
+        (-1.25, -0.7, 0.4),
+        (0.35, -1.45, 0.4),
+    ]
+    .map(|(x, y, r)| ldl_ik::Circle::try_new(glam::Vec2::new(x, y), r).unwrap());
+    let a = std::f32::consts::TAU * k as f32 / 60.0;
+    task.problem(glam::Vec2::new(0.9 + a.cos(), 0.9 + a.sin()), &obstacles)
+        .unwrap()
+}
+
 #[test]
 fn a_branch_can_end_where_a_drag_must_flip() {
     let task = TaskId::PJl4d.task();
     let arm = Arm::default();
-    let on_circle = |k: usize, moved: (f32, f32)| {
-        let obstacles = [
-            (moved.0, moved.1, 0.42),
-            (-0.6, 1.45, 0.4),
-            (-1.25, -0.7, 0.4),
-            (0.35, -1.45, 0.4),
-        ]
-        .map(|(x, y, r)| ldl_ik::Circle::try_new(glam::Vec2::new(x, y), r).unwrap());
-        let a = std::f32::consts::TAU * k as f32 / 60.0;
-        task.problem(glam::Vec2::new(0.9 + a.cos(), 0.9 + a.sin()), &obstacles)
-            .unwrap()
-    };
+    let on_circle = |k: usize, moved: (f32, f32)| drag_circle(&task, k, moved);
     for (drag, moved, step21, step22) in [
         (
             "refined, longer-trained model",
@@ -290,6 +294,60 @@ fn a_branch_can_end_where_a_drag_must_flip() {
 /// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
 /// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
 /// 5146 (solved again over refined candidates with the poses at the joint limits).
+/// The page's circle drag through the branch end above, the arm swinging to the other branch
+/// ([`solve_drag`]) where [`solve_near`] would jump: no step above [`SWING_RAD`] while it swings,
+/// every swing free of violations, and the hand back on the goal once it arrives.
+#[test]
+fn a_drag_swings_where_its_branch_ends() {
+    let solver = ours(TaskId::PJl4d);
+    let task = solver.task();
+    let on_circle = |k: usize| drag_circle(task, k, (-0.356, -1.706));
+    let refined = RefineOptions::default();
+    for refine in [None, Some(&refined)] {
+        // The network alone's pose at step 22 of the page's drag, on the branch that ends at
+        // 23; two frames a step, as the browser test's drag runs.
+        let mut pose = [2.0542, -0.1871, -2.0623];
+        let (mut swung, mut largest, mut missed) = (0, 0.0f32, 0.0f32);
+        for k in 23..=60 {
+            let problem = on_circle(k);
+            for _ in 0..2 {
+                let (s, to_go) = solve_drag(&solver, &problem, &pose, refine).unwrap();
+                let change = joint_change(&pose, &s.theta);
+                largest = largest.max(change);
+                match to_go {
+                    Some(left) => {
+                        swung += 1;
+                        missed = missed.max(s.outcome.error_m);
+                        assert!(change <= SWING_RAD + 1e-5, "step {k}: swung {change} rad");
+                        assert!(left > 0.0 && s.pick == Pick::Swing);
+                        assert!(s.outcome.violations.none(), "step {k}: the swing violates");
+                    }
+                    None => {
+                        assert!(change <= JUMP_RAD, "step {k}: jumped {change} rad");
+                        assert_eq!(s, solve_near(&solver, &problem, &pose, refine).unwrap());
+                    }
+                }
+                pose = s.theta;
+            }
+        }
+        report!(
+            "drag swung (refine {}): steps 23-60, {swung} of 76 frames swinging, largest frame {largest:.3} rad, the hand up to {:.1} cm off the goal on the way",
+            refine.is_some(),
+            missed * 100.0
+        );
+        assert!(
+            swung > 0,
+            "the branch ends at step 23, so the drag swings there"
+        );
+        let end = solve_near(&solver, &on_circle(60), &pose, refine).unwrap();
+        assert!(
+            end.outcome.success(0.01),
+            "the swing arrived: {:?}",
+            end.outcome
+        );
+    }
+}
+
 #[test]
 fn paths_that_ride_a_joint_limit_leave_no_jump() {
     for (id, seed, again) in [

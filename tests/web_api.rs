@@ -11,7 +11,7 @@ use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use js_sys::{Array, Float32Array, Object, Uint8Array};
 use ldl_ik::web::{
-    input_dim, jump_rad, max_rows, segment_clearance_js, Solution, Solver, MAX_ROWS,
+    input_dim, jump_rad, max_rows, segment_clearance_js, swing_rad, Solution, Solver, MAX_ROWS,
 };
 use ldl_ik::{decode, Arm, Constraints, Problem, TaskId, DOF, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
@@ -287,7 +287,7 @@ fn constraint_names_label_every_multiplier() {
 
 #[test]
 fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
-    let (mut aimed, mut limited, mut witnessed) = (0, 0, 0);
+    let (mut aimed, mut limited, mut witnessed, mut swung) = (0, 0, 0, 0);
     for task in TaskId::ALL {
         let s = solver(task);
         let core = ldl_ik::Solver::from_bytes(case_of(task).1, None).unwrap();
@@ -351,6 +351,30 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
                     "{task}"
                 );
             }
+            // solveDrag from there is the core's solve_drag: the same step, and while it swings
+            // (`swing`, the change to go) no joint turns more than swingRad; where the answer
+            // does not jump, it is solveNear's.
+            let dragged = s.solve_drag(x, y, &triples, &opposite, false).unwrap();
+            let (step, to_go) =
+                ldl_ik::solve_drag(&core, &i.problem, &pose(&opposite), None).unwrap();
+            assert_eq!(pose(&dragged.theta()), step.theta, "{task}");
+            assert_eq!(
+                (dragged.swing(), dragged.pick()),
+                (to_go, step.pick.name().to_owned()),
+                "{task}"
+            );
+            match to_go {
+                Some(_) => {
+                    assert!(dragged.change().unwrap() <= swing_rad() + 1e-5, "{task}");
+                    assert_eq!(
+                        (dragged.pick(), dragged.jumped()),
+                        ("swing".to_owned(), false)
+                    );
+                    assert_eq!(dragged.nearest_pose_change(), witness.flatten(), "{task}");
+                    swung += 1;
+                }
+                None => assert_eq!(dragged.theta(), far.theta(), "{task}"),
+            }
             // Where the core re-aimed the answer's head, the offset is its aim's from the goal.
             let from = ldl_ik::solve_near(&core, &i.problem, &pose(&opposite), None).unwrap();
             let offset = from.aim.map(|aim| (aim - i.problem.goal).length());
@@ -373,7 +397,11 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             assert!(start.ends_with(&(index + 1).to_string()), "{task}: {start}");
         }
     }
-    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed, {limited} put at a joint limit, {witnessed} jumps with a witness pose");
+    report!("wasm solveNear from the opposite pose: {aimed} answers re-aimed, {limited} put at a joint limit, {witnessed} jumps with a witness pose; solveDrag swung on {swung}");
+    assert!(
+        swung > 0,
+        "no solveDrag swung: the swing checks above never ran"
+    );
     assert!(
         witnessed > 0,
         "no jump carried a witness: the checks above compared None"

@@ -80,6 +80,8 @@ export class IkDemo extends Base {
     this.timer = 0;
     this.said = '';
     this.work = [];
+    this.moves = [];
+    this.movesSeen = 0;
     this.notices = {}; // source ('attributes', 'url', 'heat') -> text
     this.heatImage = null;
     this.heat = new HeatMap(
@@ -470,6 +472,15 @@ export class IkDemo extends Base {
     return this.refining && this.ui.steps.toggle.checked;
   }
 
+  /**
+   * The arm's move (radians, the core's `change`) of each frame solved from the last pose since
+   * frame `since` of them (as far back as kept), and how many there have been; a test hook.
+   */
+  frameMoves(since = 0) {
+    const first = this.movesSeen - this.moves.length;
+    return { seen: this.movesSeen, moves: this.moves.slice(Math.max(0, since - first)) };
+  }
+
   /** Milliseconds of work (solve + draw) of each recent frame; a test hook. */
   frameTimes() {
     return [...this.work];
@@ -521,7 +532,14 @@ export class IkDemo extends Base {
         const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
         const last = this.lastModels === models ? this : {};
         const carried = stepping ? { netSol: last.netSol, ghostSol: last.ghostSol } : last;
-        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, carried));
+        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, carried, !!scene.drag));
+        if (this.sol.change !== undefined) {
+          this.moves.push(this.sol.change);
+          this.movesSeen += 1;
+        }
+        if (this.moves.length > WORK_KEPT) this.moves.splice(0, WORK_KEPT / 2);
+        // An arm on its way to another branch goes on over the next frames (`solveDrag`).
+        if ([this.sol, this.netSol, this.ghostSol].some((s) => s?.swing !== undefined)) this.schedule();
         this.lastModels = models;
       }
       // Step by step (refining, not in path mode): the same refinement from scratch, every iterate.

@@ -52,11 +52,13 @@ const client = (page, sel, x, y) => page.evaluate(([sel, x, y]) => document.quer
 const frames = (page, n = 2) =>
   page.evaluate((n) => new Promise((r) => { const f = (k) => (k ? requestAnimationFrame(() => f(k - 1)) : r()); f(n); }), n);
 
+/** A mouse drag from `from` to `to`; it ends where every arm that swings to another branch has arrived. */
 async function drag(page, from, to, steps = 25) {
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
   await page.mouse.move(to.x, to.y, { steps });
   await page.mouse.up();
+  await page.waitForFunction(() => !document.querySelector('[data-swing]'), null, { timeout: 10000 });
   await frames(page);
 }
 
@@ -214,7 +216,10 @@ async function demo(browser, url) {
   }
 
   // 3b. Continuity: drag the target around a 2 m circle in 60 steps; the arm must not flip
-  // between solution branches (a joint moving more than 0.5 rad in one step), refine off and on.
+  // between solution branches (a joint moving more than 0.5 rad from one frame to the next),
+  // refine off and on. Where its branch ends it swings to another over several frames.
+  const moves = (since) => page.evaluate((since) => document.querySelector('ik-demo').frameMoves(since), since);
+  const swingRad = await page.evaluate(async () => (await import('./pkg/ldl_ik.js')).swingRad());
   for (const refine of [false, true]) {
     await setRefine(page, refine);
     const centre = [0.9, 0.9];
@@ -224,51 +229,61 @@ async function demo(browser, url) {
     const start = await client(page, EL, ...at(0));
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
+    const { seen: first } = await moves(0);
     let prev = (await data(page, EL)).theta.split(',').map(Number);
-    let flips = 0;
     let largest = 0;
-    let nearest = 0;
+    let picked = 0;
     let untrue = 0;
     let unsaid = 0;
-    let ended = 0;
+    let swung = 0;
     let largestSaid = '';
+    let seen = first;
     for (let k = 1; k <= 60; k += 1) {
       const c = await client(page, EL, ...at(k));
       await page.mouse.move(c.x, c.y);
       await frames(page);
       const d = await data(page, EL);
+      const ran = (await moves(seen)).seen - seen;
+      seen += ran;
       const theta = d.theta.split(',').map(Number);
-      // The hypothesis row says how the arm was picked: nearest the last pose while dragging.
+      // The hypothesis row says how the arm was picked: nearest the last pose while dragging,
+      // or on its way to another branch where that was a jump away.
       const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
-      nearest += d.pick === 'nearest' ? 1 : 0;
-      const says = headText.includes('nearest the last pose') ? 'nearest' : headText.includes('lowest error') ? 'best' : '?';
+      picked += d.pick === 'nearest' || d.pick === 'swing' ? 1 : 0;
+      swung += d.swing !== undefined ? 1 : 0;
+      const says = headText.includes('the arm swings to it') ? 'swing' : headText.includes('nearest the last pose') ? 'nearest' : headText.includes('lowest error') ? 'best' : '?';
       untrue += says === (refine ? d.networkPick : d.pick) ? 0 : 1; // the row names the network's pick
+      untrue += d.swing === undefined || headText.includes(`${Number(d.swing).toFixed(2)} rad to go`) ? 0 : 1;
       const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
       if (change > largest) [largest, largestSaid] = [change, headText];
-      flips += change > 0.5 ? 1 : 0;
-      // Whose a flip was: the goal's where the core's witness finds no pose of the arm within
-      // 0.5 rad of the last one (the branch ends; any choice made frame by frame flips there).
-      ended += change > 0.5 && d.branchEnded === 'true' && headText.includes('the branch ends here') ? 1 : 0;
-      // The page says how far its arm moved, and says so in words where that is a jump.
+      // The page says how far its arm moved since the last frame, and says so in words where
+      // that is a jump; here one frame ran since the last step, so that is this step's move.
       const said = Number(d.change);
-      unsaid += Math.abs(said - change) < 1e-3 && headText.includes('the arm jumped') === said > 0.5 ? 0 : 1;
+      if (ran === 1) unsaid += Math.abs(said - change) < 1e-3 && headText.includes('the arm jumped') === said > 0.5 ? 0 : 1;
       prev = theta;
     }
     await page.mouse.up();
+    // Let go mid-swing, the arm goes on to the branch it swings to, and there reaches the goal.
+    const arrived = await eventually(page, () => document.querySelector('ik-demo').dataset.swing === undefined);
+    const end = await data(page, EL);
+    const { moves: all } = await moves(first);
+    const flips = all.filter((m) => m > 0.5).length;
+    const largestFrame = Math.max(...all);
     // Once the drag rests, the solve-time row times what its frames ran: solveNear from the pose.
     const timeRow = () => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent;
     const timedNear = await eventually(page, () => /µs per solve \(.*from the last pose\)/.test(document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent));
     check(timedNear, `the solve-time row times the drag's solve, from the last pose: "${await page.evaluate(timeRow)}"`);
-    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad (${flips - ended} where a pose of the arm within 0.5 rad reached the goal, ${ended} where none did), largest step ${largest.toFixed(3)} rad; ${nearest} of 60 frames picked nearest the last pose; the row there: "${largestSaid}"`);
-    check(nearest >= 50, `while dragging the arm is the feasible pose nearest the last one (${nearest} of 60 frames)`);
-    check(untrue === 0, `the hypothesis row says how each frame's arm was picked (${untrue} of 60 frames say otherwise)`);
-    check(unsaid === 0, `data-change is the arm's move from the last frame, and the hypothesis row says where it jumped (${unsaid} of 60 frames say otherwise)`);
-    // Refined, no flip at all. The network alone starts this drag on a branch that ends at
-    // step 23 (the base joint at its limit; tests/path.rs, a_branch_can_end_where_a_drag_must_flip):
-    // it may flip only there, where no pose of the arm could go on, never where one could (the
-    // issue measured 35 flips of 60 before continuity).
-    if (refine) check(flips === 0, `refined, the arm follows the circle without flipping branch: ${flips} flips`);
-    else check(flips - ended === 0 && flips <= 1, `network alone, the arm flips only where its branch ends: ${flips} flips, ${flips - ended} where a pose within 0.5 rad reached the goal (35 flips without continuity)`);
+    console.log(`continuity: 60-step circle drag (2 m across) on p-jl-4d, refine ${refine ? 'on' : 'off'}: ${flips} flips > 0.5 rad in ${all.length} frames (largest frame ${largestFrame.toFixed(3)} rad, largest step ${largest.toFixed(3)} rad); ${swung} of 60 steps swinging to another branch; the row at the largest step: "${largestSaid}"`);
+    check(picked >= 50, `while dragging the arm is the feasible pose nearest the last one, or on its way to another (${picked} of 60 frames)`);
+    check(untrue === 0, `the hypothesis row says how each frame's arm was picked, and how far a swing has to go (${untrue} of 60 frames say otherwise)`);
+    check(unsaid === 0, `data-change is the arm's move from the last frame, and the hypothesis row says where it jumped (${unsaid} frames say otherwise)`);
+    // No frame moves a joint more than a jump, refined or not (the issue measured 35 flips of
+    // 60 before continuity; the network alone then flipped once where its branch ends, at step
+    // 23, tests/path.rs a_drag_swings_where_its_branch_ends): a swing turns each joint at most
+    // swingRad a frame.
+    check(flips === 0, `the arm follows the circle without flipping branch: ${flips} flips in ${all.length} frames`);
+    check(largestFrame <= 0.5, `no frame moved a joint more than 0.5 rad (largest ${largestFrame.toFixed(3)}; a swing moves at most ${swingRad.toFixed(2)})`);
+    check(arrived && Number(end.error) < 0.01, `let go, the arm ends its swing on the goal: error ${(Number(end.error) * 100).toFixed(2)} cm`);
   }
   await setRefine(page, false);
   {

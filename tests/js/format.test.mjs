@@ -71,6 +71,14 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   assert.equal(hypothesisText(0, 4, 'the previous pose', 'nearest'), '1 of 4 (the feasible one nearest the last pose); refined from the previous pose');
   assert.equal(hypothesisText(1, 4, undefined, 'best', false), '2 of 4 (the one with the lowest error + violation score)');
   assert.equal(hypothesisText(1, 4, undefined, 'given'), '2 of 4', 'no pick: no reason claimed');
+  // On its way to another branch (solveDrag), the row names where the arm swings to and how far it has to go.
+  assert.equal(
+    hypothesisText(2, 8, undefined, 'swing', true, { swing: 1.834, nearest: 2.13, ended: true }),
+    '3 of 8, mirrored (the arm swings to it, a jump from the last pose); 1.83 rad to go; the branch ends here: the nearest pose of the arm that reaches the goal is 2.13 rad away',
+  );
+  for (const bad of [NaN, -1, Infinity, '1.2', null]) {
+    assert.equal(hypothesisText(0, 8, undefined, 'swing', false, { swing: bad }), '1 of 8 (the arm swings to it, a jump from the last pose); on its way', String(bad));
+  }
   assert.equal(
     hypothesisText(2, 4, undefined, 'nearest', false, { rad: 2.097, pick: 'nearest' }),
     '3 of 4 (the feasible one nearest the last pose); the arm jumped 2.10 rad: no feasible candidate was nearer the last pose',

@@ -70,6 +70,7 @@ const PICKED = {
   best: 'the one with the lowest error + violation score',
   nearest: 'the feasible one nearest the last pose',
   path: 'chosen along the path',
+  swing: 'the arm swings to it, a jump from the last pose',
 };
 
 /**
@@ -78,8 +79,9 @@ const PICKED = {
  * `pick` how the core picked it (`Solution.pick`: best score, or nearest the last pose during a
  * drag) and `mirror` whether the network alone's answer is that hypothesis's mirrored pose.
  * `jump`: where the arm shown jumped from the last pose (the core's `Solution.jumped`), `{ rad,
- * pick, nearest, ended }` (its `change`, `pick`, `nearestPoseChange` and `branchEnded`), else
- * null; the row then says so, and why: whose the jump was, the network's (a pose of the arm
+ * pick, nearest, ended }` (its `change`, `pick`, `nearestPoseChange` and `branchEnded`); where
+ * it swings to another branch instead (`solveDrag`), `{ swing, nearest, ended }` (`swing`: the
+ * radians still to go); else null. The row then says so, and why: whose the jump was, the network's (a pose of the arm
  * `nearest` radians from the last one reaches the goal) or the goal's (`ended`: none is within
  * a jump, the branch ends there; any choice made frame by frame jumps). `fold`: the
  * core's `Solution.fold`, `inner` or `outer` when the answer is that pose with two links folded
@@ -98,6 +100,10 @@ export function hypothesisText(head, heads, start, pick = 'best', mirror = false
   const chosen = why ? `${which} (${why})` : which;
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;
   if (jump === null) return from;
+  if (jump.swing !== undefined) {
+    const left = Number.isFinite(jump.swing) && jump.swing >= 0 ? `${jump.swing.toFixed(2)} rad to go` : 'on its way';
+    return `${from}; ${left}${witnessText(jump.nearest, jump.ended)}`;
+  }
   const cause = jump.pick === 'nearest' ? 'no feasible candidate was nearer the last pose' : 'no candidate was feasible';
   return `${from}; the arm jumped ${jump.rad.toFixed(2)} rad: ${cause}${witnessText(jump.nearest, jump.ended)}`;
 }

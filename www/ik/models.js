@@ -79,13 +79,17 @@ export function loadModel(url, task, { packed = false, wasmUrl } = {}) {
   return cache.get(key);
 }
 
-/** One solve as plain values; the wasm Solution is freed at once. */
-export function solveWith(solver, goal, obstacles, refined, previous = null) {
-  // With a previous pose (the last frame's, same model), the core takes the feasible answer
-  // nearest to it, so a drag does not flip between solution branches (elbow up / down).
-  const s = previous
-    ? solver.solveNear(goal[0], goal[1], obstacles, previous, refined)
-    : refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
+/**
+ * One solve as plain values; the wasm Solution is freed at once. With a previous pose (the
+ * last frame's, same model) the core takes the feasible answer nearest to it, so the arm does
+ * not flip between solution branches (elbow up / down); `drag`ging, where that answer is a jump
+ * away the arm swings to it over the next frames instead (`solveDrag`, `swing` set until it
+ * arrives).
+ */
+export function solveWith(solver, goal, obstacles, refined, previous = null, drag = false) {
+  const s = !previous
+    ? refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles)
+    : drag ? solver.solveDrag(goal[0], goal[1], obstacles, previous, refined) : solver.solveNear(goal[0], goal[1], obstacles, previous, refined);
   return plainSolution(s);
 }
 
@@ -114,6 +118,7 @@ export function plainSolution(s, head = s.head) {
     jumped: s.jumped,
     nearestPoseChange: s.nearestPoseChange,
     branchEnded: s.branchEnded,
+    swing: s.swing,
   };
   s.free();
   return out;
@@ -124,11 +129,14 @@ export function plainSolution(s, head = s.head) {
  * refining) and `ghostSol` (the compared model's network, if any). `sol.head` is the network's
  * hypothesis, `sol.start` (refined only) the refinement's start in the core's words. `last` is
  * the previous frame's `{ sol, netSol, ghostSol }` for the same models (or `{}`): each arm then
- * moves to the feasible pose nearest to where it was.
+ * moves to the feasible pose nearest to where it was, and with `dragging` (a pointer holds the
+ * target or an obstacle) swings there where that is a jump away.
  */
-export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}) {
-  const sol = solveWith(solver, goal, obstacles, refining, last.sol?.theta);
-  const netSol = refining ? solveWith(solver, goal, obstacles, false, last.netSol?.theta) : null;
-  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta) : null;
+export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}, dragging = false) {
+  // Each arm swings while a drag goes on, and on to the end of a swing it began.
+  const drag = (s) => dragging || s?.swing !== undefined;
+  const sol = solveWith(solver, goal, obstacles, refining, last.sol?.theta, drag(last.sol));
+  const netSol = refining ? solveWith(solver, goal, obstacles, false, last.netSol?.theta, drag(last.netSol)) : null;
+  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta, drag(last.ghostSol)) : null;
   return { sol, netSol, ghostSol };
 }

@@ -44,9 +44,13 @@ export function renderFrame(ui, f) {
   ui.hint.hidden = !f.compactAlone;
   ui.r.time.textContent = timeText(f.timed, !!netSol);
   // The hypothesis is the network's (netSol), not the refinement's start index.
-  ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(f.heads, !!netSol, !!sol.jumped)));
+  const swinging = sol.swing !== undefined;
+  ui.headRows.forEach((e) => (e.hidden = !hypothesisShown(f.heads, !!netSol, !!sol.jumped || swinging)));
   const network = netSol ?? sol;
-  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, sol.jumped ? { rad: sol.change, pick: sol.pick, nearest: sol.nearestPoseChange, ended: sol.branchEnded } : null, network.fold, network.aimOffset, network.atLimit);
+  const moved = swinging
+    ? { swing: sol.swing, nearest: sol.nearestPoseChange, ended: sol.branchEnded }
+    : sol.jumped ? { rad: sol.change, pick: sol.pick, nearest: sol.nearestPoseChange, ended: sol.branchEnded } : null;
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, moved, network.fold, network.aimOffset, network.atLimit);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
@@ -101,6 +105,8 @@ export function writeHooks(d, { sol, netSol, ghostSol, scene, timed }) {
   else delete d.change;
   if (sol.branchEnded !== undefined) d.branchEnded = String(sol.branchEnded);
   else delete d.branchEnded;
+  if (sol.swing !== undefined) d.swing = sol.swing.toFixed(4);
+  else delete d.swing;
   if (netSol) {
     d.start = String(sol.start);
     d.networkEeX = netSol.points[4].toFixed(4);
