@@ -4,6 +4,7 @@ use candle_core::{Device, Tensor};
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
+use crate::obstacle::Circle;
 use crate::Result;
 
 /// Number of joints (and links) of the arm.
@@ -285,6 +286,56 @@ impl Arm {
         })
     }
 
+    /// `theta` with its base joint turned the least way round that puts p1, the first joint,
+    /// `clear` metres outside `circle`, and the other two joints re-closed on `goal` by the
+    /// closed-form two-link solution ([`Arm::with_joint_at`]), the bend nearer `theta`: a pose
+    /// the network meant on its branch, where its first joint ended up inside an obstacle. p1
+    /// moves on a circle of radius `lengths[0]` about the base, so the base angles that put it
+    /// inside are one arc, and turning to the nearer end of that arc is the least turn that
+    /// gets it out. `None` where p1 is already `clear` outside, where no base angle gets it
+    /// out (the circle covers all of p1's circle), or where the goal is beyond the other two
+    /// links' reach from there.
+    ///
+    /// ```
+    /// use glam::Vec2;
+    /// let arm = ldl_ik::Arm::default();
+    /// let circle = ldl_ik::Circle::try_new(Vec2::new(0.0, 1.1), 0.3).unwrap();
+    /// let inside = [1.5, -0.6, -0.4]; // p1 at (0.07, 1.0), inside the circle
+    /// let goal = arm.end_effector(&inside);
+    /// let pose = arm.turned_clear(&inside, &circle, 0.001, goal).unwrap();
+    /// assert!(circle.clearance(arm.joint_positions(&pose)[0]) >= 0.0009);
+    /// assert!((arm.end_effector(&pose) - goal).length() < 1e-4);
+    /// assert_eq!(arm.turned_clear(&pose, &circle, 0.0, goal), None); // out already
+    /// ```
+    pub fn turned_clear(
+        &self,
+        theta: &[f32; DOF],
+        circle: &Circle,
+        clear: f32,
+        goal: Vec2,
+    ) -> Option<[f32; DOF]> {
+        let (l0, c, radius) = (self.lengths[0], circle.center, circle.radius + clear);
+        if (self.joint_positions(theta)[0] - c).length() >= radius {
+            return None;
+        }
+        // |l0·u(a) − c| = radius where cos(a − α) = κ (α: the centre's direction).
+        let d = c.length();
+        let kappa = (l0 * l0 + d * d - radius * radius) / (2.0 * l0 * d);
+        if !(-1.0..1.0).contains(&kappa) {
+            return None;
+        }
+        let (alpha, beta) = (c.y.atan2(c.x), kappa.acos());
+        let turn = |a: f32| wrap_angle(a - theta[0]).abs();
+        let (a, b) = (alpha - beta, alpha + beta);
+        let base = if turn(a) <= turn(b) { a } else { b };
+        let [x, y] = self.with_joint_at(0, wrap_angle(base), goal)?;
+        Some(if joint_change(&x, theta) <= joint_change(&y, theta) {
+            x
+        } else {
+            y
+        })
+    }
+
     /// The checked points of [`Arm::joint_positions`] and their Jacobians (metres per radian):
     /// `jacobians[i][j] = ∂p_i/∂θ_j`, zero for `j > i`.
     ///
@@ -358,7 +409,7 @@ mod tests {
 
     use glam::Vec2;
 
-    use super::{at_limits, joint_change, wrap_angle, Arm, Fold, DOF, LIMIT_BAND_RAD};
+    use super::{at_limits, joint_change, wrap_angle, Arm, Circle, Fold, DOF, LIMIT_BAND_RAD};
 
     #[test]
     fn a_joint_held_at_an_angle_leaves_two_poses_that_reach_the_goal() {
@@ -437,6 +488,62 @@ mod tests {
         let goal = arm.end_effector(&two);
         assert_eq!(arm.at_limits_on(&two, max, goal), at_limits(&two, max));
         assert_eq!(arm.at_limits_on(&[0.1, 0.2, 0.3], max, goal), None);
+    }
+
+    #[test]
+    fn a_first_joint_in_an_obstacle_is_turned_out_the_least_way() {
+        let arm = Arm::new([1.0, 0.8, 0.6]);
+        let (clear, mut turned) = (0.001, 0);
+        for i in 0..300 {
+            let x = i as f32;
+            let pose = [
+                wrap_angle(2.9 * (0.37 * x).sin()),
+                -1.2 * (0.53 * x).cos(),
+                0.5 * (0.71 * x).sin(),
+            ];
+            let p1 = arm.joint_positions(&pose)[0];
+            // A circle round p1 (the joint inside it), its centre off p1 by up to 0.2 m.
+            let centre = p1 + 0.2 * (x * 0.13).sin() * Vec2::from_angle(x * 0.77);
+            let circle = Circle::try_new(centre, 0.1 + 0.25 * ((i % 5) as f32 / 5.0)).unwrap();
+            if !circle.contains(p1) {
+                continue;
+            }
+            let goal = arm.end_effector(&pose);
+            let Some(out) = arm.turned_clear(&pose, &circle, clear, goal) else {
+                continue;
+            };
+            let q1 = arm.joint_positions(&out)[0];
+            assert!(circle.clearance(q1) > clear - 1e-4, "{pose:?} -> {out:?}");
+            assert!(
+                (arm.end_effector(&out) - goal).length() < 1e-4,
+                "{pose:?} -> {out:?}"
+            );
+            // The least turn: every base angle on the way from the pose's leaves p1 inside.
+            let turn = wrap_angle(out[0] - pose[0]);
+            for s in 1..20 {
+                let a = pose[0] + turn * s as f32 / 20.0;
+                let on_the_way = arm.lengths[0] * Vec2::from_angle(a);
+                assert!(
+                    circle.clearance(on_the_way) < clear,
+                    "{pose:?}: {a} is out already"
+                );
+            }
+            // and the same turn the other way is not yet out: that end of the arc is farther.
+            let back = arm.lengths[0] * Vec2::from_angle(pose[0] - turn);
+            assert!(
+                circle.clearance(back) < clear + 1e-4,
+                "{pose:?} -> {out:?}: the farther end"
+            );
+            turned += 1;
+        }
+        assert!(turned > 100, "most goals stay in reach: {turned}");
+        // A circle that covers all of p1's circle leaves no way out.
+        let all = Circle::try_new(Vec2::ZERO, 1.5).unwrap();
+        let pose = [0.3, 0.2, 0.1];
+        assert_eq!(
+            arm.turned_clear(&pose, &all, clear, arm.end_effector(&pose)),
+            None
+        );
     }
 
     #[test]

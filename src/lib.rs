@@ -53,4 +53,6 @@ pub use penalty::{joint_limit_violation, obstacle_violation, position_term, Slop
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};
 pub use scene::Scene;
 pub use solver::{Pick, Solution, Solver, MAX_OUTPUT_ANGLE};
-pub use task::{shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, COORD_LIMIT};
+pub use task::{
+    shelf, DynamicObstacles, Instance, Problem, Split, Task, TaskId, CLEAR_MARGIN_M, COORD_LIMIT,
+};

@@ -14,8 +14,10 @@
 //! way, the end effector where it was) where the other candidates would jump or, on a path,
 //! miss: other branches at no cost of the network's; then each of those with its joints near a
 //! limit put at it and, where that is one joint, the other two re-closed on the goal
-//! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), and the
-//! heads that miss asked again ([`crate::reaim_head`]).
+//! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), or else,
+//! where a candidate's first joint is inside an obstacle, its base turned until that joint is
+//! out and the other two re-closed on the goal ([`Task::turned_clear`]); and the heads that miss
+//! asked again ([`crate::reaim_head`]).
 
 use std::f32::consts::{PI, TAU};
 
@@ -157,17 +159,31 @@ fn folds_into(base: &[Candidate], out: &mut [Candidate]) {
 }
 
 /// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]), `6 × heads` (then
-/// [`folds_into`]) or `12 × heads` (then each of those [`limited`]): its head, whether it is the
-/// head's mirrored pose, its fold, and whether its joints near a limit are put at it.
-fn slot(c: usize, heads: usize) -> (usize, bool, Option<Fold>, bool) {
-    let limited = c >= 6 * heads;
+/// [`folds_into`]) or `18 × heads` (then each of those [`mended`]: `6 × heads` slots [`limited`],
+/// then `6 × heads` turned clear, [`Task::turned_clear`]).
+struct Slot {
+    head: usize,
+    mirror: bool,
+    fold: Option<Fold>,
+    at_limit: bool,
+    cleared: bool,
+}
+
+fn slot(c: usize, heads: usize) -> Slot {
+    let mend = c / (6 * heads);
     let c = c % (6 * heads);
     let base = c % (2 * heads);
     let fold = match c / (2 * heads) {
         0 => None,
         f => Some(Fold::BOTH[f - 1]),
     };
-    (base % heads, base >= heads, fold, limited)
+    Slot {
+        head: base % heads,
+        mirror: base >= heads,
+        fold,
+        at_limit: mend == 1,
+        cleared: mend == 2,
+    }
 }
 
 /// A candidate with its joints near a limit put at it (where that is one joint, the other two
@@ -179,6 +195,42 @@ fn limited(task: &Task, arm: &Arm, (theta, _): &Candidate, goal: Vec2) -> Option
     Some((theta, arm.joint_positions(&theta)))
 }
 
+/// How [`mended`] mended a candidate.
+#[derive(Clone, Copy)]
+enum Mend {
+    /// Its joints near a limit put at it ([`limited`]).
+    AtLimit,
+    /// Its base turned until its first joint is out of an obstacle ([`Task::turned_clear`]).
+    Cleared,
+}
+
+impl Mend {
+    /// The [`slot`] of base or fold candidate `c` (below `6 × heads`) mended this way.
+    fn slot(self, c: usize, heads: usize) -> usize {
+        match self {
+            Mend::AtLimit => 6 * heads + c,
+            Mend::Cleared => 12 * heads + c,
+        }
+    }
+}
+
+/// A candidate mended where the network's margins and misses leave it just infeasible: its
+/// joints near a limit put at it ([`limited`]), or else, where its first joint is inside an
+/// obstacle, its base turned until that joint is out ([`Task::turned_clear`]); `None` where
+/// neither applies.
+fn mended(
+    task: &Task,
+    arm: &Arm,
+    cand: &Candidate,
+    problem: &Problem,
+) -> Option<(Candidate, Mend)> {
+    if let Some(at) = limited(task, arm, cand, problem.goal) {
+        return Some((at, Mend::AtLimit));
+    }
+    let theta = task.turned_clear(arm, &cand.0, problem)?;
+    Some(((theta, arm.joint_positions(&theta)), Mend::Cleared))
+}
+
 /// A [`Solution`] of the network alone's candidate `c` ([`slot`]) at `theta`, its head
 /// re-aimed at `aim` if that is set.
 fn candidate_solution(
@@ -188,13 +240,14 @@ fn candidate_solution(
     c: usize,
     aim: Option<Vec2>,
 ) -> Solution {
-    let (head, mirror, fold, at_limit) = slot(c, solver.model().meta.architecture.heads);
+    let slot = slot(c, solver.model().meta.architecture.heads);
     Solution {
-        mirror,
-        fold,
+        mirror: slot.mirror,
+        fold: slot.fold,
         aim,
-        at_limit: solver.task().joint_limit().filter(|_| at_limit),
-        ..solver.solution(theta, problem, head)
+        at_limit: solver.task().joint_limit().filter(|_| slot.at_limit),
+        cleared: slot.cleared,
+        ..solver.solution(theta, problem, slot.head)
     }
 }
 
@@ -231,11 +284,12 @@ fn push_step(steps: &mut Vec<PathStep>, solution: Solution) {
 /// `previous` itself are refined first and the feasible results compete the same way. Only when
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
 /// [`Solver::solve_refined`]). Without `refine`, where no feasible candidate is within
-/// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too, then those poses with their joints
-/// near a limit put at it ([`Arm::at_limits_on`]), then re-aimed heads. The answer's
-/// [`Solution::pick`] says which happened ([`Pick::Nearest`] or [`Pick::Best`]), and
-/// [`Solution::mirror`], [`Solution::fold`], [`Solution::at_limit`] and [`Solution::aim`] how the
-/// network alone's answer was made from its hypothesis.
+/// [`JUMP_RAD`] of `previous`, their [`Fold`]s compete too, then those poses mended (their joints
+/// near a limit put at it, [`Arm::at_limits_on`], or else turned out of an obstacle,
+/// [`Task::turned_clear`]), then re-aimed heads. The answer's [`Solution::pick`] says which
+/// happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`], [`Solution::fold`],
+/// [`Solution::at_limit`], [`Solution::cleared`] and [`Solution::aim`] how the network alone's
+/// answer was made from its hypothesis.
 pub fn solve_near(
     solver: &Solver,
     problem: &Problem,
@@ -259,9 +313,9 @@ pub fn solve_near(
 /// [`solve_near`] without refinement: candidates scored from the points [`candidates_into`]
 /// already has, and only the answer made a [`Solution`]. Where no feasible candidate is within
 /// a jump ([`JUMP_RAD`]) of `previous`, their folds ([`folds_into`]) compete too, then each of
-/// those [`limited`], and where still none is, the heads that miss are re-aimed
+/// those [`mended`], and where still none is, the heads that miss are re-aimed
 /// ([`crate::aimable`]: a second pass of `row`, the encoded problem, whose first gave `hyps`)
-/// and compete with their mirrors and folds, each also [`limited`]. The
+/// and compete with their mirrors and folds, each also [`mended`]. The
 /// fallback is [`Solver::solve`]'s pick, the first head of least score.
 fn nearest_candidate(
     solver: &Solver,
@@ -302,11 +356,11 @@ fn nearest_candidate(
             consider(&mut near, cands.len() + f, cand, None);
         }
     }
-    // Then each of those with its joints near a limit put at it.
+    // Then each of those mended: its joints near a limit put at it, or turned out of an obstacle.
     if far(&near) {
         for (c, cand) in cands.iter().chain(&more).enumerate() {
-            if let Some(at) = limited(task, arm, cand, problem.goal) {
-                consider(&mut near, 6 * heads + c, &at, None);
+            if let Some((at, how)) = mended(task, arm, cand, problem) {
+                consider(&mut near, how.slot(c, heads), &at, None);
             }
         }
     }
@@ -324,10 +378,10 @@ fn nearest_candidate(
         more.resize(2 * cands.len(), ([0.0; DOF], [Vec2::ZERO; DOF]));
         folds_into(&aimed, &mut more);
         for (c, cand) in aimed.iter().chain(&more).enumerate() {
-            if let Some(aim) = aims[slot(c, heads).0] {
+            if let Some(aim) = aims[slot(c, heads).head] {
                 consider(&mut near, c, cand, Some(aim));
-                if let Some(at) = limited(task, arm, cand, problem.goal) {
-                    consider(&mut near, 6 * heads + c, &at, Some(aim));
+                if let Some((at, how)) = mended(task, arm, cand, problem) {
+                    consider(&mut near, how.slot(c, heads), &at, Some(aim));
                 }
             }
         }
@@ -579,8 +633,8 @@ const FOLD_WINDOW: usize = 50;
 type Picked = (usize, [f32; DOF], Option<Vec2>);
 
 /// The programme again, with the heads that miss re-aimed ([`crate::aimable`]), both folds of
-/// every candidate ([`folds_into`]) and, on a task with joint limits, each of those [`limited`]
-/// as well, around each waypoint where the network's choice (`picked`, among candidates with
+/// every candidate ([`folds_into`]) and, on a task with joint limits or obstacles, each of those
+/// [`mended`] as well, around each waypoint where the network's choice (`picked`, among candidates with
 /// `node` costs, `k` a waypoint; `rows` and `raw` the encoded waypoints and their forward pass)
 /// jumps in, or is infeasible where some fold or limited pose would be feasible or some head is
 /// re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
@@ -588,7 +642,9 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 /// replaces the head's own answer where it scores better, all the windows' heads in one second
 /// pass. The folds are poses at the same end effector on other branches (README, path table,
 /// for what they end); the limited poses reach the goals at the edge of the workspace the
-/// limits leave, which the network misses by its margin. Three (six) times the candidates and
+/// limits leave, which the network misses by its margin, and the poses turned clear follow a
+/// branch where it passes an obstacle the network's heads put their first joint in (`p-jl-4s`'s
+/// three jumps on seed 37000, README). Three (six) times the candidates and
 /// nine (36) times the edges a waypoint, so only there; where no head is re-aimed, a window's
 /// answer costs no more than the choice it replaces, which is among its own.
 fn reprogramme_with_folds(
@@ -601,13 +657,11 @@ fn reprogramme_with_folds(
     let (task, arm) = (solver.task(), solver.arm());
     let n = picked.len();
     let heads = k / 2;
-    // Base candidates and their folds, then, on a task with joint limits, each of those with
-    // its joints near a limit put at it (the same pose at infinite cost where none is near).
-    let wide = if task.joint_limit().is_some() {
-        6 * k
-    } else {
-        3 * k
-    };
+    // Base candidates and their folds, then, on a task with joint limits or obstacles, each of
+    // those mended (the same pose at infinite cost where neither mend applies).
+    let mends =
+        task.joint_limit().is_some() || waypoints.iter().any(|w| task.circles(w).next().is_some());
+    let wide = if mends { 6 * k } else { 3 * k };
     let mut base = vec![([0.0; DOF], [Vec2::ZERO; DOF]); k];
     let mut folds = vec![([0.0; DOF], [Vec2::ZERO; DOF]); 2 * k];
     let (mut base_scores, mut fold_scores) =
@@ -629,7 +683,7 @@ fn reprogramme_with_folds(
                     scored_at(task, theta, points, &waypoints[t]).success(REACH_M)
                 })
                 || base.iter().chain(&folds).any(|cand| {
-                    limited(task, arm, cand, waypoints[t].goal).is_some_and(|(theta, points)| {
+                    mended(task, arm, cand, &waypoints[t]).is_some_and(|((theta, points), _)| {
                         scored_at(task, &theta, &points, &waypoints[t]).success(REACH_M)
                     })
                 })
@@ -680,9 +734,12 @@ fn reprogramme_with_folds(
         let rows = usize::from(before.is_some()) + (b - a + 1) + usize::from(after.is_some());
         let mut all = Vec::with_capacity(rows * wide);
         let mut cost = Vec::with_capacity(rows * wide);
+        // The slot of each, where a mended column holds a pose turned clear ([`Mend`]).
+        let mut slots = Vec::with_capacity(rows * wide);
         if let Some(pose) = before {
             all.resize(wide, pose);
             cost.resize(wide, 0.0);
+            slots.extend(0..wide);
         }
         for t in a..=b {
             let goal = waypoints[t].goal;
@@ -703,29 +760,34 @@ fn reprogramme_with_folds(
                 all.push(*theta);
                 cost.push(node_cost(scored, REACH_M));
             }
-            if wide > 3 * k {
-                for cand in base.iter().chain(&folds) {
-                    let (theta, cost_of) = match limited(task, arm, cand, waypoints[t].goal) {
-                        Some((theta, points)) => (
+            slots.extend(0..3 * k);
+            if mends {
+                for (c, cand) in base.iter().chain(&folds).enumerate() {
+                    let (theta, cost_of, at) = match mended(task, arm, cand, &waypoints[t]) {
+                        Some(((theta, points), how)) => (
                             theta,
                             node_cost(scored_at(task, &theta, &points, &waypoints[t]), REACH_M),
+                            how.slot(c, heads),
                         ),
-                        None => (cand.0, f32::INFINITY),
+                        None => (cand.0, f32::INFINITY, Mend::AtLimit.slot(c, heads)),
                     };
                     all.push(theta);
                     cost.push(cost_of);
+                    slots.push(at);
                 }
             }
         }
         if let Some(pose) = after {
             all.resize(all.len() + wide, pose);
             cost.resize(cost.len() + wide, 0.0);
+            slots.extend(0..wide);
         }
         let chosen = programme(&all, &cost, wide);
         let first = usize::from(before.is_some());
         for (t, &c) in (a..=b).zip(&chosen[first..]) {
-            let aim = aims[t * heads + slot(c, heads).0];
-            picked[t] = (c, all[(first + t - a) * wide + c], aim);
+            let at = (first + t - a) * wide + c;
+            let aim = aims[t * heads + slot(c, heads).head];
+            picked[t] = (slots[at], all[at], aim);
         }
         let jumps = || (1..n).any(|t| joint_change(&picked[t - 1].1, &picked[t].1) > JUMP_RAD);
         if next == todo.len() && !todo.contains(&whole) && jumps() {

@@ -49,17 +49,25 @@ pub struct Solution {
     /// programme and [`solve_near`](crate::solve_near) try only where the others would miss or
     /// jump.
     pub at_limit: Option<f32>,
+    /// Whether the network alone's answer is that candidate (hypothesis `head`'s, mirrored,
+    /// folded) with its base turned until its first joint is out of the obstacle it was in and
+    /// the other two joints re-closed on the goal ([`Task::turned_clear`]): a candidate the path
+    /// programme and [`solve_near`](crate::solve_near) try only where the others would miss or
+    /// jump.
+    pub cleared: bool,
 }
 
 impl Solution {
     /// The network-alone candidate this answer's labels name: hypothesis `head` of `hyps`
     /// (one problem's raw outputs, `hypotheses × DOF` values from [`Solver::forward_raw`], at
-    /// `aim` when that is set: the problem with its goal replaced), its mirrored pose across the
-    /// base–`goal` line (the problem's goal) when `mirror`, then folded by `fold`, then its
-    /// joints near a limit put at it (where that is one joint, the other two re-closed on `goal`:
-    /// [`Arm::at_limits_on`]) when `at_limit`. A network-alone answer's `theta` is this candidate; a refined one started from
-    /// it or from `start`.
-    pub fn candidate(&self, arm: &Arm, hyps: &[f32], goal: Vec2) -> [f32; DOF] {
+    /// `aim` when that is set: `problem` with its goal replaced), its mirrored pose across the
+    /// base–goal line (`problem`'s goal) when `mirror`, then folded by `fold`, then its joints
+    /// near a limit put at it (where that is one joint, the other two re-closed on the goal:
+    /// [`Arm::at_limits_on`]) when `at_limit`, or its base turned until its first joint is out
+    /// of the obstacle it was in ([`Task::turned_clear`]) when `cleared`. A network-alone
+    /// answer's `theta` is this candidate; a refined one started from it or from `start`.
+    pub fn candidate(&self, task: &Task, arm: &Arm, hyps: &[f32], problem: &Problem) -> [f32; DOF] {
+        let goal = problem.goal;
         let theta: [f32; DOF] = std::array::from_fn(|j| hyps[self.head * DOF + j]);
         let theta = if self.mirror {
             mirrored(&theta, goal)
@@ -70,9 +78,15 @@ impl Solution {
             Some(fold) => fold.apply(&theta, &arm.joint_positions(&theta)).0,
             None => theta,
         };
-        self.at_limit
+        let theta = self
+            .at_limit
             .and_then(|max| arm.at_limits_on(&theta, max, goal))
-            .unwrap_or(theta)
+            .unwrap_or(theta);
+        if self.cleared {
+            task.turned_clear(arm, &theta, problem).unwrap_or(theta)
+        } else {
+            theta
+        }
     }
 }
 
@@ -230,6 +244,7 @@ impl Solver {
             fold: None,
             aim: None,
             at_limit: None,
+            cleared: false,
         }
     }
 

@@ -17,6 +17,10 @@ use crate::obstacle::{Circle, Obstacle};
 use crate::penalty::Slopes;
 use crate::scene::Scene;
 
+/// How far (metres) [`Task::turned_clear`] puts the first joint outside the circle it was in,
+/// beyond what the check needs: a pose exactly on the boundary could round either way.
+pub const CLEAR_MARGIN_M: f32 = 1e-3;
+
 /// Largest |coordinate| (metres) accepted for a goal or an obstacle centre, and the largest radius.
 pub const COORD_LIMIT: f32 = 10.0;
 
@@ -297,6 +301,27 @@ impl Task {
             .iter()
             .map(|o| &o.circle)
             .chain(&self.scene)
+    }
+
+    /// `theta` with its base joint turned until p1, the first joint, is out of the first of
+    /// `problem`'s circles ([`Task::circles`]) it is in, by [`CLEAR_MARGIN_M`] more than this
+    /// task's check needs (the link's capsule radius under [`CollisionModel::Arm`]), and the
+    /// other two joints re-closed on the goal ([`Arm::turned_clear`]); `None` where p1 is in
+    /// none, or that turn finds no pose. A candidate the path programme and
+    /// [`solve_near`](crate::solve_near) try, without refinement, where the others miss or jump.
+    pub fn turned_clear(
+        &self,
+        arm: &Arm,
+        theta: &[f32; DOF],
+        problem: &Problem,
+    ) -> Option<[f32; DOF]> {
+        let capsule = match self.collision {
+            CollisionModel::Joints => 0.0,
+            CollisionModel::Arm => self.link_radius,
+        };
+        let p1 = arm.joint_positions(theta)[0];
+        let circle = self.circles(problem).find(|c| c.clearance(p1) < capsule)?;
+        arm.turned_clear(theta, circle, capsule + CLEAR_MARGIN_M, problem.goal)
     }
 
     /// The circles of [`Task::circles`] that a pose with link bounds `bounds` may overlap, in

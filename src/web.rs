@@ -947,6 +947,15 @@ impl Solution {
         self.inner.at_limit.is_some()
     }
 
+    /// Whether the network alone's answer is that pose (hypothesis `head`'s, mirrored, folded,
+    /// asked again) with its base turned until its first joint is out of the obstacle it was
+    /// in, and the other two joints re-closed on the goal. `solveNear` and `solvePath` try
+    /// these without refinement where the other candidates miss or jump.
+    #[wasm_bindgen(getter)]
+    pub fn cleared(&self) -> bool {
+        self.inner.cleared
+    }
+
     /// After `solveRefined`, the start refinement succeeded from, readable and 1-based
     /// (`hypothesis 2`, `mirror of hypothesis 2`, `restart 3`); `undefined` after `solve`.
     #[wasm_bindgen(getter)]

@@ -441,7 +441,7 @@ fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f3
     let raw = solver
         .forward_raw(&encode(solver.task(), &asked).unwrap())
         .unwrap();
-    s.candidate(solver.arm(), &raw, problem.goal)
+    s.candidate(solver.task(), solver.arm(), &raw, problem)
 }
 
 /// What the page's readout says (its "Hypothesis" row) comes from `pick` and `mirror`: they
@@ -449,7 +449,7 @@ fn candidate_of(solver: &Solver, problem: &ldl_ik::Problem, s: &Solution) -> [f3
 #[test]
 fn every_answer_says_how_it_was_picked() {
     let arm = Arm::default();
-    let (mut all_aims, mut all_limited) = (0, 0);
+    let (mut all_aims, mut all_limited, mut all_cleared) = (0, 0, 0);
     for id in [TaskId::PJl, TaskId::PJl4d, TaskId::PJl4sArm] {
         let solver = ours(id);
         let path = sample_path(solver.task(), &arm, WAYPOINTS, 2001);
@@ -513,8 +513,9 @@ fn every_answer_says_how_it_was_picked() {
                 } else {
                     assert_eq!(step.solution.aim, None, "{id:?}: refined, nothing re-aimed");
                     assert_eq!(
-                        step.solution.at_limit, None,
-                        "{id:?}: refined, nothing put at a limit"
+                        (step.solution.at_limit, step.solution.cleared),
+                        (None, false),
+                        "{id:?}: refined, nothing put at a limit or turned clear"
                     );
                 }
             }
@@ -531,9 +532,10 @@ fn every_answer_says_how_it_was_picked() {
                 given.mirror,
                 given.fold,
                 given.aim,
-                given.at_limit
+                given.at_limit,
+                given.cleared
             ),
-            (Pick::Given, false, None, None, None)
+            (Pick::Given, false, None, None, None, false)
         );
     }
     // Re-aimed heads are where a head misses: rare on the three tasks above, so every task's
@@ -567,11 +569,23 @@ fn every_answer_says_how_it_was_picked() {
                     );
                     all_limited += 1;
                 }
+                if step.solution.cleared {
+                    // Turned clear: its first joint out of every obstacle it was in, by the
+                    // margin, unless it was in two.
+                    let p1 = solver.arm().joint_positions(&step.solution.theta)[0];
+                    let inside = solver.task().circles(p).filter(|c| c.contains(p1)).count();
+                    assert!(step.solution.at_limit.is_none() && inside <= 1, "{id:?}");
+                    all_cleared += usize::from(inside == 0);
+                }
             }
         }
     }
     report!(
-        "pick: {all_aims} re-aimed heads and {all_limited} poses put at a joint limit on the paths"
+        "pick: {all_aims} re-aimed heads, {all_limited} poses put at a joint limit and {all_cleared} turned out of an obstacle on the paths"
+    );
+    assert!(
+        all_cleared > 0,
+        "no path took a pose turned out of an obstacle: the checks above checked none"
     );
     assert!(
         all_aims > 0,

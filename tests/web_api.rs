@@ -306,9 +306,10 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
                     alone.mirror(),
                     alone.fold(),
                     alone.aim_offset(),
-                    alone.at_limit()
+                    alone.at_limit(),
+                    alone.cleared()
                 ),
-                ("best", false, None, None, false),
+                ("best", false, None, None, false, false),
                 "{task}"
             );
             assert_eq!(refined.pick(), "best", "{task}");
@@ -380,6 +381,7 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             let offset = from.aim.map(|aim| (aim - i.problem.goal).length());
             assert_eq!(far.aim_offset(), offset, "{task}");
             assert_eq!(far.at_limit(), from.at_limit.is_some(), "{task}");
+            assert_eq!(far.cleared(), from.cleared, "{task}");
             aimed += usize::from(offset.is_some());
             limited += usize::from(far.at_limit());
             // The refined answer keeps the network's choice as its head.

@@ -65,6 +65,11 @@ test('hypothesis: the chosen head of the heads, why it was picked, the refinemen
   for (const bad of [false, undefined, 1, 'true', {}]) {
     assert.equal(hypothesisText(0, 8, undefined, 'path', false, null, undefined, undefined, bad), '1 of 8 (chosen along the path)', String(bad));
   }
+  // A pose turned so its first joint leaves an obstacle says so; only `true` counts.
+  assert.equal(hypothesisText(1, 8, undefined, 'path', true, null, undefined, undefined, false, true), '2 of 8, mirrored, turned so its first joint is out of an obstacle (chosen along the path)');
+  for (const bad of [false, undefined, 1, 'true', {}]) {
+    assert.equal(hypothesisText(0, 8, undefined, 'path', false, null, undefined, undefined, false, bad), '1 of 8 (chosen along the path)', String(bad));
+  }
   for (const bad of [undefined, null, 0, -0.01, NaN, Infinity, '0.02', {}]) {
     assert.equal(hypothesisText(0, 8, undefined, 'nearest', false, null, undefined, bad), '1 of 8 (the feasible one nearest the last pose)', String(bad));
   }

@@ -292,7 +292,7 @@ impl Causes {
             if let Some((theta, _)) = reaim_head(solver, &path[t], &hyps, on.head)? {
                 hyps[on.head * DOF..][..DOF].copy_from_slice(&theta);
             }
-            Ok(on.candidate(arm, &hyps, path[t].goal))
+            Ok(on.candidate(task, arm, &hyps, &path[t]))
         };
         for t in 1..steps.len() {
             if steps[t].change <= JUMP_RAD {

@@ -89,13 +89,16 @@ const PICKED = {
  * goal (metres) the network was asked again for that head because it missed; a positive finite
  * number, else the network was asked for the goal itself. `atLimit`: the core's
  * `Solution.atLimit`, `true` when the answer is that pose with its joints near a limit put at
- * it (anything else: not).
+ * it (anything else: not). `cleared`: the core's `Solution.cleared`, `true` when the answer is
+ * that pose with its base turned until its first joint is out of an obstacle (anything else:
+ * not).
  */
-export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined, aimOffset = undefined, atLimit = false) {
+export function hypothesisText(head, heads, start, pick = 'best', mirror = false, jump = null, fold = undefined, aimOffset = undefined, atLimit = false, cleared = false) {
   const folded = Object.hasOwn(FOLDED, fold) ? FOLDED[fold] : null;
   const aimed = Number.isFinite(aimOffset) && aimOffset > 0 ? `, asked again ${fmtLen(aimOffset)} from the goal` : '';
   const limited = atLimit === true ? ', joints near a limit put at it' : '';
-  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}${aimed}${limited}`;
+  const turned = cleared === true ? ', turned so its first joint is out of an obstacle' : '';
+  const which = `${head + 1} of ${heads}${mirror ? ', mirrored' : ''}${folded ? `, ${folded}` : ''}${aimed}${limited}${turned}`;
   const why = PICKED[pick];
   const chosen = why ? `${which} (${why})` : which;
   const from = start === undefined ? chosen : `${chosen}; refined from ${start}`;

@@ -114,6 +114,7 @@ export function plainSolution(s, head = s.head) {
     fold: s.fold,
     aimOffset: s.aimOffset,
     atLimit: s.atLimit,
+    cleared: s.cleared,
     change: s.change,
     jumped: s.jumped,
     nearestPoseChange: s.nearestPoseChange,

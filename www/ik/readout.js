@@ -50,7 +50,7 @@ export function renderFrame(ui, f) {
   const moved = swinging
     ? { swing: sol.swing, nearest: sol.nearestPoseChange, ended: sol.branchEnded }
     : sol.jumped ? { rad: sol.change, pick: sol.pick, nearest: sol.nearestPoseChange, ended: sol.branchEnded } : null;
-  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, moved, network.fold, network.aimOffset, network.atLimit);
+  ui.r.head.textContent = hypothesisText(network.head, f.heads, sol.start, network.pick, network.mirror, moved, network.fold, network.aimOffset, network.atLimit, network.cleared);
   ui.netRows.forEach((e) => (e.hidden = !netSol));
   ui.netKey.hidden = !netSol;
   if (netSol) ui.r.net.textContent = otherText(netSol);
