@@ -454,10 +454,12 @@ fn nearest_refined(
 /// is a jump (more than [`JUMP_RAD`] from `previous`: the branch the arm is on ends, or the
 /// candidates offer nothing nearer), the arm swings toward it instead, every joint a share of
 /// its way round so that none turns more than [`SWING_RAD`] ([`Pick::Swing`]; the other labels
-/// name the answer it swings to). Called again from there, frame after frame, it arrives in
-/// `change / SWING_RAD` frames, the hand off the goal on the way. A joint with limits swings
-/// within them (not the short way round, which could leave them); a swing that would run into a
-/// violation the previous pose does not have is not taken, and the jump stands.
+/// name the answer it swings to). Called again from there, frame after frame, with `swinging`
+/// (the last call swung), it keeps that pace to the end (it swings wherever the answer is more
+/// than `SWING_RAD` away, not only a jump), so the arm arrives in `change / SWING_RAD` frames
+/// without a last snap, the hand off the goal on the way. A joint with limits swings within them
+/// (not the short way round, which could leave them); a swing that would run into a violation
+/// the previous pose does not have is not taken, and the jump stands.
 ///
 /// Returns the answer and, while swinging, the change still to go to the answer it swings to.
 ///
@@ -465,19 +467,30 @@ fn nearest_refined(
 /// use ldl_ik::{joint_change, solve_drag, Solver, SWING_RAD};
 /// let solver = Solver::from_bytes(include_bytes!("../www/models/ours/p-jl.safetensors"), None)?;
 /// let problem = solver.task().problem(glam::Vec2::new(-1.2, 0.4), &[])?;
-/// let previous = [0.3, 0.2, 0.1]; // far from every pose that reaches the goal
-/// let (step, to_go) = solve_drag(&solver, &problem, &previous, None)?;
-/// assert!(to_go.is_some() && joint_change(&previous, &step.theta) <= SWING_RAD + 1e-6);
+/// let mut pose = [0.3, 0.2, 0.1]; // far from every pose that reaches the goal
+/// let (step, to_go) = solve_drag(&solver, &problem, &pose, false, None)?;
+/// assert!(to_go.is_some() && joint_change(&pose, &step.theta) <= SWING_RAD + 1e-6);
+/// // Frame after frame, at that pace, until it arrives on the goal.
+/// let mut swinging = to_go.is_some();
+/// pose = step.theta;
+/// while swinging {
+///     let (step, to_go) = solve_drag(&solver, &problem, &pose, true, None)?;
+///     assert!(joint_change(&pose, &step.theta) <= SWING_RAD + 1e-6);
+///     (pose, swinging) = (step.theta, to_go.is_some());
+/// }
+/// assert!((solver.arm().end_effector(&pose) - problem.goal).length() < 0.01);
 /// # Ok::<(), ldl_ik::Error>(())
 /// ```
 pub fn solve_drag(
     solver: &Solver,
     problem: &Problem,
     previous: &[f32; DOF],
+    swinging: bool,
     refine_with: Option<&RefineOptions>,
 ) -> Result<(Solution, Option<f32>)> {
     let near = solve_near(solver, problem, previous, refine_with)?;
-    if joint_change(previous, &near.theta) <= JUMP_RAD {
+    let pace = if swinging { SWING_RAD } else { JUMP_RAD };
+    if joint_change(previous, &near.theta) <= pace {
         return Ok((near, None));
     }
     let limited = solver.task().joint_limit().is_some();

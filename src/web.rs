@@ -225,14 +225,15 @@ impl Solver {
         previous: &[f32],
         refine: bool,
     ) -> Result<Solution, JsError> {
-        self.solved_from((goal_x, goal_y), obstacles, previous, refine, false)
+        self.solved_from((goal_x, goal_y), obstacles, previous, refine, None)
     }
 
     /// `solveNear` for a drag, where the arm moves continuously (the core's `solve_drag`):
     /// where `solveNear`'s answer is a jump away, the arm swings toward it instead, no joint
     /// more than `swingRad` a call (`pick` `swing`, `swing` the change still to go; the other
     /// labels name the answer it swings to). A drag calls this with the last frame's pose, frame
-    /// after frame, until `swing` is `undefined`.
+    /// after frame, with `swinging` `true` while the last answer swung (it keeps that pace to the
+    /// end), until `swing` is `undefined`.
     #[wasm_bindgen(js_name = solveDrag)]
     pub fn solve_drag(
         &self,
@@ -241,8 +242,16 @@ impl Solver {
         obstacles: &[f32],
         previous: &[f32],
         refine: bool,
+        swinging: Option<bool>,
     ) -> Result<Solution, JsError> {
-        self.solved_from((goal_x, goal_y), obstacles, previous, refine, true)
+        let swinging = swinging.unwrap_or(false);
+        self.solved_from(
+            (goal_x, goal_y),
+            obstacles,
+            previous,
+            refine,
+            Some(swinging),
+        )
     }
 
     /// The per-goal path without allocation: solves like `solve` (or `solveRefined` with
@@ -542,7 +551,7 @@ impl Solver {
 }
 
 impl Solver {
-    /// `solveNear`, or `solveDrag` with `drag`, from `previous` (3 angles): the answer with its
+    /// `solveNear`, or `solveDrag` with `drag` (`Some(swinging)`), from `previous` (3 angles): the answer with its
     /// change from it and, where the answer (or the one it swings to) was a jump, the
     /// [`path::nearest_pose`] witness.
     fn solved_from(
@@ -551,7 +560,7 @@ impl Solver {
         obstacles: &[f32],
         previous: &[f32],
         refine: bool,
-        drag: bool,
+        drag: Option<bool>,
     ) -> Result<Solution, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
         let previous: [f32; DOF] = previous.try_into().map_err(|_| {
@@ -562,8 +571,9 @@ impl Solver {
             })
         })?;
         let options = refine.then(RefineOptions::default);
-        let (s, to_go) = if drag {
-            path::solve_drag(&self.inner, &problem, &previous, options.as_ref()).map_err(js)?
+        let (s, to_go) = if let Some(swinging) = drag {
+            let o = options.as_ref();
+            path::solve_drag(&self.inner, &problem, &previous, swinging, o).map_err(js)?
         } else {
             let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref());
             (s.map_err(js)?, None)

@@ -308,10 +308,11 @@ fn a_drag_swings_where_its_branch_ends() {
         // 23; two frames a step, as the browser test's drag runs.
         let mut pose = [2.0542, -0.1871, -2.0623];
         let (mut swung, mut largest, mut missed) = (0, 0.0f32, 0.0f32);
+        let mut swinging = false;
         for k in 23..=60 {
             let problem = on_circle(k);
             for _ in 0..2 {
-                let (s, to_go) = solve_drag(&solver, &problem, &pose, refine).unwrap();
+                let (s, to_go) = solve_drag(&solver, &problem, &pose, swinging, refine).unwrap();
                 let change = joint_change(&pose, &s.theta);
                 largest = largest.max(change);
                 match to_go {
@@ -323,11 +324,13 @@ fn a_drag_swings_where_its_branch_ends() {
                         assert!(s.outcome.violations.none(), "step {k}: the swing violates");
                     }
                     None => {
-                        assert!(change <= JUMP_RAD, "step {k}: jumped {change} rad");
+                        // Arrived at the swing's pace, or on the branch within a jump.
+                        let pace = if swinging { SWING_RAD } else { JUMP_RAD };
+                        assert!(change <= pace + 1e-5, "step {k}: moved {change} rad");
                         assert_eq!(s, solve_near(&solver, &problem, &pose, refine).unwrap());
                     }
                 }
-                pose = s.theta;
+                (pose, swinging) = (s.theta, to_go.is_some());
             }
         }
         report!(

@@ -355,9 +355,11 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
             // solveDrag from there is the core's solve_drag: the same step, and while it swings
             // (`swing`, the change to go) no joint turns more than swingRad; where the answer
             // does not jump, it is solveNear's.
-            let dragged = s.solve_drag(x, y, &triples, &opposite, false).unwrap();
+            let dragged = s
+                .solve_drag(x, y, &triples, &opposite, false, None)
+                .unwrap();
             let (step, to_go) =
-                ldl_ik::solve_drag(&core, &i.problem, &pose(&opposite), None).unwrap();
+                ldl_ik::solve_drag(&core, &i.problem, &pose(&opposite), false, None).unwrap();
             assert_eq!(pose(&dragged.theta()), step.theta, "{task}");
             assert_eq!(
                 (dragged.swing(), dragged.pick()),

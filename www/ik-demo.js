@@ -462,7 +462,7 @@ export class IkDemo extends Base {
     return this.viewport().toClient(x, y);
   }
 
-  /** Whether the next frame solves from this frame's pose (`solveNear`): off a path, not step by step. */
+  /** Whether the next frame solves from this frame's pose (`solveDrag`): off a path, not step by step. */
   carriesPose() {
     return !!this.sol && !this.path.active && !this.stepping();
   }
@@ -532,7 +532,7 @@ export class IkDemo extends Base {
         const models = `${primary.key}|${ghost?.key ?? ''}|${this.refining}`;
         const last = this.lastModels === models ? this : {};
         const carried = stepping ? { netSol: last.netSol, ghostSol: last.ghostSol } : last;
-        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, carried, !!scene.drag));
+        Object.assign(this, solveFrame(primary.solver, ghost?.solver, scene.goal, scene.obstacles(), this.refining, carried));
         if (this.sol.change !== undefined) {
           this.moves.push(this.sol.change);
           this.movesSeen += 1;

@@ -173,6 +173,31 @@ async function demo(browser, url) {
     check(eeMiss < TOLERANCE_M, `p: drawn end effector (${d.eeX}, ${d.eeY}) within 5 cm of the target: ${(eeMiss * 100).toFixed(2)} cm`);
   }
 
+  // 1b. A click on the far side of the base: the goal opposite the hand, which no pose within a
+  // jump of the arm's reaches, so the arm swings there (the base turning about π), no frame
+  // moving a joint more than swingRad, the row saying how far it has to go; then it is on the goal.
+  {
+    const swingRad = await page.evaluate(async () => (await import('./pkg/ldl_ik.js')).swingRad());
+    const here = await data(page, EL);
+    const opposite = [-Number(here.goalX), -Number(here.goalY)];
+    const { seen } = await page.evaluate(() => document.querySelector('ik-demo').frameMoves());
+    const at = await client(page, EL, ...opposite);
+    await page.mouse.click(at.x, at.y);
+    let said = '';
+    const swinging = await eventually(page, () => document.querySelector('ik-demo').dataset.swing !== undefined, undefined, 5000);
+    if (swinging) said = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
+    const arrived = await eventually(page, () => document.querySelector('ik-demo').dataset.swing === undefined);
+    await frames(page);
+    const d = await data(page, EL);
+    const { moves } = await page.evaluate((since) => document.querySelector('ik-demo').frameMoves(since), seen);
+    const largest = Math.max(...moves);
+    const miss = Math.hypot(d.eeX - d.goalX, d.eeY - d.goalY);
+    console.log(`swing: a click opposite the hand on p, ${moves.length} frames to arrive, largest ${largest.toFixed(3)} rad (swingRad ${swingRad}), then ${(miss * 100).toFixed(2)} cm off the goal; the row on the way: "${said}"`);
+    check(swinging && /rad to go/.test(said) && /the arm swings to it/.test(said), `the arm swings to the goal opposite, and the row says so: "${said}"`);
+    check(moves.length >= 10 && largest <= swingRad + 1e-3, `no frame of the swing moves a joint more than ${swingRad} rad: ${moves.length} frames, largest ${largest.toFixed(3)}`);
+    check(arrived && miss < TOLERANCE_M, `the swing ends on the goal: ${(miss * 100).toFixed(2)} cm`);
+  }
+
   // 2. Keyboard: arrows move the target by 2 cm, Tab moves on to the next handle.
   {
     const before = await data(page, EL);
@@ -242,18 +267,22 @@ async function demo(browser, url) {
       const c = await client(page, EL, ...at(k));
       await page.mouse.move(c.x, c.y);
       await frames(page);
-      const d = await data(page, EL);
-      const ran = (await moves(seen)).seen - seen;
-      seen += ran;
+      // One read of the hooks, the row and the frame count: a swing goes on from frame to frame.
+      const { d, headText, now } = await page.evaluate((sel) => {
+        const e = document.querySelector(sel);
+        return { d: { ...e.dataset }, headText: e.shadowRoot.querySelector('[data-r=head]').textContent, now: e.frameMoves().seen };
+      }, EL);
+      const ran = now - seen;
+      seen = now;
       const theta = d.theta.split(',').map(Number);
       // The hypothesis row says how the arm was picked: nearest the last pose while dragging,
       // or on its way to another branch where that was a jump away.
-      const headText = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
       picked += d.pick === 'nearest' || d.pick === 'swing' ? 1 : 0;
       swung += d.swing !== undefined ? 1 : 0;
       const says = headText.includes('the arm swings to it') ? 'swing' : headText.includes('nearest the last pose') ? 'nearest' : headText.includes('lowest error') ? 'best' : '?';
       untrue += says === (refine ? d.networkPick : d.pick) ? 0 : 1; // the row names the network's pick
-      untrue += d.swing === undefined || headText.includes(`${Number(d.swing).toFixed(2)} rad to go`) ? 0 : 1;
+      const toGo = Number(/([\d.]+) rad to go/.exec(headText)?.[1]);
+      untrue += d.swing === undefined || Math.abs(toGo - Number(d.swing)) < 0.006 ? 0 : 1;
       const change = Math.max(...theta.map((t, j) => { const d = Math.abs(t - prev[j]) % (2 * Math.PI); return Math.min(d, 2 * Math.PI - d); }));
       if (change > largest) [largest, largestSaid] = [change, headText];
       // The page says how far its arm moved since the last frame, and says so in words where
@@ -269,7 +298,7 @@ async function demo(browser, url) {
     const { moves: all } = await moves(first);
     const flips = all.filter((m) => m > 0.5).length;
     const largestFrame = Math.max(...all);
-    // Once the drag rests, the solve-time row times what its frames ran: solveNear from the pose.
+    // Once the drag rests, the solve-time row times what its frames ran: solveDrag from the pose.
     const timeRow = () => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent;
     const timedNear = await eventually(page, () => /µs per solve \(.*from the last pose\)/.test(document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=time]').textContent));
     check(timedNear, `the solve-time row times the drag's solve, from the last pose: "${await page.evaluate(timeRow)}"`);

@@ -16,7 +16,7 @@ const check = (engine, ok, what) => {
 
 const STATE = `const e = document.querySelector('ik-demo'); const d = e.dataset;
   return { state: d.state, heat: Number(d.heatmapCount ?? 0), mode: d.heatMode, goalX: Number(d.goalX),
-           violations: window.__violations, hostKeys: window.__hostKeys ?? 0, model: d.model };`;
+           violations: window.__violations, hostKeys: window.__hostKeys ?? 0, model: d.model, busy: d.swing !== undefined };`;
 
 async function runEngine(name, hosts) {
   const s = await Session.start(ENGINES[name]);

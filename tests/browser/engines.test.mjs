@@ -25,7 +25,7 @@ const check = (engine, ok, what) => {
 
 const STATE = `const d = document.querySelector('ik-demo').dataset;
   return { state: d.state, goal: [Number(d.goalX), Number(d.goalY)], ee: [Number(d.eeX), Number(d.eeY)],
-           heatmap: Number(d.heatmapCount ?? 0), model: d.model };`;
+           heatmap: Number(d.heatmapCount ?? 0), model: d.model, busy: d.swing !== undefined };`;
 
 // Problems for the parity check: goal, then x, y, r per obstacle (p-jl-4d).
 const PROBLEMS = [

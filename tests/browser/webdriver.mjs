@@ -172,13 +172,17 @@ export class Session {
   }
 }
 
-/** Polls `body` until two reads 100 ms apart agree (the page updates its hooks once a frame). */
+/**
+ * Polls `body` until two reads 100 ms apart agree (the page updates its hooks once a frame) and
+ * the read says the page is not `busy` (an arm still swinging to another branch, whose frames
+ * can stall for longer than that on a loaded machine).
+ */
 export async function settled(session, body) {
   let last = JSON.stringify(await session.run(body));
   for (let i = 0; i < 50; i += 1) {
     await sleep(100);
     const now = JSON.stringify(await session.run(body));
-    if (now === last) return JSON.parse(now);
+    if (now === last && !JSON.parse(now).busy) return JSON.parse(now);
     last = now;
   }
   throw new Error('the page did not settle within 5 s');

@@ -137,7 +137,7 @@ export function hypothesisShown(heads, refined, jumped) {
 
 /**
  * The solve time: `timed` is `{ us, n, ms, near }` from a batch of repeated solves (timing.js
- * timeSolves; `near`: `solveNear` from the arm's pose, what a drag's next frame runs), or null
+ * timeSolves; `near`: `solveDrag` from the arm's pose, what the next frame runs), or null
  * before the first batch (then no number is shown).
  */
 export function timeText(timed, refined) {

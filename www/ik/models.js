@@ -82,14 +82,15 @@ export function loadModel(url, task, { packed = false, wasmUrl } = {}) {
 /**
  * One solve as plain values; the wasm Solution is freed at once. With a previous pose (the
  * last frame's, same model) the core takes the feasible answer nearest to it, so the arm does
- * not flip between solution branches (elbow up / down); `drag`ging, where that answer is a jump
- * away the arm swings to it over the next frames instead (`solveDrag`, `swing` set until it
- * arrives).
+ * not flip between solution branches (elbow up / down), and where that answer is a jump away
+ * the arm swings to it over the next frames instead (`solveDrag`, `swing` set until it
+ * arrives; `swinging`: the last frame's answer swung, so this one keeps its pace): it moves
+ * continuously whatever moved the target, a pointer, the keys or the host.
  */
-export function solveWith(solver, goal, obstacles, refined, previous = null, drag = false) {
-  const s = !previous
-    ? refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles)
-    : drag ? solver.solveDrag(goal[0], goal[1], obstacles, previous, refined) : solver.solveNear(goal[0], goal[1], obstacles, previous, refined);
+export function solveWith(solver, goal, obstacles, refined, previous = null, swinging = false) {
+  const s = previous
+    ? solver.solveDrag(goal[0], goal[1], obstacles, previous, refined, swinging)
+    : refined ? solver.solveRefined(goal[0], goal[1], obstacles) : solver.solve(goal[0], goal[1], obstacles);
   return plainSolution(s);
 }
 
@@ -130,14 +131,12 @@ export function plainSolution(s, head = s.head) {
  * refining) and `ghostSol` (the compared model's network, if any). `sol.head` is the network's
  * hypothesis, `sol.start` (refined only) the refinement's start in the core's words. `last` is
  * the previous frame's `{ sol, netSol, ghostSol }` for the same models (or `{}`): each arm then
- * moves to the feasible pose nearest to where it was, and with `dragging` (a pointer holds the
- * target or an obstacle) swings there where that is a jump away.
+ * moves to the feasible pose nearest to where it was, swinging there where that is a jump away.
  */
-export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}, dragging = false) {
-  // Each arm swings while a drag goes on, and on to the end of a swing it began.
-  const drag = (s) => dragging || s?.swing !== undefined;
-  const sol = solveWith(solver, goal, obstacles, refining, last.sol?.theta, drag(last.sol));
-  const netSol = refining ? solveWith(solver, goal, obstacles, false, last.netSol?.theta, drag(last.netSol)) : null;
-  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta, drag(last.ghostSol)) : null;
+export function solveFrame(solver, ghost, goal, obstacles, refining, last = {}) {
+  const swung = (s) => s?.swing !== undefined;
+  const sol = solveWith(solver, goal, obstacles, refining, last.sol?.theta, swung(last.sol));
+  const netSol = refining ? solveWith(solver, goal, obstacles, false, last.netSol?.theta, swung(last.netSol)) : null;
+  const ghostSol = ghost ? solveWith(ghost, goal, obstacles, false, last.ghostSol?.theta, swung(last.ghostSol)) : null;
   return { sol, netSol, ghostSol };
 }

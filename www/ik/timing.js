@@ -9,13 +9,13 @@ const TIME_IDLE_MS = 250; // the solve time is measured once the scene has reste
  * The time of one solve (µs), measured truly: the same solve repeated until at least `minMs` of
  * wall time has passed, so a coarse `performance.now()` (pages that are not cross-origin
  * isolated get 0.1–1 ms steps) still gives a per-solve figure within a few per cent.
- * With `previous` (the arm's pose) it times what the next frame of a drag runs, `solveNear`
- * from that pose; without, `solve` (or `solveRefined`). `{ us, n, ms, near }`.
+ * With `previous` (the arm's pose) it times what the next frame runs, `solveDrag` from that
+ * pose; without, `solve` (or `solveRefined`). `{ us, n, ms, near }`.
  */
 export function timeSolves(solver, goal, obstacles, refined, previous = null, minMs = 8, maxN = 4000) {
   const [x, y] = goal;
   const call = previous
-    ? () => solver.solveNear(x, y, obstacles, previous, refined).free()
+    ? () => solver.solveDrag(x, y, obstacles, previous, refined, false).free()
     : refined ? () => solver.solveRefined(x, y, obstacles).free() : () => solver.solve(x, y, obstacles).free();
   call();
   let n = 0;
