@@ -41,7 +41,7 @@ pub const JUMP_RAD: f32 = 0.5;
 
 /// The most waypoints one [`solve_path`] call takes (about 10 MB of work buffers with 8 heads,
 /// and up to 40 MB more where the folds' programme covers the whole path, as it does once on a
-/// path that still jumps: every candidate, its two folds, and each of those put at a limit).
+/// path that still jumps: every candidate, its two folds, and each of those mended).
 pub const MAX_WAYPOINTS: usize = 20_000;
 
 /// The most any joint turns in one frame of a drag's swing to another branch ([`solve_drag`]),
@@ -158,9 +158,8 @@ fn folds_into(base: &[Candidate], out: &mut [Candidate]) {
     }
 }
 
-/// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]), `6 × heads` (then
-/// [`folds_into`]) or `18 × heads` (then each of those [`mended`]: `6 × heads` slots [`limited`],
-/// then `6 × heads` turned clear, [`Task::turned_clear`]).
+/// What a candidate's [`slot`] says of it: its head, whether it is the head's mirrored pose,
+/// its fold, and whether it is mended, its joints near a limit put at it or turned clear.
 struct Slot {
     head: usize,
     mirror: bool,
@@ -169,6 +168,9 @@ struct Slot {
     cleared: bool,
 }
 
+/// Candidate `c` of a problem's `2 × heads` ([`candidates_into`]), `6 × heads` (then
+/// [`folds_into`]) or `18 × heads` (then each of those [`mended`]: `6 × heads` slots [`limited`],
+/// then `6 × heads` turned clear, [`Task::turned_clear`]).
 fn slot(c: usize, heads: usize) -> Slot {
     let mend = c / (6 * heads);
     let c = c % (6 * heads);
@@ -647,8 +649,9 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 
 /// The programme again, with the heads that miss re-aimed ([`crate::aimable`]), both folds of
 /// every candidate ([`folds_into`]) and, on a task with joint limits or obstacles, each of those
-/// [`mended`] as well, around each waypoint where the network's choice (`picked`, among candidates with
-/// `node` costs, `k` a waypoint; `rows` and `raw` the encoded waypoints and their forward pass)
+/// [`mended`] as well, around each waypoint where the network's choice (`picked`, among
+/// candidates with `node` costs, `k` a waypoint; `rows` and `raw` the encoded waypoints and their
+/// forward pass)
 /// jumps in, or is infeasible where some fold or limited pose would be feasible or some head is
 /// re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
 /// (overlapping windows merged), held to the choice's poses just outside. A re-aimed head

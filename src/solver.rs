@@ -103,7 +103,8 @@ pub enum Pick {
     Path,
     /// A drag's swing to another branch ([`solve_drag`](crate::solve_drag)): the previous pose
     /// moved part of the way to the answer [`solve_near`](crate::solve_near) picked, which was
-    /// a jump away; the other labels name that answer.
+    /// a jump away (or, keeping a swing's pace, more than a swing's step); the other labels name
+    /// that answer.
     Swing,
     /// No pick: angles the caller gave, scored ([`Solver::solution`]).
     Given,

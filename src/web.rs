@@ -551,9 +551,9 @@ impl Solver {
 }
 
 impl Solver {
-    /// `solveNear`, or `solveDrag` with `drag` (`Some(swinging)`), from `previous` (3 angles): the answer with its
-    /// change from it and, where the answer (or the one it swings to) was a jump, the
-    /// [`path::nearest_pose`] witness.
+    /// `solveNear`, or `solveDrag` with `drag` (`Some(swinging)`), from `previous` (3 angles):
+    /// the answer with its change from it and, where the answer (or the one it swings to) was a
+    /// jump, the [`path::nearest_pose`] witness.
     fn solved_from(
         &self,
         (goal_x, goal_y): (f32, f32),
@@ -711,9 +711,11 @@ pub struct Solution {
     crossings: u128,
     /// Circles checked: the problem's obstacles and the task's scene.
     circles: u8,
-    /// After `solveNear`, the [`joint_change`](crate::joint_change) from the previous pose.
+    /// After `solveNear` or `solveDrag`, the [`joint_change`](crate::joint_change) from the
+    /// previous pose.
     change: Option<f32>,
-    /// After a `solveNear` that jumped, the [`path::nearest_pose`] witness: `Some(None)` where no
+    /// After a `solveNear` that jumped (or a `solveDrag` that swings), the [`path::nearest_pose`]
+    /// witness: `Some(None)` where no
     /// pose of the arm is feasible at the goal, else the nearest one's change.
     witness: Option<Option<f32>>,
     /// How far the goal the network was asked ([`CoreSolution::aim`]) is from the problem's.
@@ -877,10 +879,10 @@ impl Solution {
         self.inner.pick.name().to_owned()
     }
 
-    /// After `solveNear`, how far the answer moved from the previous pose: the largest change
-    /// of any joint (radians, each the short way round); above `jumpRad` the arm jumped, because
-    /// no feasible candidate was nearer (with `pick` `best`, none was feasible). `undefined`
-    /// after the other solves.
+    /// After `solveNear` or `solveDrag`, how far the answer moved from the previous pose: the
+    /// largest change of any joint (radians, each the short way round); above `jumpRad` the arm
+    /// jumped, because no feasible candidate was nearer (with `pick` `best`, none was feasible).
+    /// `undefined` after the other solves.
     #[wasm_bindgen(getter)]
     pub fn change(&self) -> Option<f32> {
         self.change
@@ -893,27 +895,28 @@ impl Solution {
         self.swing
     }
 
-    /// After `solveNear`, whether `change` is above `jumpRad` (the arm jumped); `false` after
-    /// the other solves.
+    /// After `solveNear` or `solveDrag`, whether `change` is above `jumpRad` (the arm jumped);
+    /// `false` after the other solves.
     #[wasm_bindgen(getter)]
     pub fn jumped(&self) -> bool {
         self.change.is_some_and(|c| c > path::JUMP_RAD)
     }
 
-    /// After a `solveNear` that jumped, how far (radians, like `change`) the feasible pose of the
-    /// arm nearest the previous one is, among all that put the hand exactly on the goal (the
-    /// core's `nearest_pose`, a scan of the goal's whole solution family, not the network's);
-    /// `undefined` where the arm did not jump, or where no pose is feasible at all.
+    /// After a `solveNear` that jumped or a `solveDrag` that swings, how far (radians, like
+    /// `change`) the feasible pose of the arm nearest the previous one is, among all that put
+    /// the hand exactly on the goal (the core's `nearest_pose`, a scan of the goal's whole
+    /// solution family, not the network's); `undefined` where the arm did not jump or swing, or
+    /// where no pose is feasible at all.
     #[wasm_bindgen(getter, js_name = nearestPoseChange)]
     pub fn nearest_pose_change(&self) -> Option<f32> {
         self.witness.flatten()
     }
 
-    /// After a `solveNear` that jumped, whether the jump was the goal's, not the network's: no
-    /// feasible pose of the arm is within `jumpRad` of the previous one (the branch it was on
-    /// ends here, at a joint limit or an obstacle), so any choice made frame by frame jumps.
-    /// `false` where some pose was within it (the network had no hypothesis there), `undefined`
-    /// where the arm did not jump.
+    /// After a `solveNear` that jumped or a `solveDrag` that swings, whether the jump was the
+    /// goal's, not the network's: no feasible pose of the arm is within `jumpRad` of the previous
+    /// one (the branch it was on ends here, at a joint limit or an obstacle), so any choice made
+    /// frame by frame jumps. `false` where some pose was within it (the network had no
+    /// hypothesis there), `undefined` where the arm did not jump or swing.
     #[wasm_bindgen(getter, js_name = branchEnded)]
     pub fn branch_ended(&self) -> Option<bool> {
         self.witness.map(|w| w.is_none_or(|d| d > path::JUMP_RAD))
