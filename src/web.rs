@@ -374,13 +374,7 @@ impl Solver {
         theta: &[f32],
     ) -> Result<Solution, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
-        let theta: [f32; DOF] = theta.try_into().map_err(|_| {
-            js(Error::BadLength {
-                what: "pose angles",
-                expected: DOF.to_string(),
-                found: theta.len(),
-            })
-        })?;
+        let theta = pose_of("pose angles", theta)?;
         for v in theta {
             finite("pose angle", v).map_err(js)?;
         }
@@ -563,13 +557,7 @@ impl Solver {
         drag: Option<bool>,
     ) -> Result<Solution, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
-        let previous: [f32; DOF] = previous.try_into().map_err(|_| {
-            js(Error::BadLength {
-                what: "previous pose",
-                expected: DOF.to_string(),
-                found: previous.len(),
-            })
-        })?;
+        let previous = pose_of("previous pose", previous)?;
         let options = refine.then(RefineOptions::default);
         let (s, to_go) = if let Some(swinging) = drag {
             let o = options.as_ref();
@@ -1080,6 +1068,17 @@ pub fn input_dim() -> usize {
 #[wasm_bindgen]
 pub fn dof() -> usize {
     DOF
+}
+
+/// `DOF` angles from JS (`what` names them in the error), or a length error.
+fn pose_of(what: &'static str, angles: &[f32]) -> Result<[f32; DOF], JsError> {
+    angles.try_into().map_err(|_| {
+        js(Error::BadLength {
+            what,
+            expected: DOF.to_string(),
+            found: angles.len(),
+        })
+    })
 }
 
 /// A joint change above this (radians) between two poses is a jump ([`path::JUMP_RAD`]).
