@@ -140,6 +140,16 @@ pub fn at_limits(theta: &[f32; DOF], max: f32) -> Option<[f32; DOF]> {
     any.then_some(out)
 }
 
+/// Of the two bends [`Arm::with_joint_at`] gives, the one nearer `theta` ([`joint_change`]; the
+/// first on a tie).
+fn nearer(theta: &[f32; DOF], [a, b]: [[f32; DOF]; 2]) -> [f32; DOF] {
+    if joint_change(&a, theta) <= joint_change(&b, theta) {
+        a
+    } else {
+        b
+    }
+}
+
 /// Whether joint angle `a` is within [`LIMIT_BAND_RAD`] of a limit `±max`.
 fn near_limit(a: f32, max: f32) -> bool {
     (a.abs() - max).abs() < LIMIT_BAND_RAD
@@ -276,14 +286,10 @@ impl Arm {
         let (Some(j), None) = (near.next(), near.next()) else {
             return Some(at);
         };
-        let Some([a, b]) = self.with_joint_at(j, at[j], goal) else {
+        let Some(bends) = self.with_joint_at(j, at[j], goal) else {
             return Some(at);
         };
-        Some(if joint_change(&a, theta) <= joint_change(&b, theta) {
-            a
-        } else {
-            b
-        })
+        Some(nearer(theta, bends))
     }
 
     /// `theta` with its base joint turned the least way round that puts p1, the first joint,
@@ -328,12 +334,8 @@ impl Arm {
         let turn = |a: f32| wrap_angle(a - theta[0]).abs();
         let (a, b) = (alpha - beta, alpha + beta);
         let base = if turn(a) <= turn(b) { a } else { b };
-        let [x, y] = self.with_joint_at(0, wrap_angle(base), goal)?;
-        Some(if joint_change(&x, theta) <= joint_change(&y, theta) {
-            x
-        } else {
-            y
-        })
+        let bends = self.with_joint_at(0, wrap_angle(base), goal)?;
+        Some(nearer(theta, bends))
     }
 
     /// The checked points of [`Arm::joint_positions`] and their Jacobians (metres per radian):
