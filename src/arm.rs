@@ -142,7 +142,7 @@ pub fn at_limits(theta: &[f32; DOF], max: f32) -> Option<[f32; DOF]> {
 
 /// Of the two bends [`Arm::with_joint_at`] gives, the one nearer `theta` ([`joint_change`]; the
 /// first on a tie).
-fn nearer(theta: &[f32; DOF], [a, b]: [[f32; DOF]; 2]) -> [f32; DOF] {
+pub(crate) fn nearer(theta: &[f32; DOF], [a, b]: [[f32; DOF]; 2]) -> [f32; DOF] {
     if joint_change(&a, theta) <= joint_change(&b, theta) {
         a
     } else {

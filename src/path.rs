@@ -17,7 +17,9 @@
 //! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), or else,
 //! where a candidate's first joint is inside an obstacle, its base turned until that joint is
 //! out and the other two re-closed on the goal ([`Task::turned_clear`]); and the heads that miss
-//! asked again ([`crate::reaim_head`]).
+//! asked again ([`crate::reaim_head`]). A path's jump left after all that is spread over the
+//! waypoints either side, one joint turning a share of the way at each and the other two
+//! re-closed on the goal ([`Pick::Spread`]).
 
 use std::f32::consts::{PI, TAU};
 
@@ -26,7 +28,7 @@ use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{joint_change, wrap_angle, Arm, Fold, DOF};
+use crate::arm::{joint_change, nearer, wrap_angle, Arm, Fold, DOF};
 use crate::constraint::{scored, scored_at, scored_many, Scored};
 use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
@@ -60,7 +62,7 @@ const JUMP_COST: f32 = 1e3;
 /// left 6 too, at lower reach. 100 (ten) had left 198 on the first 800 of them.
 const INFEASIBLE_COST: f32 = 10.0;
 /// The stretches, in waypoints either side of a jump, over which `bridge_jumps` tries to spread
-/// it last.
+/// it last, and `spread_jumps` first.
 const SPREAD_WAYPOINTS: [usize; 3] = [4, 16, 64];
 /// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
 const SCORE_WEIGHT: f32 = 10.0;
@@ -495,15 +497,7 @@ pub fn solve_drag(
     if joint_change(previous, &near.theta) <= pace {
         return Ok((near, None));
     }
-    let limited = solver.task().joint_limit().is_some();
-    let way: [f32; DOF] = std::array::from_fn(|j| {
-        let d = near.theta[j] - previous[j];
-        if limited {
-            d
-        } else {
-            wrap_angle(d)
-        }
-    });
+    let way = way(solver.task(), previous, &near.theta);
     let longest = way.iter().fold(0.0f32, |m, d| m.max(d.abs()));
     let share = SWING_RAD / longest;
     let theta: [f32; DOF] = std::array::from_fn(|j| previous[j] + share * way[j]);
@@ -528,6 +522,20 @@ pub fn solve_drag(
     Ok((step, Some(to_go)))
 }
 
+/// How far each joint turns from `from` to `to` (radians, signed): the short way round, or on a
+/// task with joint limits the plain difference, which stays within them.
+fn way(task: &Task, from: &[f32; DOF], to: &[f32; DOF]) -> [f32; DOF] {
+    let limited = task.joint_limit().is_some();
+    std::array::from_fn(|j| {
+        let d = to[j] - from[j];
+        if limited {
+            d
+        } else {
+            wrap_angle(d)
+        }
+    })
+}
+
 /// Solves a path of waypoints with one batched forward pass and dynamic programming over the
 /// candidates (hypotheses and their mirrored poses), minimising joint motion with feasibility
 /// first and jumps (changes above [`JUMP_RAD`]) second; then, with `refine`, refines each
@@ -537,7 +545,9 @@ pub fn solve_drag(
 /// (`refined_programme`) when every waypoint is reached, keeping that if it jumps less and
 /// reaches them all. Without `refine`, around each jump the choice is left with, and each
 /// infeasible waypoint that some fold would make feasible, the programme runs again with the
-/// candidates' folds too (`reprogramme_with_folds`).
+/// candidates' folds too (`reprogramme_with_folds`), and a jump still left is spread over the
+/// waypoints either side where a continuous turn of one joint reaches them all
+/// (`spread_jumps`, [`Pick::Spread`]).
 ///
 /// Errors: an empty path, more than [`MAX_WAYPOINTS`], or any waypoint the task rejects.
 ///
@@ -594,13 +604,23 @@ pub fn solve_path(
     let mut picked: Vec<Picked> = (0..n)
         .map(|t| (chosen[t], cands[t * k + chosen[t]], None))
         .collect();
+    let mut spread = vec![false; n];
     if refine_with.is_none() {
         reprogramme_with_folds(solver, waypoints, (&rows, &raw), (&node, k), &mut picked)?;
+        spread_jumps(task, arm, waypoints, &mut picked, &mut spread);
     }
 
     let mut steps: Vec<PathStep> = Vec::with_capacity(waypoints.len());
     for (t, problem) in waypoints.iter().enumerate() {
         let (c, theta, aim) = picked[t];
+        if spread[t] {
+            let head = slot(c, heads).head;
+            push_step(&mut steps, solver.solution(theta, problem, head));
+            if let Some(last) = steps.last_mut() {
+                last.solution.pick = Pick::Spread;
+            }
+            continue;
+        }
         let solution = match refine_with {
             None => candidate_solution(solver, problem, theta, c, aim),
             Some(options) => {
@@ -811,6 +831,61 @@ fn reprogramme_with_folds(
         }
     }
     Ok(())
+}
+
+/// Spreads each jump the network alone's choice (`picked`) is left with over a stretch of
+/// waypoints either side ([`SPREAD_WAYPOINTS`]), as `bridge_jumps` does when refining: at each
+/// waypoint of the stretch one joint turns a share of what is left of its way from the pose
+/// before the stretch to the pose after, and the other two are re-closed on the goal
+/// ([`Arm::with_joint_at`], the bend nearer the last pose). That is where the goals leave a joint
+/// free and every candidate turns it at once: a goal passing the base with the links folded,
+/// where the base may point anywhere (`p`'s one jump on the unseen seed 41000, README). Each
+/// pose must reach its goal within [`REACH_M`] without a violation and move at most
+/// [`JUMP_RAD`] from the last; a stretch where one does not is dropped and the jump stays.
+/// The spread waypoints are marked in `spread`.
+fn spread_jumps(
+    task: &Task,
+    arm: &Arm,
+    waypoints: &[Problem],
+    picked: &mut [Picked],
+    spread: &mut [bool],
+) {
+    let n = picked.len();
+    for t in 1..n {
+        if joint_change(&picked[t - 1].1, &picked[t].1) <= JUMP_RAD {
+            continue;
+        }
+        let turned = |j: usize, (a, b): (usize, usize)| -> Option<Vec<[f32; DOF]>> {
+            let to = picked[b].1;
+            let mut pose = picked[a].1;
+            let mut out = Vec::with_capacity(b - a);
+            for (k, waypoint) in (a + 1..b).zip(&waypoints[a + 1..b]) {
+                let left = (b - k + 1) as f32;
+                let angle = pose[j] + way(task, &pose, &to)[j] / left;
+                let theta = nearer(&pose, arm.with_joint_at(j, angle, waypoint.goal)?);
+                let points = arm.joint_positions(&theta);
+                let ok = scored_at(task, &theta, &points, waypoint).success(REACH_M);
+                if !ok || joint_change(&pose, &theta) > JUMP_RAD {
+                    return None;
+                }
+                out.push(theta);
+                pose = theta;
+            }
+            (joint_change(&pose, &to) <= JUMP_RAD).then_some(out)
+        };
+        let stretches = SPREAD_WAYPOINTS
+            .iter()
+            .map(|&w| (t.saturating_sub(w + 1), (t + w).min(n - 1)));
+        let found = stretches
+            .flat_map(|ab| (0..DOF).map(move |j| (j, ab)))
+            .find_map(|(j, ab)| turned(j, ab).map(|poses| (ab, poses)));
+        if let Some(((a, _), poses)) = found {
+            for (k, theta) in (a + 1..).zip(poses) {
+                picked[k].1 = theta;
+                spread[k] = true;
+            }
+        }
+    }
 }
 
 /// A candidate's cost in the programme, from its score and whether it succeeds within

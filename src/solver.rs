@@ -106,18 +106,25 @@ pub enum Pick {
     /// a jump away (or, keeping a swing's pace, more than a swing's step); the other labels name
     /// that answer.
     Swing,
+    /// A pose of a jump the path's programme was left with, spread over a stretch of waypoints
+    /// ([`solve_path`](crate::solve_path) without refinement): one joint a share of the way from
+    /// the pose before the stretch to the pose after it, the other two re-closed on the goal
+    /// ([`Arm::with_joint_at`](crate::Arm::with_joint_at)). No candidate of the network's:
+    /// `head` is that of the candidate it replaced, and the other labels are unset.
+    Spread,
     /// No pick: angles the caller gave, scored ([`Solver::solution`]).
     Given,
 }
 
 impl Pick {
-    /// One word: `best`, `nearest`, `path`, `swing` or `given`.
+    /// One word: `best`, `nearest`, `path`, `swing`, `spread` or `given`.
     pub fn name(self) -> &'static str {
         match self {
             Pick::Best => "best",
             Pick::Nearest => "nearest",
             Pick::Path => "path",
             Pick::Swing => "swing",
+            Pick::Spread => "spread",
             Pick::Given => "given",
         }
     }

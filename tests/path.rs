@@ -433,6 +433,47 @@ fn a_branch_past_the_window_is_followed() {
     report!("p seed 7093: largest step {largest:.3} rad, {folded} folded waypoints");
 }
 
+/// A path (`trainer path-bench --task p --paths 200 --seed 41000`, its 41036) whose goal passes
+/// 1–3 cm from the base with the arm folded onto itself: the goal's direction turns fast there,
+/// and every head's base angle with it, so the network alone jumped 0.70 rad at waypoint 14 with
+/// no candidate on the branch the true motion takes. Holding the base and re-closing the other
+/// two joints on each goal moves under 0.04 rad a waypoint there, so a continuous branch exists:
+/// the path spreads the base's turn over the waypoints either side, each pose re-closed on its
+/// goal, and says so (`Pick::Spread`).
+#[test]
+fn a_turn_the_heads_make_at_once_is_spread() {
+    let solver = ours(TaskId::P);
+    let waypoints = problems(&solver, 41036);
+    let nearest = waypoints
+        .iter()
+        .map(|p| p.goal.length())
+        .fold(1.0, f32::min);
+    assert!(nearest < 0.03, "the goal passes the base ({nearest} m)");
+    let steps = solve_path(&solver, &waypoints, None).unwrap();
+    let largest = steps.iter().map(|s| s.change).fold(0.0, f32::max);
+    assert!(largest <= JUMP_RAD, "a step of {largest} rad");
+    let spread: Vec<usize> = (0..steps.len())
+        .filter(|&t| steps[t].solution.pick == Pick::Spread)
+        .collect();
+    assert!(
+        spread.contains(&14),
+        "the turn at waypoint 14 is spread: {spread:?}"
+    );
+    for &t in &spread {
+        let s = &steps[t].solution;
+        assert!(s.outcome.success(REACH_M), "waypoint {t}: {:?}", s.outcome);
+        assert_eq!(
+            (s.mirror, s.fold, s.aim, s.at_limit, s.cleared),
+            (false, None, None, None, false),
+            "waypoint {t}: a spread pose is no candidate's"
+        );
+    }
+    report!(
+        "p seed 41036: largest step {largest:.3} rad, waypoints {:?} spread",
+        (spread[0], spread[spread.len() - 1])
+    );
+}
+
 /// The network-alone candidate `s`'s labels name for `problem` (`Solution::candidate`, which
 /// builds it from the raw hypothesis, apart from the programme's candidate rows): the network
 /// asked at `s.aim` when its head was re-aimed there, else at the problem's goal.
@@ -506,6 +547,10 @@ fn every_answer_says_how_it_was_picked() {
                 .iter()
                 .zip(&problems)
             {
+                if refine.is_none() && step.solution.pick == Pick::Spread {
+                    // No candidate's (`a_turn_the_heads_make_at_once_is_spread`).
+                    continue;
+                }
                 assert_eq!(step.solution.pick, Pick::Path, "{id:?}");
                 if refine.is_none() {
                     let c = candidate_of(&solver, p, &step.solution);
@@ -555,6 +600,9 @@ fn every_answer_says_how_it_was_picked() {
                 .iter()
                 .zip(&problems)
             {
+                if step.solution.pick == Pick::Spread {
+                    continue;
+                }
                 // To float rounding: the programme folds a mirrored pose from its reflected
                 // points, `candidate` from its forward kinematics.
                 let c = candidate_of(&solver, p, &step.solution);

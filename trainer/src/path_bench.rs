@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use ldl_ik::{
     encode_batch, joint_change, reaim_head, refine, sample_path, solve_near, solve_path, Outcome,
-    Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
+    Pick, Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -242,7 +242,7 @@ pub fn run(args: &Args) -> Result<()> {
         100.0 * NEAR_BASE_M
     );
     println!("|---|---:|---:|---:|---:|---:|---:|");
-    for (id, c) in why {
+    for (id, c) in &why {
         println!(
             "| {} | {} | {} | {} | {} | {} ({}) | {} |",
             id.label(),
@@ -254,6 +254,12 @@ pub fn run(args: &Args) -> Result<()> {
             c.swings_near_base,
             c.never
         );
+    }
+    println!("\nThe jumps network + dynamic programming spread instead (`Pick::Spread`: one joint turned a share of the way at each waypoint either side, the other two re-closed on the goal):\n");
+    println!("| task | paths | waypoints spread |");
+    println!("|---|---:|---:|");
+    for (id, c) in &why {
+        println!("| {} | {} | {} |", id.label(), c.spread_paths, c.spread);
     }
     Ok(())
 }
@@ -269,6 +275,9 @@ struct Causes {
     /// Of `swings`, those at a goal within [`NEAR_BASE_M`] of the base.
     swings_near_base: usize,
     never: usize,
+    /// Waypoints the path spread a jump over (`Pick::Spread`), and the paths they are on.
+    spread: usize,
+    spread_paths: usize,
 }
 
 /// A goal this close to the base (metres) turns its direction fast as it passes: where a
@@ -283,6 +292,12 @@ impl Causes {
     fn add(&mut self, solver: &Solver, path: &[Problem]) -> Result<()> {
         let (task, arm) = (solver.task(), solver.arm());
         let steps = solve_path(solver, path, None)?;
+        let spread = steps
+            .iter()
+            .filter(|s| s.solution.pick == Pick::Spread)
+            .count();
+        self.spread += spread;
+        self.spread_paths += usize::from(spread > 0);
         let raw = solver.forward_raw(&encode_batch(task, path)?)?;
         let heads = raw.len() / path.len() / DOF;
         // The candidate as the programme could have had it at waypoint `t`: its head re-aimed
@@ -350,13 +365,19 @@ mod tests {
 
     #[test]
     fn each_jump_is_followed_to_its_cause() {
-        // `p`'s compact model on path 18: one jump, where the candidate's own angles swing
-        // with the goal near the base.
+        // `p`'s compact model on path 18: its one jump, where the candidate's own angles swung
+        // with the goal near the base, is spread over 8 waypoints, so none is left.
         let (solver, path) = problems(TaskId::P, "compact", 18);
         let mut c = Causes::default();
         c.add(&solver, &path).unwrap();
+        assert_eq!((c.jumps, c.spread_paths, c.spread), (0, 1, 8), "{c:?}");
+        // `p-jl-1s`'s on path 105: one jump, where the candidate's own angles swing, away
+        // from the base.
+        let (solver, path) = problems(TaskId::PJl1s, "compact", 105);
+        let mut c = Causes::default();
+        c.add(&solver, &path).unwrap();
         assert_eq!((c.jumps, c.never), (1, 0), "{c:?}");
-        assert_eq!((c.swings, c.swings_near_base), (1, 1), "{c:?}");
+        assert_eq!((c.swings, c.swings_near_base), (1, 0), "{c:?}");
         // `p-jl-4d-arm`'s on path 48: the branch runs into an obstacle.
         let (solver, path) = problems(TaskId::PJl4dArm, "compact", 48);
         let mut c = Causes::default();
@@ -377,5 +398,6 @@ mod tests {
             (c.jumps, c.misses, c.limit, c.collides, c.swings, c.never),
             (0, 0, 0, 0, 0, 0)
         );
+        assert_eq!((c.spread, c.spread_paths), (0, 0));
     }
 }
