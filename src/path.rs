@@ -21,6 +21,7 @@
 //! waypoints either side, one joint turning a share of the way at each and the other two
 //! re-closed on the goal ([`Pick::Spread`]).
 
+use std::convert::Infallible;
 use std::f32::consts::{PI, TAU};
 
 use glam::Vec2;
@@ -855,37 +856,64 @@ fn spread_jumps(
         if joint_change(&picked[t - 1].1, &picked[t].1) <= JUMP_RAD {
             continue;
         }
-        let turned = |j: usize, (a, b): (usize, usize)| -> Option<Vec<[f32; DOF]>> {
-            let to = picked[b].1;
-            let mut pose = picked[a].1;
-            let mut out = Vec::with_capacity(b - a);
-            for (k, waypoint) in (a + 1..b).zip(&waypoints[a + 1..b]) {
-                let left = (b - k + 1) as f32;
-                let angle = pose[j] + way(task, &pose, &to)[j] / left;
-                let theta = nearer(&pose, arm.with_joint_at(j, angle, waypoint.goal)?);
-                let points = arm.joint_positions(&theta);
-                let ok = scored_at(task, &theta, &points, waypoint).success(REACH_M);
-                if !ok || joint_change(&pose, &theta) > JUMP_RAD {
-                    return None;
-                }
-                out.push(theta);
-                pose = theta;
-            }
-            (joint_change(&pose, &to) <= JUMP_RAD).then_some(out)
-        };
-        let stretches = SPREAD_WAYPOINTS
-            .iter()
-            .map(|&w| (t.saturating_sub(w + 1), (t + w).min(n - 1)));
-        let found = stretches
+        let found = stretches(t, n)
             .flat_map(|ab| (0..DOF).map(move |j| (j, ab)))
-            .find_map(|(j, ab)| turned(j, ab).map(|poses| (ab, poses)));
-        if let Some(((a, _), poses)) = found {
+            .find_map(|(j, (a, b))| {
+                let to = picked[b].1;
+                let turn = |k: usize, pose: &[f32; DOF], left: f32| {
+                    let angle = pose[j] + way(task, pose, &to)[j] / left;
+                    let theta = arm
+                        .with_joint_at(j, angle, waypoints[k].goal)
+                        .map(|bends| nearer(pose, bends))
+                        .filter(|theta| {
+                            let points = arm.joint_positions(theta);
+                            scored_at(task, theta, &points, &waypoints[k]).success(REACH_M)
+                        });
+                    Ok::<_, Infallible>(theta)
+                };
+                let Ok(poses) = spread_over((a, b), (picked[a].1, to), turn);
+                poses.map(|poses| (a, poses))
+            });
+        if let Some((a, poses)) = found {
             for (k, theta) in (a + 1..).zip(poses) {
                 picked[k].1 = theta;
                 spread[k] = true;
             }
         }
     }
+}
+
+/// The stretches of [`SPREAD_WAYPOINTS`] either side of a jump into waypoint `t` of `n`, as the
+/// waypoints just outside them (before, after), the shortest first.
+fn stretches(t: usize, n: usize) -> impl Iterator<Item = (usize, usize)> {
+    SPREAD_WAYPOINTS
+        .into_iter()
+        .map(move |w| (t.saturating_sub(w + 1), (t + w).min(n - 1)))
+}
+
+/// A jump spread over the waypoints between `a` and `b`, from pose `from` (at `a`) to `to` (at
+/// `b`): at each waypoint `k` between, `next(k, pose, left)` turns the last pose (`pose`) a share
+/// of the way, `left` the waypoints left to `b`, and gives the pose there, or `None` where it
+/// finds none. Every pose must move at most [`JUMP_RAD`] from the last, and the last be within
+/// it of `to`; `None` where one does not. What `spread_jumps` and `bridge_jumps` (whose `next`
+/// refines, and can fail) share.
+fn spread_over<E>(
+    (a, b): (usize, usize),
+    (from, to): ([f32; DOF], [f32; DOF]),
+    mut next: impl FnMut(usize, &[f32; DOF], f32) -> std::result::Result<Option<[f32; DOF]>, E>,
+) -> std::result::Result<Option<Vec<[f32; DOF]>>, E> {
+    let mut pose = from;
+    let mut out = Vec::with_capacity(b.saturating_sub(a + 1));
+    for k in a + 1..b {
+        match next(k, &pose, (b - k + 1) as f32)? {
+            Some(theta) if joint_change(&pose, &theta) <= JUMP_RAD => {
+                out.push(theta);
+                pose = theta;
+            }
+            _ => return Ok(None),
+        }
+    }
+    Ok((joint_change(&pose, &to) <= JUMP_RAD).then_some(out))
 }
 
 /// A candidate's cost in the programme, from its score and whether it succeeds within
@@ -1136,28 +1164,23 @@ fn bridge_jumps(
         }
         // Last, the arm turned over a stretch around the jump: from the pose before it towards
         // the pose after, a share of what is left per waypoint, each refined.
-        for w in SPREAD_WAYPOINTS {
+        for (a, b) in stretches(t, n) {
             if bridge.is_some() {
                 break;
             }
-            let (a, b) = (t.saturating_sub(w + 1), (t + w).min(n - 1));
             let to = steps[b].solution.theta;
-            let mut pose = steps[a].solution.theta;
-            let mut out = Vec::with_capacity(b - a);
-            for (k, step) in (a + 1..b).zip(&steps[a + 1..b]) {
-                let left = (b - k + 1) as f32;
-                let from = std::array::from_fn(|j| pose[j] + wrap_angle(to[j] - pose[j]) / left);
-                match refined(from, k)? {
-                    Some(theta) if joint_change(&pose, &theta) <= JUMP_RAD => {
-                        out.push((k, tracked(theta, k, step.solution.head)));
-                        pose = theta;
-                    }
-                    _ => break,
-                }
-            }
-            if out.len() == b - a - 1 && joint_change(&pose, &to) <= JUMP_RAD {
-                bridge = Some(out);
-            }
+            let poses = spread_over((a, b), (steps[a].solution.theta, to), |k, pose, left| {
+                refined(
+                    std::array::from_fn(|j| pose[j] + wrap_angle(to[j] - pose[j]) / left),
+                    k,
+                )
+            })?;
+            bridge = poses.map(|poses| {
+                (a + 1..)
+                    .zip(poses)
+                    .map(|(k, theta)| (k, tracked(theta, k, steps[k].solution.head)))
+                    .collect()
+            });
         }
         for (k, s) in bridge.into_iter().flatten() {
             steps[k].solution = s;
