@@ -34,11 +34,8 @@ pub enum Error {
     },
 
     /// A task name that is not one of ours.
-    #[error(
-        "unknown task {found:?}; expected one of {}",
-        crate::task::TaskId::names()
-    )]
-    UnknownTask { found: String },
+    #[error("unknown task {found:?}; expected one of {expected}")]
+    UnknownTask { found: String, expected: String },
 
     /// A collision model name that is neither `joints` nor `arm`.
     #[error("unknown collision model {found:?}; expected \"joints\" or \"arm\"")]

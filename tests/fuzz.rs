@@ -32,9 +32,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
 use glam::Vec2;
-use ldl_ik::{
-    encode, Integrity, Model, Problem, RefineOptions, Solver, TaskId, CHECKSUM_KEY, META_KEY,
-};
+use ldl_ik::network::{CHECKSUM_KEY, META_KEY};
+use ldl_ik::{encode, Integrity, Model, Problem, RefineOptions, Solver, TaskId};
 use models::MODELS;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -267,7 +267,7 @@ fn perturbed_kinematics_penalties_and_inputs_are_reported() {
 #[test]
 fn a_near_tie_may_pick_either_head_but_nothing_else() {
     use common::fixture::TIE_MARGIN;
-    use ldl_ik::DOF;
+    use ldl_ik::geometry::DOF;
     let golden = committed();
     let k = golden
         .cases

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
+use ldl_ik::network::{CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS};
 use ldl_ik::{
     encode, Architecture, BaseAngle, CollisionModel, Constraints, Error, Integrity, Mlp, Model,
-    ModelMeta, Precision, Solver, TaskId, CHECKSUM_KEY, LEGACY_FORMAT, MULTIPLIERS,
+    ModelMeta, Precision, Solver, TaskId,
 };
 
 type Named = Vec<(String, Tensor)>;
@@ -288,19 +289,32 @@ fn foreign_files_need_a_task() {
     assert_eq!(m.meta.multipliers, vec![1.0]);
 }
 
-fn paper_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/paper-checkpoints")
+/// The paper's checkpoints folder, `../shared/reference/paper-checkpoints` next to the
+/// repository (another project's files: read in place, never copied). `None`, with a SKIPPED
+/// line on stderr, where it is absent; absent while `LDL_IK_REFERENCE=required` (as `.ci/run`
+/// sets it) is a failure.
+fn paper_dir() -> Option<PathBuf> {
+    let dir =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/paper-checkpoints");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var("LDL_IK_REFERENCE").as_deref() != Ok("required"),
+        "LDL_IK_REFERENCE=required but the paper's checkpoints folder {} is missing",
+        dir.display()
+    );
+    eprintln!(
+        "SKIPPED: the paper's checkpoints are not at {} (set LDL_IK_REFERENCE=required to \
+         make this a failure)",
+        dir.display()
+    );
+    None
 }
 
 #[test]
 fn the_papers_checkpoints_load_into_the_paper_architecture() {
-    let dir = paper_dir();
-    assert!(
-        dir.is_dir(),
-        "the paper's checkpoints folder {} is missing (CI has it; locally link the shared \
-         reference next to the repository)",
-        dir.display()
-    );
+    let Some(dir) = paper_dir() else { return };
     for id in TaskId::PAPER {
         let path = dir.join(format!("{id}.safetensors"));
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -308,6 +322,46 @@ fn the_papers_checkpoints_load_into_the_paper_architecture() {
         assert_eq!(m.mlp.architecture(), Architecture::PAPER);
         assert_eq!(m.meta.multipliers.len(), Constraints::of(&id.task()).len());
     }
+}
+
+/// The fused f32 kernel the page runs gives candle's answers on each of the paper's five
+/// checkpoints (random rows, max gap 1e-5).
+#[test]
+fn the_kernel_matches_candle_on_the_papers_checkpoints() {
+    use ldl_ik::{Kernel, INPUT_DIM};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    let Some(dir) = paper_dir() else { return };
+    let mut checked = 0;
+    for id in TaskId::PAPER {
+        let path = dir.join(format!("{id}.safetensors"));
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let m = Model::from_bytes(&bytes, Some(id)).unwrap();
+        let n = 33;
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let rows: Vec<f32> = (0..n * INPUT_DIM)
+            .map(|_| rng.random_range(-1.5..1.5))
+            .collect();
+        let x = Tensor::from_slice(&rows, (n, INPUT_DIM), &Device::Cpu).unwrap();
+        let want: Vec<f32> = m
+            .mlp
+            .forward(&x)
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1()
+            .unwrap();
+        let got = Kernel::from_mlp(&m.mlp).unwrap().forward(&rows).unwrap();
+        assert_eq!(got.len(), want.len());
+        let gap = got
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max);
+        assert!(gap <= 1e-5, "{}: max gap {gap}", path.display());
+        checked += 1;
+    }
+    assert_eq!(checked, TaskId::PAPER.len());
 }
 
 #[test]
@@ -407,14 +461,17 @@ fn caps_refuse_huge_files_headers_and_tensor_counts_before_parsing() {
     );
     // Under the file cap, over the header cap.
     let wide = raw_file(&format!("{{{}}}", empty_entries(20_000)));
-    assert!(wide.len() < ldl_ik::MAX_FILE_BYTES);
+    assert!(wide.len() < ldl_ik::network::MAX_FILE_BYTES);
     let err = Model::from_bytes(&wide, Some(TaskId::P)).unwrap_err();
     assert!(
         matches!(err, Error::TooLarge { what, .. } if what.contains("header")),
         "{err}"
     );
     // Under the header cap, over the tensor count.
-    let many = raw_file(&format!("{{{}}}", empty_entries(ldl_ik::MAX_TENSORS + 1)));
+    let many = raw_file(&format!(
+        "{{{}}}",
+        empty_entries(ldl_ik::network::MAX_TENSORS + 1)
+    ));
     let err = Model::from_bytes(&many, Some(TaskId::P)).unwrap_err();
     assert!(
         matches!(err, Error::TooLarge { what, .. } if what.contains("tensors")),
@@ -451,11 +508,8 @@ fn renamed_extra_and_missing_layers_are_refused() {
 
 #[test]
 fn a_paper_checkpoint_with_a_renamed_layer_does_not_load_as_a_shallower_net() {
-    let path = paper_dir().join("p-jl.safetensors");
-    if !path.is_file() {
-        eprintln!("SKIPPED: paper checkpoints not found at {}", path.display());
-        return;
-    }
+    let Some(dir) = paper_dir() else { return };
+    let path = dir.join("p-jl.safetensors");
     let bytes = std::fs::read(&path).unwrap();
     let renamed = edit_header(&bytes, |h| {
         let obj = h.as_object_mut().unwrap();

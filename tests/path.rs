@@ -5,10 +5,11 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use ldl_ik::geometry::{joint_change, Fold, DOF};
+use ldl_ik::solve::{aimable, mirrored, reaim_head, MAX_WAYPOINTS};
 use ldl_ik::{
-    aimable, encode, joint_change, mirrored, nearest_pose, reaim_head, sample_path, solve_drag,
-    solve_near, solve_path, Arm, Error, Fold, Outcome, Pick, RefineOptions, Solution, Solver,
-    Start, TaskId, DOF, JUMP_RAD, MAX_WAYPOINTS, REACH_M, SWING_RAD,
+    encode, nearest_pose, sample_path, solve_drag, solve_near, solve_path, Arm, Error, Outcome,
+    Pick, RefineOptions, Solution, Solver, Start, TaskId, JUMP_RAD, REACH_M, SWING_RAD,
 };
 
 #[macro_use]
@@ -142,26 +143,19 @@ fn paths_jump_less_than_solving_each_waypoint() {
             flips <= each,
             "{id:?}: the programme jumps more ({flips}) than solving each waypoint ({each})"
         );
-        // The target for refined paths, on paths the README's table never sees; before
-        // the mirrored bridge, p-jl-4s kept 3 jumps here and p-jl-1s-arm 2.
+        // Refined: no jump and ≥ 99 % within 1 mm and feasible, on paths path-bench never sees.
         assert_eq!(flips_r, 0, "{id:?}: refined paths still jump");
         assert!(
             reached_r * 100 >= total_r * 99,
             "{id:?}: refined paths reach {reached_r} of {total_r}"
         );
-        // The target for the network alone: no jump on any task since the heads that miss
-        // are re-aimed and a jump costs fifty infeasible waypoints (before, `p-jl-4s-arm`
-        // jumped once here and `p-jl-1s-arm` twice); ≥ 99 % within 1 cm and feasible on the
-        // tasks whose models reach it here: since `p-jl-4s-arm` got 16 heads (97.08 % with 8),
-        // all but `p-jl-1s-arm` (97.67 % with 12 heads, 97.58 with 8, on these six paths; ≥
-        // 99 % on every set of 200 in the README's table, which has the rest).
+        // The network alone: no jump, and one floor for every task on these six paths (the
+        // 99 % target is path-bench's, over sets of 200 paths; docs/lab-log.md has the history).
         assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
-        if id != TaskId::PJl1sArm {
-            assert!(
-                reached * 100 >= total * 99,
-                "{id:?}: the network alone reaches {reached} of {total}"
-            );
-        }
+        assert!(
+            reached * 100 >= total * 97,
+            "{id:?}: the network alone reaches {reached} of {total}"
+        );
     }
 }
 

@@ -4,12 +4,15 @@
 use candle_core::Var;
 use candle_core::{Device, Tensor};
 use glam::Vec2;
-use ldl_ik::{
-    closest_fraction, constraint_values, constraint_values_tensor, decode, encode,
-    joint_limit_violation, link_segments, obstacle_violation, score_of, segment_clearance,
-    segment_distance, segment_distance_tensor, selection_score, Arm, Circle, CollisionModel,
-    Constraints, Outcome, Slopes, TaskId, DOF,
+use ldl_ik::geometry::{
+    closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,
+    DOF,
 };
+use ldl_ik::task::{
+    constraint_values, constraint_values_tensor, decode, joint_limit_violation, obstacle_violation,
+    score_of, selection_score, Slopes,
+};
+use ldl_ik::{encode, Arm, Circle, CollisionModel, Constraints, Outcome, TaskId};
 use proptest::prelude::*;
 
 fn angle() -> impl Strategy<Value = f32> {
@@ -455,7 +458,7 @@ fn the_bounding_circle_prefilter_changes_no_score_and_no_outcome() {
             ]
             .map(|c| Circle::try_new(c, radius).unwrap());
             let scene = ldl_ik::Task {
-                scene: ldl_ik::Scene::new(run.to_vec()),
+                scene: ldl_ik::task::Scene::new(run.to_vec()),
                 ..task.clone()
             };
             let problem = scene.problem(points[DOF - 1], &[]).unwrap();

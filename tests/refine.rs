@@ -6,9 +6,10 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::Vec2;
+use ldl_ik::geometry::DOF;
+use ldl_ik::solve::{mirrored, HOME_POSE};
 use ldl_ik::{
-    mirrored, refine, Arm, Circle, Error, Instance, Outcome, RefineOptions, Split, Start, Task,
-    TaskId, DOF, HOME_POSE,
+    refine, Arm, Circle, Error, Instance, Outcome, RefineOptions, Split, Start, Task, TaskId,
 };
 
 fn instances(task: &Task, n: usize) -> Vec<Instance> {

@@ -121,13 +121,32 @@ fn a_runs_model_file_is_sealed_and_solves() {
     let model = Model::from_bytes(&bytes, None).expect("loads");
     assert_eq!(model.integrity(), ldl_ik::Integrity::Verified);
     assert_eq!(model.meta.multipliers, t.lambda);
-    let solver = Solver::new(model);
-    let task = solver.task().clone();
+    // The file holds the run's network: on the same row it gives the training network's angles.
+    let task = t.task().clone();
     let problem = task
         .problem(glam::Vec2::new(0.6, 0.4), &[])
         .expect("a goal");
-    let s = solver.solve(&problem).expect("solves");
-    assert!(s.theta.iter().all(|a| a.is_finite()) && s.outcome.error_m.is_finite());
+    let row = ldl_ik::encode(&task, &problem).expect("a row");
+    let x = candle_core::Tensor::from_slice(&row, (1, row.len()), &candle_core::Device::Cpu)
+        .expect("a tensor");
+    let angles = |mlp: &ldl_ik::Mlp| -> Vec<f32> {
+        let y = mlp.forward(&x).expect("forward");
+        y.flatten_all().expect("flat").to_vec1().expect("values")
+    };
+    let (live, loaded) = (angles(t.mlp()), angles(&model.mlp));
+    let gap = live
+        .iter()
+        .zip(&loaded)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f32::max);
+    assert!(
+        gap <= 1e-6,
+        "the file's network differs from the run's by {gap} rad"
+    );
+    // And it solves: the answer's error is its hand's distance from the goal.
+    let s = Solver::new(model).solve(&problem).expect("solves");
+    let hand = ldl_ik::Arm::default().end_effector(&s.theta);
+    assert!((hand.distance(problem.goal) - s.outcome.error_m).abs() < 1e-5);
 }
 
 #[test]

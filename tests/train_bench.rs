@@ -32,7 +32,11 @@ fn steps_per_second(task: TaskId, time: Duration) -> f64 {
         t.step().expect("a step");
         n += 1;
     }
-    n as f64 / start.elapsed().as_secs_f64()
+    let rate = n as f64 / start.elapsed().as_secs_f64();
+    // The steps timed were real ones: the weights they left are finite.
+    t.check_weights()
+        .expect("finite weights after the timed steps");
+    rate
 }
 
 fn bench(time: Duration) {
@@ -44,7 +48,6 @@ fn bench(time: Duration) {
     for task in [TaskId::PJl, TaskId::PJl4d] {
         let r = steps_per_second(task, time);
         console_log!("BENCH train {target} {task} {r:.1} steps/s (4x64, 4 heads, batch 256)");
-        assert!(r > 0.0);
     }
 }
 

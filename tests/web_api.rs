@@ -10,10 +10,12 @@ use std::fmt::Debug;
 use common::fixture::{committed, Case, Quantity};
 use common::models::MODELS;
 use js_sys::{Array, Float32Array, Object, Uint8Array};
+use ldl_ik::geometry::DOF;
+use ldl_ik::task::decode;
 use ldl_ik::web::{
     input_dim, jump_rad, max_rows, segment_clearance_js, swing_rad, Solution, Solver, MAX_ROWS,
 };
-use ldl_ik::{decode, Arm, Constraints, Problem, TaskId, DOF, INPUT_DIM};
+use ldl_ik::{Arm, Constraints, Problem, TaskId, INPUT_DIM};
 use wasm_bindgen::{JsCast, JsError, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -329,7 +331,7 @@ fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
                 .collect();
             let far = s.solve_near(x, y, &triples, &opposite, false).unwrap();
             let pose = |v: &[f32]| -> [f32; DOF] { v.try_into().unwrap() };
-            let moved = ldl_ik::joint_change(&pose(&opposite), &pose(&far.theta()));
+            let moved = ldl_ik::geometry::joint_change(&pose(&opposite), &pose(&far.theta()));
             assert_eq!(far.change(), Some(moved), "{task}");
             assert_eq!(far.jumped(), moved > jump_rad(), "{task}");
             // A jump carries the core's witness (the nearest pose of the arm that reaches the
@@ -718,7 +720,8 @@ fn row_limits_are_errors_before_anything_is_allocated() {
 fn a_model_that_overflows_is_an_error_in_every_js_call() {
     use candle_core::{DType, Device, Tensor};
     use candle_nn::{VarBuilder, VarMap};
-    use ldl_ik::{Architecture, BaseAngle, Mlp, Model, ModelMeta, MULTIPLIERS};
+    use ldl_ik::network::MULTIPLIERS;
+    use ldl_ik::{Architecture, BaseAngle, Mlp, Model, ModelMeta};
     let arch = Architecture {
         depth: 2,
         width: 8,

@@ -1,6 +1,7 @@
 //! The ways of solving that the comparison table sets side by side.
 
-use ldl_ik::{refine, Outcome, Problem, RefineOptions, Result, Solver, HOME_POSE};
+use ldl_ik::solve::HOME_POSE;
+use ldl_ik::{refine, Outcome, Problem, RefineOptions, Result, Solver};
 
 /// The ways of solving that `trainer compare` sets side by side, in its table's order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

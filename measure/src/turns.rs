@@ -1,6 +1,7 @@
 //! The timed-turns protocol: every method on the same problems, each solve timed alone.
 
-use ldl_ik::{quantile, Outcome, Problem, Result, Solver};
+use ldl_ik::task::quantile;
+use ldl_ik::{Outcome, Problem, Result, Solver};
 
 use crate::Method;
 

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Unit tests of the page's pure modules (www/ik/: URL and attribute validation, scene hit tests
 # and keys, the viewport, the readout's text and test hooks, the heat map's colours, the path
-# mode's shapes, resampling and moving obstacles, and a guard
+# mode's shapes, resampling and moving obstacles, the page's tasks against the core's, and a guard
 # that no page file parses markup or inlines scripts or styles) with node:test: no browser, no
-# wasm build needed.
+# wasm build needed (the trainer binary prints the core's tasks).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 command -v node >/dev/null || { echo "js unit tests: node is missing (scripts/setup.sh installs it)" >&2; exit 1; }
+# The core's task list, which the page's must match (tests/js/import.test.mjs).
+mkdir -p target
+cargo build --release -p trainer --quiet  # the build 10-train-tiny.sh uses, done once
+target/release/trainer tasks --json > target/tasks.json
 node --test tests/js/

@@ -5,8 +5,8 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::Arm;
-use crate::encoding::{encode_batch, INPUT_DIM};
+use crate::geometry::Arm;
+use crate::task::{encode_batch, INPUT_DIM};
 use crate::task::{Instance, Split, Task};
 use crate::Result;
 

@@ -3,12 +3,12 @@
 
 use candle_core::{DType, Tensor, D};
 
-use crate::arm::{Arm, DOF};
-use crate::constraint::{constraint_values_tensor, score_of, Constraint, Constraints};
-use crate::metrics::quantile;
-use crate::model::Mlp;
-use crate::penalty::Slopes;
+use crate::geometry::{Arm, DOF};
+use crate::network::Mlp;
+use crate::task::quantile;
+use crate::task::Slopes;
 use crate::task::Task;
+use crate::task::{constraint_values_tensor, score_of, Constraint, Constraints};
 use crate::Result;
 
 use super::data::{Batch, Data};

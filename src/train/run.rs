@@ -12,9 +12,9 @@ use super::adam::Adam;
 use super::data::{epoch_order, train_instances, Batch, Data};
 use super::objective::{Objective, Validation};
 use super::settings::Settings;
-use crate::arm::Arm;
-use crate::checkpoint::{Model, ModelMeta, MULTIPLIERS};
-use crate::model::{Architecture, Mlp};
+use crate::geometry::Arm;
+use crate::network::{Architecture, Mlp};
+use crate::network::{Model, ModelMeta, MULTIPLIERS};
 use crate::task::{Split, Task, TaskId};
 use crate::{Error, Result};
 

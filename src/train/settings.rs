@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Architecture, BaseAngle};
+use crate::network::{Architecture, BaseAngle};
 use crate::task::TaskId;
 use crate::{Error, Result};
 

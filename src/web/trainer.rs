@@ -6,7 +6,7 @@ use js_sys::{Array, Float32Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use super::js;
-use crate::constraint::Constraints;
+use crate::task::Constraints;
 use crate::task::TaskId;
 use crate::train::{Preset, Settings, Training, Validation};
 

@@ -18,5 +18,12 @@ test('kept networks: ids, labels, a cap that drops the oldest, bytes copied', ()
   assert.ok(isKeptId('kept-3') && !isKeptId('ours') && !isKeptId('kept-') && !isKeptId(undefined));
   assert.throws(() => k.add(new Uint8Array(), 'p', 1), /bytes/);
   assert.throws(() => k.add(new Uint8Array([1]), 'p', -1), /whole number/);
-  assert.equal(KEPT_MAX, 5);
+});
+
+test('kept networks: the default cap is KEPT_MAX, the oldest dropped first', () => {
+  const k = new KeptModels();
+  const ids = Array.from({ length: KEPT_MAX + 1 }, (_, i) => k.add(new Uint8Array([i + 1]), 'p', i + 1).id);
+  assert.equal(k.options().length, KEPT_MAX);
+  assert.equal(k.get(ids[0]), null);
+  assert.deepEqual(k.options().map((o) => o.id), ids.slice(1));
 });

@@ -1,14 +1,15 @@
 //! `trainer`: generates data, trains with Lagrangian dual learning, evaluates and solves.
 
+mod atomic;
 mod compare;
 mod eval;
 mod path;
 mod path_bench;
-mod plot;
 mod report;
 mod seal;
 mod snapshots;
 mod solve;
+mod tasks;
 mod train;
 
 use std::path::PathBuf;
@@ -44,10 +45,12 @@ enum Command {
     /// Prints the README's results table (paper checkpoint, paper recipe, ours).
     Report(report::Args),
     /// Redraws a training run's SVG plot from its metrics log.
-    Plot(plot::Args),
+    Plot(train::plot::Args),
     /// Re-runs a committed model's training to write the network at a few iterations (F16
     /// files and an index, for the page's replay), checked against the run's metrics log.
     Snapshots(snapshots::Args),
+    /// Lists the tasks the core knows (`--json`: one array, for scripts and the page's checks).
+    Tasks(tasks::Args),
     /// Adds the checksum to `ldl-ik/1` model files (metadata only; tensors byte-identical).
     Seal(seal::Args),
 }
@@ -86,9 +89,10 @@ fn main() -> Result<()> {
         Command::PathBench(args) => path_bench::run(&args),
         Command::Train(args) => train::run(&args),
         Command::Report(args) => report::run(&args),
-        Command::Plot(args) => plot::run(&args),
+        Command::Plot(args) => train::plot::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Seal(args) => seal::run(&args),
+        Command::Tasks(args) => tasks::run(&args),
         Command::Snapshots(args) => snapshots::run(&args),
     }
 }

@@ -7,9 +7,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use ldl_ik::geometry::{joint_change, DOF};
+use ldl_ik::solve::{reaim_head, HOME_POSE};
+use ldl_ik::task::encode_batch;
 use ldl_ik::{
-    encode_batch, joint_change, reaim_head, refine, sample_path, solve_near, solve_path, Outcome,
-    Pick, Problem, RefineOptions, Solution, Solver, TaskId, DOF, HOME_POSE, JUMP_RAD, REACH_M,
+    refine, sample_path, solve_near, solve_path, Outcome, Pick, Problem, RefineOptions, Solution,
+    Solver, TaskId, JUMP_RAD, REACH_M,
 };
 
 #[derive(Debug, clap::Args)]
@@ -186,7 +189,7 @@ pub fn run(args: &Args) -> Result<()> {
         // The floor under every method: the network's batched forward pass over a path.
         let mut times = Vec::with_capacity(paths.len());
         for path in &paths {
-            let rows = ldl_ik::encode_batch(solver.task(), path)?;
+            let rows = ldl_ik::task::encode_batch(solver.task(), path)?;
             let (_, fastest) = fastest_of(args.repeat, || Ok(solver.forward_raw(&rows)?))?;
             times.push(fastest / path.len() as f64);
         }

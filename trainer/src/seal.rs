@@ -7,7 +7,7 @@ use anyhow::{ensure, Context, Result};
 use ldl_ik::{Integrity, Model};
 use safetensors::SafeTensors;
 
-use crate::train::files::write_atomic;
+use crate::atomic::write_atomic;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

@@ -20,7 +20,7 @@ use ldl_ik::train::{Settings, Training};
 use ldl_ik::{Model, Precision};
 use serde::{Deserialize, Serialize};
 
-use crate::train::files::write_atomic;
+use crate::atomic::write_atomic;
 use crate::train::log::{read_log, Record};
 use crate::train::run_iteration;
 

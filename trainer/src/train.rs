@@ -4,6 +4,7 @@
 mod corruption_tests;
 pub mod files;
 pub mod log;
+pub mod plot;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -13,7 +14,8 @@ use indicatif::ProgressBar;
 use ldl_ik::train::{Overrides, Preset, Settings, Training};
 use ldl_ik::{Model, Solver, TaskId};
 
-use files::{write_atomic, Checkpoint, Progress, Resume};
+use crate::atomic::write_atomic;
+use files::{Checkpoint, Progress, Resume};
 use log::{message, progress_bar, MetricsLog, Record};
 
 #[derive(Debug, clap::Args)]
@@ -370,7 +372,7 @@ fn finish(
     let bytes = Model::to_bytes(&meta, &tensors)?;
     write_atomic(&paths.model, &bytes)
         .with_context(|| format!("writing model {}", paths.model.display()))?;
-    crate::plot::training_plot(&paths.log, &paths.plot, id)
+    plot::training_plot(&paths.log, &paths.plot, id)
         .with_context(|| format!("plotting {}", paths.plot.display()))?;
 
     let mut line = format!(

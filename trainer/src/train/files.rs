@@ -1,38 +1,18 @@
-//! Atomic file writes and the training checkpoint (weights, Adam moments, multipliers, progress).
+//! The training checkpoint (weights, Adam moments, multipliers, progress).
 
 use std::collections::{BTreeMap, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{bail, ensure, Context, Result};
 use candle_core::{Device, Tensor, Var};
-use ldl_ik::{dims_bytes, field_digest};
+use ldl_ik::network::{dims_bytes, field_digest};
 use safetensors::tensor::{Dtype, TensorView};
 use safetensors::SafeTensors;
 use serde::{Deserialize, Serialize};
 
 use super::log::{resume_log, ResumedLog};
+use crate::atomic::write_atomic;
 use ldl_ik::train::Settings;
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// reader (or a run killed mid-write) sees either the old file or the new one, never half.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} has no file name", path.display()))?;
-    let tmp: PathBuf = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
-}
 
 /// Where a run stands, saved with its tensors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

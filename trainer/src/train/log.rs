@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use super::files::write_atomic;
+use crate::atomic::write_atomic;
 use ldl_ik::train::Validation;
 
 /// One line of the metrics log: the state after a dual iteration.

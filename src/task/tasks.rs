@@ -10,12 +10,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{Arm, DOF};
-use crate::collision::{CollisionModel, LinkBounds};
 use crate::error::{finite, Error, Result};
-use crate::obstacle::{Circle, Obstacle};
-use crate::penalty::Slopes;
-use crate::scene::Scene;
+use crate::geometry::{Arm, DOF};
+use crate::geometry::{Circle, Obstacle};
+use crate::geometry::{CollisionModel, LinkBounds};
+use crate::task::Slopes;
+use crate::task::{shelf, Scene};
 
 /// How far (metres) [`Task::turned_clear`] puts the first joint outside the circle it was in,
 /// beyond what the check needs: a pose exactly on the boundary could round either way.
@@ -154,6 +154,7 @@ impl FromStr for TaskId {
             .find(|t| t.name() == s)
             .ok_or_else(|| Error::UnknownTask {
                 found: s.to_owned(),
+                expected: TaskId::names(),
             })
     }
 }
@@ -459,23 +460,6 @@ impl Task {
 
 /// Capsule radius of the shelf task's links (metres).
 const SHELF_LINK_RADIUS: f32 = 0.05;
-/// Radius of the circles the shelf is built from, and their spacing (metres).
-const SHELF_CIRCLE: (f32, f32) = (0.12, 0.15);
-
-/// The fixed U-shaped shelf of `p-jl-shelf-arm`, open towards the base: a back wall at
-/// x = 1.9 m from y = −0.6 to 0.6 m and two side walls along y = ±0.6 m from x = 1.0 m, each a
-/// row of overlapping circles (no link fits between two of them).
-pub fn shelf() -> Vec<Circle> {
-    let (radius, step) = SHELF_CIRCLE;
-    let at = |x: f32, y: f32| Circle {
-        center: Vec2::new(x, y),
-        radius,
-    };
-    let back = (0..=8).map(|i| at(1.9, -0.6 + step * i as f32));
-    let side = |y: f32| (0..6).map(move |i| at(1.0 + step * i as f32, y));
-    back.chain(side(0.6)).chain(side(-0.6)).collect()
-}
-
 /// Checks a link radius: finite, non-negative, at most [`COORD_LIMIT`] metres.
 pub(crate) fn check_link_radius(value: f32) -> Result<f32> {
     finite("link radius", value)?;

@@ -3,7 +3,7 @@
 use glam::Vec2;
 
 use crate::error::{Error, Result};
-use crate::obstacle::{Circle, Obstacle};
+use crate::geometry::{Circle, Obstacle};
 use crate::task::{Problem, Task};
 
 /// Obstacle slots in a row.

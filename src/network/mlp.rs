@@ -4,8 +4,8 @@ use candle_core::{Module, Tensor};
 use candle_nn::{linear, Linear, VarBuilder};
 use serde::{Deserialize, Serialize};
 
-use crate::arm::DOF;
-use crate::encoding::INPUT_DIM;
+use crate::geometry::DOF;
+use crate::task::INPUT_DIM;
 use crate::Result;
 
 /// What the network's first output of each hypothesis means.

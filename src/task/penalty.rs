@@ -10,7 +10,7 @@ use candle_core::Tensor;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::obstacle::Circle;
+use crate::geometry::Circle;
 use crate::Result;
 
 /// The two slopes of a piecewise-linear penalty.

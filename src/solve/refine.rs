@@ -16,12 +16,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{wrap_angle, Arm, DOF};
-use crate::collision::{closest_fraction, link_segments, CollisionModel, LinkBounds};
-use crate::constraint::selection_score;
 use crate::error::{finite, Error, Result};
-use crate::metrics::Outcome;
-use crate::obstacle::Circle;
+use crate::geometry::Circle;
+use crate::geometry::{closest_fraction, link_segments, CollisionModel, LinkBounds};
+use crate::geometry::{wrap_angle, Arm, DOF};
+use crate::task::selection_score;
+use crate::task::Outcome;
 use crate::task::{Problem, Task};
 
 /// The fixed start of the numerical baseline (radians): bent, away from the straight-arm

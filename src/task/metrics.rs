@@ -3,8 +3,8 @@
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{Arm, DOF};
-use crate::collision::{link_segments, segment_clearance, CollisionModel, LinkBounds};
+use crate::geometry::{link_segments, segment_clearance, CollisionModel, LinkBounds};
+use crate::geometry::{Arm, DOF};
 use crate::task::{Problem, Task, TaskId};
 
 /// Which constraints a solution violates.

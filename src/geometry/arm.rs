@@ -4,7 +4,7 @@ use candle_core::{Device, Tensor};
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::obstacle::Circle;
+use crate::geometry::Circle;
 use crate::Result;
 
 /// Number of joints (and links) of the arm.
@@ -69,7 +69,8 @@ impl Fold {
     /// end effector is `points[2]` unchanged.
     ///
     /// ```
-    /// use ldl_ik::{Arm, Fold};
+    /// use ldl_ik::geometry::Fold;
+    /// use ldl_ik::Arm;
     /// let arm = Arm::default();
     /// let theta = [0.4, 0.9, -1.3];
     /// for fold in Fold::BOTH {
@@ -122,7 +123,7 @@ pub const LIMIT_BAND_RAD: f32 = 0.04;
 /// [`solve_near`](crate::solve_near) where the others miss or jump.
 ///
 /// ```
-/// use ldl_ik::{at_limits, LIMIT_BAND_RAD};
+/// use ldl_ik::geometry::{at_limits, LIMIT_BAND_RAD};
 /// let max = 2.0;
 /// assert_eq!(at_limits(&[0.3, -1.98, 2.01], max), Some([0.3, -2.0, 2.0]));
 /// assert_eq!(at_limits(&[0.3, -1.9, 1.0], max), None);
@@ -277,7 +278,7 @@ impl Arm {
     /// let pose = arm.at_limits_on(&network, max, goal).unwrap();
     /// assert_eq!(pose[0], max);
     /// assert!((arm.end_effector(&pose) - goal).length() < 1e-4);
-    /// assert!(ldl_ik::joint_change(&pose, &network) < 0.5);
+    /// assert!(ldl_ik::geometry::joint_change(&pose, &network) < 0.5);
     /// assert_eq!(arm.at_limits_on(&[0.3, -1.9, 1.0], max, goal), None);
     /// ```
     pub fn at_limits_on(&self, theta: &[f32; DOF], max: f32, goal: Vec2) -> Option<[f32; DOF]> {

@@ -12,9 +12,9 @@ use candle_core::Tensor;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::DOF;
 use crate::error::{Error, Result};
-use crate::obstacle::Circle;
+use crate::geometry::Circle;
+use crate::geometry::DOF;
 
 /// Which parts of the arm must stay out of the obstacles.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -183,7 +183,7 @@ pub fn closest_fraction(a: Vec2, b: Vec2, p: Vec2) -> f32 {
 ///
 /// ```
 /// use glam::Vec2;
-/// let d = ldl_ik::segment_distance(Vec2::ZERO, Vec2::X, Vec2::new(0.5, 2.0));
+/// let d = ldl_ik::geometry::segment_distance(Vec2::ZERO, Vec2::X, Vec2::new(0.5, 2.0));
 /// assert!((d - 2.0).abs() < 1e-6);
 /// ```
 pub fn segment_distance(a: Vec2, b: Vec2, p: Vec2) -> f32 {

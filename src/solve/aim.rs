@@ -10,12 +10,12 @@
 
 use glam::Vec2;
 
-use crate::arm::{Arm, DOF};
-use crate::constraint::scored;
-use crate::encoding::{encode, INPUT_DIM};
 use crate::error::{Error, Result};
-use crate::path::{node_cost, REACH_M};
-use crate::solver::Solver;
+use crate::geometry::{Arm, DOF};
+use crate::solve::Solver;
+use crate::solve::{node_cost, REACH_M};
+use crate::task::scored;
+use crate::task::{encode, INPUT_DIM};
 use crate::task::{Problem, Task};
 
 /// Heads that miss the goal by at least this (metres) are re-aimed: the network-alone reach
@@ -23,9 +23,8 @@ use crate::task::{Problem, Task};
 pub const AIM_FROM_M: f32 = REACH_M;
 
 /// ... and by less than this (metres). A head further off is in a part of the goal space it was
-/// not trained to cover, where its miss says little about what it does at the moved goal. Up to
-/// 0.3 m reached fewer waypoints on `p-jl-4s-arm`'s unseen paths (`trainer path-bench --paths
-/// 200 --seed S`, S = 7000, 9000, 11000, 2026-12-24).
+/// not trained to cover, where its miss says little about what it does at the moved goal
+/// (docs/lab-log.md, "AIM_UP_TO_M").
 pub const AIM_UP_TO_M: f32 = 0.1;
 
 /// Whether a head whose hand is `error_m` from the goal is re-aimed.

@@ -17,7 +17,7 @@
 //! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), or else,
 //! where a candidate's first joint is inside an obstacle, its base turned until that joint is
 //! out and the other two re-closed on the goal ([`Task::turned_clear`]); and the heads that miss
-//! asked again ([`crate::reaim_head`]). A path's jump left after all that is spread over the
+//! asked again ([`crate::solve::reaim_head`]). A path's jump left after all that is spread over the
 //! waypoints either side, one joint turning a share of the way at each and the other two
 //! re-closed on the goal ([`Pick::Spread`]).
 
@@ -29,15 +29,18 @@ use pulp::{Arch, Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::arm::{joint_change, nearer, wrap_angle, Arm, Fold, DOF};
-use crate::constraint::{scored, scored_at, scored_many, Scored};
-use crate::encoding::{encode, encode_batch};
 use crate::error::{finite, Error, Result};
-use crate::metrics::Outcome;
-use crate::obstacle::Circle;
-use crate::refine::{mirrored, mirrored_about, refine, RefineOptions, Start};
-use crate::solver::{Pick, Solution, Solver};
+use crate::geometry::Circle;
+use crate::geometry::{joint_change, nearer, wrap_angle, Arm, Fold, DOF};
+use crate::solve::{mirrored, mirrored_about, refine, RefineOptions, Start};
+use crate::solve::{node_cost, SCORE_WEIGHT};
+use crate::solve::{Pick, Solution, Solver};
+use crate::task::Outcome;
+use crate::task::{encode, encode_batch};
+use crate::task::{scored, scored_at, scored_many, Scored};
 use crate::task::{Instance, Problem, Task};
+
+pub use crate::solve::REACH_M;
 
 /// A change of any joint above this (radians) between two waypoints counts as a jump.
 pub const JUMP_RAD: f32 = 0.5;
@@ -51,22 +54,12 @@ pub const MAX_WAYPOINTS: usize = 20_000;
 /// radians: a 2 rad change of branch takes 20 frames, a third of a second at 60 frames a second.
 pub const SWING_RAD: f32 = 0.1;
 
-/// Without refinement, a candidate counts as feasible within this end-effector error (metres).
-pub const REACH_M: f32 = 0.01;
-
 /// Cost of a jump, on top of its motion, in radians: fewer jumps come before less motion, and
 /// before a short stretch of infeasible waypoints.
 const JUMP_COST: f32 = 1e3;
-/// Cost of an infeasible candidate: a path takes up to a hundred of them to avoid one jump. On
-/// the README's 1,400 unseen paths a task (seeds 5000–17000), 20 (fifty) left 24 jumps off the
-/// network alone where 10 left 6, at a reach up to 0.4 points lower (`p-jl-4s-arm`); 7 and 5
-/// left 6 too, at lower reach. 100 (ten) had left 198 on the first 800 of them.
-const INFEASIBLE_COST: f32 = 10.0;
 /// The stretches, in waypoints either side of a jump, over which `bridge_jumps` tries to spread
 /// it last, and `spread_jumps` first.
 const SPREAD_WAYPOINTS: [usize; 3] = [4, 16, 64];
-/// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
-const SCORE_WEIGHT: f32 = 10.0;
 
 /// Base angles [`nearest_pose`] scans, evenly round the circle: 0.0015 rad apart.
 pub const NEAREST_POSE_STEPS: usize = 4096;
@@ -372,8 +365,8 @@ fn nearest_candidate(
     if far(&near) {
         let mut again = hyps.to_vec();
         let mut aims = vec![None; heads];
-        for r in crate::aim::reaim(solver, arm, row, hyps, |_, _| true)? {
-            if crate::aim::better(task, arm, problem, &r.theta, &cands[r.head].0) {
+        for r in crate::solve::reaim(solver, arm, row, hyps, |_, _| true)? {
+            if crate::solve::better(task, arm, problem, &r.theta, &cands[r.head].0) {
                 again[r.head * DOF..(r.head + 1) * DOF].copy_from_slice(&r.theta);
                 aims[r.head] = Some(r.aim);
             }
@@ -469,8 +462,9 @@ fn nearest_refined(
 /// Returns the answer and, while swinging, the change still to go to the answer it swings to.
 ///
 /// ```
-/// use ldl_ik::{joint_change, solve_drag, Solver, SWING_RAD};
-/// let solver = Solver::from_bytes(include_bytes!("../www/models/ours/p-jl.safetensors"), None)?;
+/// use ldl_ik::geometry::joint_change;
+/// use ldl_ik::{solve_drag, Solver, SWING_RAD};
+/// let solver = Solver::from_bytes(include_bytes!("../../www/models/ours/p-jl.safetensors"), None)?;
 /// let problem = solver.task().problem(glam::Vec2::new(-1.2, 0.4), &[])?;
 /// let mut pose = [0.3, 0.2, 0.1]; // far from every pose that reaches the goal
 /// let (step, to_go) = solve_drag(&solver, &problem, &pose, false, None)?;
@@ -554,7 +548,7 @@ fn way(task: &Task, from: &[f32; DOF], to: &[f32; DOF]) -> [f32; DOF] {
 ///
 /// ```
 /// use ldl_ik::{sample_path, solve_path, Arm, Solver, TaskId, JUMP_RAD};
-/// let solver = Solver::from_bytes(include_bytes!("../www/models/ours/p-jl.safetensors"), None)?;
+/// let solver = Solver::from_bytes(include_bytes!("../../www/models/ours/p-jl.safetensors"), None)?;
 /// let path = sample_path(solver.task(), &Arm::default(), 50, 7);
 /// let waypoints: Vec<_> = path.into_iter().map(|i| i.problem).collect();
 /// let steps = solve_path(&solver, &waypoints, None)?;
@@ -677,13 +671,13 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 /// re-aimable: over the waypoints within [`FOLD_WINDOW`] of it
 /// (overlapping windows merged), held to the choice's poses just outside. A re-aimed head
 /// replaces the head's own answer where it scores better, all the windows' heads in one second
-/// pass. The folds are poses at the same end effector on other branches (README, path table,
-/// for what they end); the limited poses reach the goals at the edge of the workspace the
-/// limits leave, which the network misses by its margin, and the poses turned clear follow a
-/// branch where it passes an obstacle the network's heads put their first joint in (`p-jl-4s`'s
-/// three jumps on seed 37000, README). Three (six) times the candidates and
-/// nine (36) times the edges a waypoint, so only there; where no head is re-aimed, a window's
-/// answer costs no more than the choice it replaces, which is among its own.
+/// pass. The folds are poses at the same end effector on other branches; the limited poses
+/// reach the goals at the edge of the workspace the limits leave, which the network misses by
+/// its margin, and the poses turned clear follow a branch where it passes an obstacle the
+/// network's heads put their first joint in. Three (six) times the candidates and nine (36)
+/// times the edges a waypoint, so only there; where no head is re-aimed, a window's answer costs
+/// no more than the choice it replaces, which is among its own. (docs/lab-log.md has the paths
+/// each of these was added for.)
 fn reprogramme_with_folds(
     solver: &Solver,
     waypoints: &[Problem],
@@ -715,7 +709,7 @@ fn reprogramme_with_folds(
             let goal = waypoints[t].goal;
             base[..heads]
                 .iter()
-                .any(|(_, points)| crate::aimable((points[DOF - 1] - goal).length()))
+                .any(|(_, points)| crate::solve::aimable((points[DOF - 1] - goal).length()))
                 || folds.iter().any(|(theta, points)| {
                     scored_at(task, theta, points, &waypoints[t]).success(REACH_M)
                 })
@@ -744,10 +738,10 @@ fn reprogramme_with_folds(
     }
     let mut hyps = raw.to_vec();
     let mut aims: Vec<Option<Vec2>> = vec![None; n * heads];
-    for r in crate::aim::reaim(solver, arm, rows, raw, |t, _| inside[t])? {
+    for r in crate::solve::reaim(solver, arm, rows, raw, |t, _| inside[t])? {
         let at = (r.row * heads + r.head) * DOF;
         let own: [f32; DOF] = std::array::from_fn(|j| hyps[at + j]);
-        if crate::aim::better(task, arm, &waypoints[r.row], &r.theta, &own) {
+        if crate::solve::better(task, arm, &waypoints[r.row], &r.theta, &own) {
             hyps[at..at + DOF].copy_from_slice(&r.theta);
             aims[r.row * heads + r.head] = Some(r.aim);
         }
@@ -755,7 +749,7 @@ fn reprogramme_with_folds(
     // Each window, then, where a jump is left and the windows did not cover the path, the whole
     // path once: a window is held to the choice's poses outside it, and where the branch that
     // goes on without the jump is a fold (outside every window, no candidate) that runs past the
-    // window's end, the window could only move its jump (`p`'s last jump on seed 7000).
+    // window's end, the window could only move its jump.
     let whole = (0, n - 1);
     let mut todo = windows;
     let mut next = 0;
@@ -840,7 +834,7 @@ fn reprogramme_with_folds(
 /// before the stretch to the pose after, and the other two are re-closed on the goal
 /// ([`Arm::with_joint_at`], the bend nearer the last pose). That is where the goals leave a joint
 /// free and every candidate turns it at once: a goal passing the base with the links folded,
-/// where the base may point anywhere (`p`'s one jump on the unseen seed 41000, README). Each
+/// where the base may point anywhere. Each
 /// pose must reach its goal within [`REACH_M`] without a violation and move at most
 /// [`JUMP_RAD`] from the last; a stretch where one does not is dropped and the jump stays.
 /// The spread waypoints are marked in `spread`.
@@ -914,17 +908,6 @@ fn spread_over<E>(
         }
     }
     Ok((joint_change(&pose, &to) <= JUMP_RAD).then_some(out))
-}
-
-/// A candidate's cost in the programme, from its score and whether it succeeds within
-/// `reach_m`.
-pub(crate) fn node_cost(scored: Scored, reach_m: f32) -> f32 {
-    SCORE_WEIGHT * scored.score
-        + if scored.success(reach_m) {
-            0.0
-        } else {
-            INFEASIBLE_COST
-        }
 }
 
 /// The programme again, over refined candidates, for a path that still jumps after the
@@ -1029,9 +1012,8 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// One waypoint of [`programme`]: for each candidate (angles `now`, one slice per joint), the
 /// cheapest way in from the previous waypoint's candidates (`prev`, at `cost`): `best` its cost,
 /// `arg` its predecessor (the first of equal ones). Dispatched by `pulp` so the loop over the
-/// candidates is compiled, and vectorised, for the widest SIMD the CPU has: with 8 heads (16
-/// candidates, 256 edges a waypoint) the scalar loop before it took `p-jl-4s`'s path from 1.9 to
-/// 2.5 µs per waypoint (`trainer path-bench --task p-jl-4s`).
+/// candidates is compiled, and vectorised, for the widest SIMD the CPU has (docs/lab-log.md has
+/// what it saves).
 struct Relax<'a> {
     prev: [&'a [f32]; DOF],
     now: [&'a [f32]; DOF],

@@ -9,16 +9,16 @@ use js_sys::{Array, ArrayBuffer, Float32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-use crate::arm::DOF;
-use crate::checkpoint::MAX_FILE_BYTES;
-use crate::collision::{segment_clearance, CollisionModel};
-use crate::constraint::Constraints;
-use crate::encoding::{encode, INPUT_DIM, MAX_OBSTACLES};
 use crate::error::{finite, Error};
-use crate::obstacle::Circle;
-use crate::path;
-use crate::refine::{RefineOptions, Start};
-use crate::solver::{Solution as CoreSolution, Solver as CoreSolver};
+use crate::geometry::Circle;
+use crate::geometry::DOF;
+use crate::geometry::{segment_clearance, CollisionModel};
+use crate::network::MAX_FILE_BYTES;
+use crate::solve;
+use crate::solve::{RefineOptions, Start};
+use crate::solve::{Solution as CoreSolution, Solver as CoreSolver};
+use crate::task::Constraints;
+use crate::task::{encode, INPUT_DIM, MAX_OBSTACLES};
 use crate::task::{Problem, Task, TaskId};
 
 #[cfg(feature = "trainer")]
@@ -287,7 +287,7 @@ impl Solver {
             },
             DOF => {
                 let prev = [previous[0], previous[1], previous[2]];
-                path::solve_near(&self.inner, &problem, &prev, options.as_ref()).map_err(js)?
+                solve::solve_near(&self.inner, &problem, &prev, options.as_ref()).map_err(js)?
             }
             n => {
                 return Err(js(Error::BadLength {
@@ -317,7 +317,7 @@ impl Solver {
     /// Solves a path of `T` waypoints in one batch (`ldl_ik::solve_path`): `goals` holds `T`
     /// x, y pairs (metres); `obstacles` holds the same number `K` of dynamic obstacles for
     /// every waypoint, `T × K` x, y, r triples (empty for none); with `refine`, refinement
-    /// warm-started along the path. At most `ldl_ik::MAX_WAYPOINTS` waypoints.
+    /// warm-started along the path. At most `ldl_ik::solve::MAX_WAYPOINTS` waypoints.
     #[wasm_bindgen(js_name = solvePath)]
     pub fn solve_path(
         &self,
@@ -327,11 +327,11 @@ impl Solver {
     ) -> Result<Path, JsError> {
         if goals.is_empty()
             || !goals.len().is_multiple_of(2)
-            || goals.len() / 2 > path::MAX_WAYPOINTS
+            || goals.len() / 2 > solve::MAX_WAYPOINTS
         {
             return Err(js(Error::BadLength {
                 what: "path goals (x, y pairs)",
-                expected: format!("2 to {} values, an even count", 2 * path::MAX_WAYPOINTS),
+                expected: format!("2 to {} values, an even count", 2 * solve::MAX_WAYPOINTS),
                 found: goals.len(),
             }));
         }
@@ -350,7 +350,7 @@ impl Solver {
             .map(|(k, g)| self.problem(g[0], g[1], &obstacles[k * per..(k + 1) * per]))
             .collect::<Result<Vec<_>, _>>()?;
         let options = refine.then(RefineOptions::default);
-        let steps = path::solve_path(&self.inner, &problems, options.as_ref()).map_err(js)?;
+        let steps = solve::solve_path(&self.inner, &problems, options.as_ref()).map_err(js)?;
         Ok(Path {
             theta: steps.iter().flat_map(|s| s.solution.theta).collect(),
             change: steps.iter().map(|s| s.change).collect(),
@@ -547,7 +547,7 @@ impl Solver {
 impl Solver {
     /// `solveNear`, or `solveDrag` with `drag` (`Some(swinging)`), from `previous` (3 angles):
     /// the answer with its change from it and, where the answer (or the one it swings to) was a
-    /// jump, the [`path::nearest_pose`] witness.
+    /// jump, the [`solve::nearest_pose`] witness.
     fn solved_from(
         &self,
         (goal_x, goal_y): (f32, f32),
@@ -561,16 +561,16 @@ impl Solver {
         let options = refine.then(RefineOptions::default);
         let (s, to_go) = if let Some(swinging) = drag {
             let o = options.as_ref();
-            path::solve_drag(&self.inner, &problem, &previous, swinging, o).map_err(js)?
+            solve::solve_drag(&self.inner, &problem, &previous, swinging, o).map_err(js)?
         } else {
-            let s = path::solve_near(&self.inner, &problem, &previous, options.as_ref());
+            let s = solve::solve_near(&self.inner, &problem, &previous, options.as_ref());
             (s.map_err(js)?, None)
         };
-        let change = crate::arm::joint_change(&previous, &s.theta);
+        let change = crate::geometry::joint_change(&previous, &s.theta);
         // Only a jump pays for the witness's scan.
-        let witness = (change > path::JUMP_RAD || to_go.is_some()).then(|| {
+        let witness = (change > solve::JUMP_RAD || to_go.is_some()).then(|| {
             let (task, arm) = (self.inner.task(), self.inner.arm());
-            path::nearest_pose(task, arm, &problem, &previous).map(|(d, _)| d)
+            solve::nearest_pose(task, arm, &problem, &previous).map(|(d, _)| d)
         });
         Ok(Solution {
             change: Some(change),
@@ -702,7 +702,7 @@ pub struct Solution {
     /// After `solveNear` or `solveDrag`, the [`joint_change`](crate::joint_change) from the
     /// previous pose.
     change: Option<f32>,
-    /// After a `solveNear` that jumped (or a `solveDrag` that swings), the [`path::nearest_pose`]
+    /// After a `solveNear` that jumped (or a `solveDrag` that swings), the [`solve::nearest_pose`]
     /// witness: `Some(None)` where no
     /// pose of the arm is feasible at the goal, else the nearest one's change.
     witness: Option<Option<f32>>,
@@ -887,7 +887,7 @@ impl Solution {
     /// `false` after the other solves.
     #[wasm_bindgen(getter)]
     pub fn jumped(&self) -> bool {
-        self.change.is_some_and(|c| c > path::JUMP_RAD)
+        self.change.is_some_and(|c| c > solve::JUMP_RAD)
     }
 
     /// After a `solveNear` that jumped or a `solveDrag` that swings, how far (radians, like
@@ -907,7 +907,7 @@ impl Solution {
     /// hypothesis there), `undefined` where the arm did not jump or swing.
     #[wasm_bindgen(getter, js_name = branchEnded)]
     pub fn branch_ended(&self) -> Option<bool> {
-        self.witness.map(|w| w.is_none_or(|d| d > path::JUMP_RAD))
+        self.witness.map(|w| w.is_none_or(|d| d > solve::JUMP_RAD))
     }
 
     /// Whether the network alone's answer is hypothesis `head`'s mirrored pose (the arm
@@ -1081,16 +1081,16 @@ fn pose_of(what: &'static str, angles: &[f32]) -> Result<[f32; DOF], JsError> {
     })
 }
 
-/// A joint change above this (radians) between two poses is a jump ([`path::JUMP_RAD`]).
+/// A joint change above this (radians) between two poses is a jump ([`solve::JUMP_RAD`]).
 #[wasm_bindgen(js_name = jumpRad)]
 pub fn jump_rad() -> f32 {
-    path::JUMP_RAD
+    solve::JUMP_RAD
 }
 
-/// The most any joint turns in one `solveDrag` call that swings ([`path::SWING_RAD`]).
+/// The most any joint turns in one `solveDrag` call that swings ([`solve::SWING_RAD`]).
 #[wasm_bindgen(js_name = swingRad)]
 pub fn swing_rad() -> f32 {
-    path::SWING_RAD
+    solve::SWING_RAD
 }
 
 /// Signed clearance (metres) between the capsule of radius `link_radius` around the segment

@@ -16,9 +16,9 @@ use std::sync::Mutex;
 use candle_core::{DType, Device};
 use pulp::{Arch, Simd, WithSimd};
 
-use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
-use crate::model::{BaseAngle, Mlp};
+use crate::network::{BaseAngle, Mlp};
+use crate::task::INPUT_DIM;
 
 /// Batch rows pushed through all layers together; keeps both activation buffers in L2.
 const CHUNK: usize = 64;
@@ -476,8 +476,8 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     use super::Kernel;
-    use crate::encoding::INPUT_DIM;
-    use crate::model::{Architecture, BaseAngle, Mlp};
+    use crate::network::{Architecture, BaseAngle, Mlp};
+    use crate::task::INPUT_DIM;
 
     /// Agreement with candle required of every output (radians).
     const TOLERANCE: f32 = 1e-5;
@@ -648,20 +648,19 @@ mod tests {
         assert!(kernel.forward(&[]).unwrap().is_empty());
     }
 
-    /// The shipped models and, natively, the paper's checkpoints: every file of each folder,
-    /// failing if a folder is missing or holds no model (the paper's are in CI's
-    /// `../shared/reference/paper-checkpoints`, next to the repository).
+    /// The shipped models: every file of each folder, failing if a folder is missing or holds
+    /// no model. (The paper's checkpoints, outside the repository, are checked in
+    /// `tests/model_file.rs`.)
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
-    fn matches_candle_on_the_committed_models_and_paper_checkpoints() {
-        use crate::checkpoint::Model;
+    fn matches_candle_on_the_committed_models() {
+        use crate::network::Model;
         use crate::task::TaskId;
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let dirs = [
             "www/models/ours",
             "www/models/compact",
             "www/models/paper-recipe",
-            "../shared/reference/paper-checkpoints",
         ];
         for dir in dirs {
             let entries = std::fs::read_dir(root.join(dir)).unwrap_or_else(|e| {
@@ -684,7 +683,7 @@ mod tests {
                     checked += 1;
                 }
             }
-            // Ours and compact cover every task; the paper's recipe and checkpoints its five.
+            // Ours and compact cover every task; the paper's recipe its five.
             let expected = if dir.ends_with("ours") || dir.ends_with("compact") {
                 TaskId::ALL.len()
             } else {

@@ -3,14 +3,14 @@
 
 use glam::Vec2;
 
-use crate::arm::{Arm, Fold, DOF};
-use crate::checkpoint::Model;
-use crate::constraint::selection_score;
-use crate::encoding::{decode, encode, INPUT_DIM};
 use crate::error::{Error, Result};
-use crate::kernel::Kernel;
-use crate::metrics::Outcome;
-use crate::refine::{mirrored, refine_starts, Iterate, RefineOptions, Refined, Start};
+use crate::geometry::{Arm, Fold, DOF};
+use crate::network::Kernel;
+use crate::network::Model;
+use crate::solve::{mirrored, refine_starts, Iterate, RefineOptions, Refined, Start};
+use crate::task::selection_score;
+use crate::task::Outcome;
+use crate::task::{decode, encode, INPUT_DIM};
 use crate::task::{Problem, Task, TaskId};
 
 /// A solved problem: the angles, where they put the arm, and how well they do.

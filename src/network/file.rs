@@ -8,14 +8,14 @@ use safetensors::tensor::{Dtype, SafeTensors, View};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::arm::Arm;
-use crate::collision::CollisionModel;
-use crate::constraint::Constraints;
-use crate::encoding::INPUT_DIM;
 use crate::error::{Error, Result};
-use crate::metrics::Summary;
-use crate::model::{Architecture, BaseAngle, Mlp};
-use crate::obstacle::Circle;
+use crate::geometry::Arm;
+use crate::geometry::Circle;
+use crate::geometry::CollisionModel;
+use crate::network::{Architecture, BaseAngle, Mlp};
+use crate::task::Constraints;
+use crate::task::Summary;
+use crate::task::INPUT_DIM;
 use crate::task::{Task, TaskId};
 
 /// Metadata key under which our files keep their [`ModelMeta`] as JSON.
@@ -656,17 +656,17 @@ fn infer_architecture(tensors: &Tensors) -> Result<Architecture> {
         });
     }
     let rows = out.0.first().copied().unwrap_or(0);
-    if out.0.len() != 2 || rows == 0 || !rows.is_multiple_of(crate::DOF) {
+    if out.0.len() != 2 || rows == 0 || !rows.is_multiple_of(crate::geometry::DOF) {
         return Err(Error::ShapeMismatch {
             tensor: out_name,
-            expected: vec![crate::DOF, width],
+            expected: vec![crate::geometry::DOF, width],
             found: out.0.clone(),
         });
     }
     Ok(Architecture {
         depth,
         width,
-        heads: rows / crate::DOF,
+        heads: rows / crate::geometry::DOF,
         // Not in the tensors: an `ldl-ik` file's metadata names it (see `Model::from_bytes`).
         base_angle: BaseAngle::Absolute,
     })

@@ -3,9 +3,10 @@
 
 use std::ops::Deref;
 
+use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::obstacle::Circle;
+use crate::geometry::Circle;
 
 /// Circles per run that one bounding circle covers: the shelf's 21 are seven runs of three
 /// neighbours along its walls.
@@ -16,7 +17,7 @@ const RUN: usize = 3;
 /// their list; the bounds follow from the circles and are never stored or set apart from them.
 ///
 /// ```
-/// use ldl_ik::{shelf, Scene};
+/// use ldl_ik::task::{shelf, Scene};
 /// let scene = Scene::new(shelf());
 /// assert_eq!(scene.len(), 21);
 /// assert!(Scene::default().is_empty());
@@ -84,11 +85,26 @@ impl<'a> IntoIterator for &'a Scene {
     }
 }
 
+/// Radius of the circles the shelf is built from, and their spacing (metres).
+const SHELF_CIRCLE: (f32, f32) = (0.12, 0.15);
+
+/// The fixed U-shaped shelf of `p-jl-shelf-arm`, open towards the base: a back wall at
+/// x = 1.9 m from y = −0.6 to 0.6 m and two side walls along y = ±0.6 m from x = 1.0 m, each a
+/// row of overlapping circles (no link fits between two of them).
+pub fn shelf() -> Vec<Circle> {
+    let (radius, step) = SHELF_CIRCLE;
+    let at = |x: f32, y: f32| Circle {
+        center: Vec2::new(x, y),
+        radius,
+    };
+    let back = (0..=8).map(|i| at(1.9, -0.6 + step * i as f32));
+    let side = |y: f32| (0..6).map(move |i| at(1.0 + step * i as f32, y));
+    back.chain(side(0.6)).chain(side(-0.6)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::task::shelf;
-    use glam::Vec2;
 
     #[test]
     fn every_run_lies_inside_its_bound() {

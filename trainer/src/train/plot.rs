@@ -6,8 +6,8 @@ use anyhow::{Context, Result};
 use ldl_ik::{Constraints, TaskId};
 use plotters::prelude::*;
 
-use crate::train::files::write_atomic;
-use crate::train::log::{read_log, Record};
+use super::log::{read_log, Record};
+use crate::atomic::write_atomic;
 
 const W: u32 = 900;
 const H: u32 = 900;

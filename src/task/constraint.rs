@@ -12,11 +12,11 @@ use std::fmt;
 use candle_core::{Tensor, D};
 use glam::Vec2;
 
-use crate::arm::{Arm, DOF};
-use crate::collision::{link_segments, segment_clearance, segment_distance_tensor, CollisionModel};
 use crate::error::{Error, Result};
-use crate::obstacle::Circle;
-use crate::penalty::{joint_limit_violation, position_term, Slopes};
+use crate::geometry::Circle;
+use crate::geometry::{link_segments, segment_clearance, segment_distance_tensor, CollisionModel};
+use crate::geometry::{Arm, DOF};
+use crate::task::{joint_limit_violation, position_term, Slopes};
 use crate::task::{Problem, Task};
 
 /// A part of the arm that a collision constraint keeps out of an obstacle.

@@ -1,0 +1,15 @@
+//! Geometry: the arm and its forward kinematics, circles, and distances between links and
+//! circles. Nothing here knows of tasks, networks or solvers.
+
+mod arm;
+mod collision;
+mod obstacle;
+
+pub use arm::{at_limits, joint_change, Arm, Fold, DOF, LIMIT_BAND_RAD};
+pub(crate) use arm::{nearer, wrap_angle};
+pub(crate) use collision::LinkBounds;
+pub use collision::{
+    closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,
+    CollisionModel,
+};
+pub use obstacle::{collides, Circle, Obstacle};
