@@ -40,7 +40,7 @@ pub struct Solution {
     pub fold: Option<Fold>,
     /// The goal the network was asked for this answer's hypothesis when it is not the
     /// problem's: the problem's goal moved against the head's miss there, a second pass
-    /// ([`reaim_head`](crate::reaim_head)) the path programme and [`solve_near`](crate::solve_near) make, without
+    /// ([`reaim_head`](crate::solve::reaim_head)) the path programme and [`solve_near`](crate::solve_near) make, without
     /// refinement, where the heads they follow miss. `None`: the network at the problem's goal.
     pub aim: Option<Vec2>,
     /// `Some(max)` where the network alone's answer is that candidate (hypothesis `head`'s,
