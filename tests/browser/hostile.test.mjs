@@ -144,6 +144,59 @@ run('hostile-input test', async (browser, url) => {
     await page.evaluate(([n, v]) => document.querySelector('ik-demo.probe').setAttribute(n, v), [n, PAYLOADS[0]]);
     await probe(`live ${n} attribute`, 'embed.html');
   }
+  // Properties set by a host script: every payload and every kind of nonsense through every
+  // property of a ready element. Each is refused with ik-error and a notice, and the element keeps
+  // its last good state (its model, goal, obstacles and attributes).
+  await addElement({ task: 'p-jl-4d', goal: '1,1' });
+  await settle(page, 'ik-demo.probe');
+  const props = await page.evaluate(
+    ([payloads, names]) => {
+      const el = document.querySelector('ik-demo.probe');
+      const errors = [];
+      el.addEventListener('ik-error', (e) => errors.push(e.detail.message));
+      const snapshot = () => JSON.stringify([el.dataset.model, el.dataset.goalX, el.dataset.goalY, el.dataset.obstacles,
+        ...names.map((n) => el.getAttribute(n)), el.goal, el.obstacles, el.task, el.heatmap]);
+      const before = snapshot();
+      const evil = { toString: () => ((window.__pwned = (window.__pwned || 0) + 1), 'p') };
+      const nonsense = [[NaN, 1], [1, Infinity], '1,1', 42, {}, evil, [1], new Array(1e6).fill([0, 0, 0.1]), 'p-jl-99', Symbol('x'), () => 1, [[NaN, 0, 0.1]]];
+      let tried = 0;
+      let threw = 0;
+      for (const n of names) {
+        for (const v of [...payloads, ...nonsense]) {
+          tried += 1;
+          try {
+            el[n] = v;
+          } catch {
+            threw += 1;
+          }
+        }
+      }
+      return { tried, threw, errors: errors.length, kept: snapshot() === before, before, after: snapshot(),
+        notice: el.shadowRoot.querySelector('.notice').textContent, noticeShown: !el.shadowRoot.querySelector('.notice').hidden };
+    },
+    [PAYLOADS, ATTRIBUTES],
+  );
+  await probe('hostile property values', 'embed.html');
+  check(props.threw === 0 && props.errors === props.tried,
+    `${props.tried} hostile property values: each refused with ik-error (${props.errors}), none threw (${props.threw})`);
+  check(props.kept, `the element keeps its last good state after them${props.kept ? '' : `: ${props.before} → ${props.after}`}`);
+  check(props.noticeShown && /is refused/.test(props.notice), `the last refusal is shown as text: ${props.notice.slice(0, 90)}…`);
+  // A host's good values drive it: goal → ik-solve reaching it, heatmap reflected.
+  const good = await page.evaluate(async () => {
+    const el = document.querySelector('ik-demo.probe');
+    const solved = new Promise((resolve) => el.addEventListener('ik-solve', (e) => e.detail.goal[0] === 0.9 && resolve(e.detail)));
+    el.goal = [0.9, 1.3];
+    const d = await solved;
+    el.heatmap = true;
+    const reflected = el.getAttribute('heatmap') === '';
+    el.heatmap = false;
+    return { d, reflected, removed: !el.hasAttribute('heatmap'), goal: el.goal, notice: el.dataset.notice ?? '' };
+  });
+  check(good.d.goal[0] === 0.9 && good.d.goal[1] === 1.3 && good.d.theta.length === 3 && Number.isFinite(good.d.error),
+    `el.goal = [0.9, 1.3] → ik-solve at that goal (theta ${good.d.theta.map((t) => t.toFixed(3))}, error ${good.d.error?.toExponential(2)} m)`);
+  check(good.reflected && good.removed && good.goal[0] === 0.9, 'el.heatmap = true / false reflects to the attribute; el.goal reads back');
+  check(good.notice === '', `a good value clears the refusal notice (${good.notice.slice(0, 60)})`);
+
   // `models` is the embedder's choice of folder: same-origin markup paths fail as text, another
   // origin is where the embedder points (those requests are counted apart and aborted).
   allowForeign = true;

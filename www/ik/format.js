@@ -41,6 +41,15 @@ export function crossingTexts(crossings, nStatic = 0, nDynamic = Infinity) {
   );
 }
 
+/** Every broken constraint of `sol` in words ("joint 2 past its limit", "the hand inside an obstacle", "link 3 crosses obstacle 1"). */
+export function brokenConstraints(sol, nStatic = 0, nDynamic = Infinity) {
+  const v = [];
+  Array.from(sol.jointLimit ?? []).forEach((b, j) => b && v.push(`joint ${j + 1} past its limit`));
+  Array.from(sol.pointCollision ?? []).forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
+  v.push(...crossingTexts(sol.crossings ?? [], nStatic, nDynamic));
+  return v;
+}
+
 /**
  * The broken constraints of a solution, every check whatever the model was trained on:
  * `sol.jointLimit` (per joint), `sol.pointCollision` (p1, p2, the hand inside an obstacle: the
@@ -50,11 +59,8 @@ export function crossingTexts(crossings, nStatic = 0, nDynamic = Infinity) {
  * was not trained to avoid. Never "all satisfied" while a link crosses an obstacle.
  */
 export function violationText(sol, { nStatic = 0, nDynamic = Infinity, collision = 'joints' } = {}) {
-  const v = [];
-  Array.from(sol.jointLimit).forEach((b, j) => b && v.push(`joint ${j + 1} past its limit`));
-  Array.from(sol.pointCollision ?? []).forEach((b, j) => b && v.push(`${POINTS[j]} inside an obstacle`));
+  const v = brokenConstraints(sol, nStatic, nDynamic);
   const crossed = crossingTexts(sol.crossings ?? [], nStatic, nDynamic);
-  v.push(...crossed);
   if (crossed.length && collision === 'joints') v.push("this model was trained on the paper's check of the joints and the hand only");
   return { text: v.length ? v.join('; ') : 'all satisfied', ok: v.length === 0 };
 }

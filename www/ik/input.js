@@ -14,11 +14,11 @@ export function wireCanvas(el) {
   c.addEventListener('touchstart', (e) => touchStart(el, e), { passive: false });
   c.addEventListener('pointermove', (e) => pointerMove(el, e));
   c.addEventListener('pointerup', (e) => {
-    el.path.pointerUp(e);
+    el.pathMode.pointerUp(e);
     scene.release(e.pointerId);
   });
   c.addEventListener('pointercancel', (e) => {
-    el.path.pointerCancel(e);
+    el.pathMode.pointerCancel(e);
     scene.release(e.pointerId);
   });
   c.addEventListener('keydown', (e) => keyDown(el, e));
@@ -34,12 +34,12 @@ function touchHit(el, clientX, clientY) {
 
 function touchStart(el, e) {
   const t = e.changedTouches[0];
-  if (el.primary && e.touches.length === 1 && t && (el.path.takesTouch() || touchHit(el, t.clientX, t.clientY))) e.preventDefault();
+  if (el.primary && e.touches.length === 1 && t && (el.pathMode.takesTouch() || touchHit(el, t.clientX, t.clientY))) e.preventDefault();
 }
 
 function pointerDown(el, e) {
   if (!el.primary || e.button > 0) return;
-  if (el.path.pointerDown(e)) return; // path mode: a stroke, or the target follows the path
+  if (el.pathMode.pointerDown(e)) return; // path mode: a stroke, or the target follows the path
   // A finger away from every handle is the page's (it scrolls): it does not move the target.
   if (e.pointerType === 'touch' && !touchHit(el, e.clientX, e.clientY)) return;
   const vp = el.viewport();
@@ -52,7 +52,7 @@ function pointerDown(el, e) {
 }
 
 function pointerMove(el, e) {
-  if (el.path.pointerMove(e)) return;
+  if (el.pathMode.pointerMove(e)) return;
   const vp = el.viewport();
   const w = vp.toWorld(e.clientX, e.clientY);
   const what = el.scene.dragTo(w, e.pointerId);
@@ -64,7 +64,7 @@ function pointerMove(el, e) {
 }
 
 function keyDown(el, e) {
-  const what = el.path.key(e) ? 'path' : el.scene.key(e);
+  const what = el.pathMode.key(e) ? 'path' : el.scene.key(e);
   if (!what) return;
   e.preventDefault();
   e.stopPropagation(); // a used key is the canvas's: a host page (e.g. a book) must not act on it too

@@ -1,18 +1,11 @@
 // The element's shadow DOM, built with createElement: labels and options are text nodes, so no
 // value (attribute, URL parameter, file, error message) is ever parsed as markup.
+import { h } from './dom.js';
 import { MAX_R, MIN_R } from './names.js';
 import { buildSteps } from './steps.js';
 
-/** `h('label', { className: 'check' }, 'text', child)`: properties are assigned, children appended as nodes or text. */
-export function h(tag, props = {}, ...children) {
-  const el = document.createElement(tag);
-  for (const [k, v] of Object.entries(props)) {
-    if (k === 'attrs') for (const [a, av] of Object.entries(v)) el.setAttribute(a, av);
-    else el[k] = v;
-  }
-  el.append(...children.filter((c) => c !== null && c !== undefined));
-  return el;
-}
+// readout.js and pathmode.js build their parts with h() from here.
+export { h };
 
 const swatch = (kind, ...text) => h('span', {}, h('i', { className: `sw ${kind}` }), ...text);
 const kbd = (k) => h('kbd', {}, k);
@@ -24,11 +17,12 @@ export function buildPanel(root) {
     tabIndex: 0,
     attrs: {
       role: 'application',
+      part: 'canvas',
       'aria-label': 'Robot arm workspace. Drag the orange target or a blue obstacle. Keys: Tab selects, arrows move, plus and minus resize, Delete removes.',
     },
   });
-  ui.status = h('div', { className: 'status', attrs: { role: 'status' } });
-  ui.notice = h('p', { className: 'notice', hidden: true, attrs: { role: 'alert' } });
+  ui.status = h('div', { className: 'status', attrs: { role: 'status', part: 'status' } });
+  ui.notice = h('p', { className: 'notice', hidden: true, attrs: { role: 'alert', part: 'notice' } });
   ui.verdict = h('p', { className: 'verdict', hidden: true });
   // What a screen reader hears: one polite sentence, rewritten only when feasibility, the error's
   // band or the verdict changes (the element compares before writing), never every frame.
@@ -41,7 +35,7 @@ export function buildPanel(root) {
   ui.heatKey.hidden = true;
   const legend = (ui.legend = h(
     'div',
-    { className: 'legend' },
+    { className: 'legend', attrs: { part: 'legend' } },
     swatch('target', 'target (drag it)'),
     swatch('movable', 'movable obstacle'),
     swatch('fixed', 'fixed obstacle'),
@@ -90,7 +84,7 @@ export function buildPanel(root) {
 
   const panel = h(
     'div',
-    { className: 'panel' },
+    { className: 'panel', attrs: { part: 'panel' } },
     row(h('label', {}, 'Task ', ui.task)),
     row(h('label', {}, 'Model ', ui.model)),
     row(h('label', {}, 'Compare with (dashed purple arm) ', ui.compare)),
@@ -100,7 +94,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h(
       'div',
-      { className: 'readout-box' },
+      { className: 'readout-box', attrs: { part: 'readout' } },
       h('p', { className: 'sub' }, 'Live readout'),
       readouts,
       (ui.hint = h('p', { className: 'hint', hidden: true }, 'The compact model is a fast start for refinement: alone it misses by centimetres. Turn on “refine numerically”.')),

@@ -40,15 +40,33 @@ export const parseFlag = (text) => !['0', 'false', 'off'].includes(String(text).
 /** Quotes an untrusted value for a text notice, shortened so a long one cannot flood the panel. */
 export const quote = (v) => `“${String(v).length > 40 ? `${String(v).slice(0, 40)}…` : String(v)}”`;
 
+/** Values of a boolean attribute that read as "off" to a person but "on" to HTML: refused. */
+const REFUSED_FLAGS = ['false', '0', 'off', 'no'];
+
+/**
+ * A boolean attribute's text (`null` when absent): presence means on, as in HTML (`""`, `"true"`,
+ * the attribute's own name, anything else); `false`, `0`, `off` and `no` are refused (`null`
+ * is returned for them, so the caller keeps the setting it had and says so).
+ */
+export function parseBooleanAttribute(text) {
+  if (text === null || text === undefined) return false;
+  return REFUSED_FLAGS.includes(String(text).trim().toLowerCase()) ? null : true;
+}
+
+const FLAG_WORDS = { heatmap: 'the heat map', refine: 'refinement' };
+
 /**
  * The element's settings from its attributes (`get(name)` returns the attribute or null):
- * `{ task, origin, compare, origins, goal, obstacles, path, notices }`, every value valid, every
- * rejected one named in `notices` (text).
+ * `{ task, origin, compare, origins, goal, obstacles, path, heatmap, refine, notices }`, every
+ * value valid, every rejected one named in `notices` (text). A rejected value leaves the setting
+ * as it was in `previous` (the settings read before, on a live element), else at its default;
+ * `goal` and `obstacles` are null where the attribute is absent or rejected (the scene keeps its own).
  */
-export function readAttributes(get) {
+export function readAttributes(get, previous = null) {
   const notices = [];
   const t = get('task');
-  const task = taskById(t) ? t : DEFAULT_TASK;
+  const fallbackTask = previous?.task ?? DEFAULT_TASK;
+  const task = taskById(t) ? t : t === null ? DEFAULT_TASK : fallbackTask;
   if (t !== null && task !== t) notices.push(`unknown task ${quote(t)}, showing ${task}`);
   const listed = (get('origins') ?? DEFAULT_ORIGINS.join(' ')).split(/\s+/).filter(Boolean);
   const unknown = listed.filter((o) => !originById(o));
@@ -56,15 +74,18 @@ export function readAttributes(get) {
   // Only the origins that have a model for this task (the whole-arm tasks: ours and compact).
   const origins = listed.filter((o) => originById(o) && offers(task, o));
   const m = get('model');
-  let origin = originById(m) ? m : DEFAULT_ORIGIN;
+  const kept = previous && offers(task, previous.origin) ? previous.origin : DEFAULT_ORIGIN;
+  let origin = originById(m) ? m : m === null ? DEFAULT_ORIGIN : kept;
   if (m !== null && origin !== m) notices.push(`unknown model ${quote(m)}, showing ${origin}`);
   else if (!offers(task, origin)) {
     notices.push(`${task} has no ${origin} model (only our recipes were trained for it), showing ${DEFAULT_ORIGIN}`);
     origin = DEFAULT_ORIGIN;
   }
   const c = get('compare');
-  const compare = originById(c) && c !== origin && offers(task, c) ? c : null;
-  if (c !== null && c !== 'none' && !originById(c)) notices.push(`unknown model to compare ${quote(c)}, comparing nothing`);
+  const known = c === null || c === 'none' || !!originById(c);
+  const asked = known ? c : previous?.compare ?? null;
+  const compare = originById(asked) && asked !== origin && offers(task, asked) ? asked : null;
+  if (!known) notices.push(`unknown model to compare ${quote(c)}, comparing ${compare ?? 'nothing'}`);
   const g = get('goal');
   const goal = g === null ? null : parseGoal(g);
   if (g !== null && !goal) notices.push(`goal ${quote(g)} is not "x,y" in metres`);
@@ -72,9 +93,20 @@ export function readAttributes(get) {
   const obstacles = o === null ? null : parseObstacles(o);
   if (o !== null && !obstacles) notices.push(`obstacles ${quote(o)} are not "x,y,r;…" in metres`);
   const pa = get('path');
-  const path = pa === null ? null : pathById(pa) ? pa : 'none';
-  if (pa !== null && path !== pa) notices.push(`unknown path ${quote(pa)}, the target is dragged`);
-  return { task, origin, compare, origins: origins.includes(origin) ? origins : [...origins, origin], goal, obstacles, path, notices };
+  const path = pa === null ? null : pathById(pa) ? pa : previous?.path ?? 'none';
+  if (pa !== null && path !== pa) notices.push(`unknown path ${quote(pa)}, ${path === 'none' ? 'the target is dragged' : `the target stays on the ${path}`}`);
+  const co = get('controls');
+  if (co !== null && co !== 'none') notices.push(`controls ${quote(co)} is not "none"; the panel is shown`);
+  const flags = {};
+  for (const name of ['heatmap', 'refine']) {
+    const text = get(name);
+    const on = parseBooleanAttribute(text);
+    flags[name] = on ?? previous?.[name] ?? false;
+    if (on === null) {
+      notices.push(`${name}=${quote(text)} is refused: a boolean attribute is on when present, so remove it to turn ${FLAG_WORDS[name]} off (${FLAG_WORDS[name]} stays ${flags[name] ? 'on' : 'off'})`);
+    }
+  }
+  return { task, origin, compare, origins: origins.includes(origin) ? origins : [...origins, origin], goal, obstacles, path, ...flags, notices };
 }
 
 /**

@@ -3,7 +3,7 @@
 // step), the words for the one on show, and its part of the panel. The text functions are pure
 // (tested with node:test); `stepsOf` calls wasm and frees what it returns.
 import { fmtLen } from './format.js';
-import { h } from './panel.js';
+import { h } from './dom.js';
 
 /** One refined solve's iterates as plain values: `{ n, points (n × 6), errors, starts, success, chosen }`. */
 export function stepsOf(solver, goal, obstacles) {

@@ -4,7 +4,9 @@
 const CSS = `
 [hidden] { display: none !important; }
 :host { display: block; font: 14px/1.4 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; color: inherit;
-  --accent: #ea580c; --ok: #15803d; --bad: #dc2626; --arm: #1e293b; --ghost: #7c3aed; --panel: #f8fafc; }
+  --accent: #ea580c; --ok: var(--ik-ok, #15803d); --bad: var(--ik-bad, #dc2626); --arm: #1e293b; --ghost: #7c3aed;
+  --panel: var(--ik-panel-background, #f8fafc); --focus: var(--ik-focus, #2563eb); --radius: var(--ik-radius, 10px); }
+/* The custom properties a host sets (ik/api.js CSS_PROPERTIES): --ik-panel-background, --ik-ok, --ik-bad, --ik-focus, --ik-radius. */
 * { box-sizing: border-box; }
 .wrap { container-type: inline-size; }
 .grid { display: grid; grid-template-columns: 1fr; gap: 12px; }
@@ -32,12 +34,12 @@ const CSS = `
 /* touch-action: one finger pans the page; a touch that starts on a handle is taken by the
    element (its touchstart cancels the pan), so a swipe elsewhere scrolls and does not drag. */
 canvas { display: block; width: min(100%, 70vh, 70svh); height: auto; aspect-ratio: 1; margin: 0 auto; touch-action: pan-x pan-y pinch-zoom;
-  border-radius: 10px; background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
+  border-radius: var(--radius); background: #fff; box-shadow: 0 0 0 1px #cbd5e1; cursor: crosshair; }
 /* Drawing a path: every touch on the canvas is the stroke's, none scrolls the page. */
 canvas[data-drawing] { touch-action: none; }
 canvas[data-cursor=grab] { cursor: grab; }
 canvas[data-cursor=resize] { cursor: nwse-resize; }
-canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
+canvas:focus-visible { outline: 3px solid var(--focus); outline-offset: 2px; }
 /* The path mode's plot, as wide as the canvas above it. */
 .plot { display: block; width: min(100%, 70vh, 70svh); height: 120px; margin: 8px auto 0; border-radius: 8px; background: #fff;
   box-shadow: 0 0 0 1px #cbd5e1; }
@@ -45,7 +47,7 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
 .row > label.grow { flex: 3 1 160px; }
 .path-controls > label.check { flex: 1 1 100%; }
 .status { position: absolute; inset: 0; display: none; place-items: center; text-align: center; padding: 24px;
-  background: rgba(255,255,255,.85); border-radius: 10px; font-weight: 600; }
+  background: rgba(255,255,255,.85); border-radius: var(--radius); font-weight: 600; }
 .status.show { display: grid; }
 .status.error { color: var(--bad); }
 /* On its own background: it sits outside the panel, on whatever the host page's colour is. */
@@ -55,7 +57,7 @@ canvas:focus-visible { outline: 3px solid #2563eb; outline-offset: 2px; }
 .sr-only { position: absolute; width: 1px; height: 1px; padding: 0; margin: -1px; overflow: hidden; clip: rect(0 0 0 0); white-space: nowrap; border: 0; }
 .notice { margin: 6px 0 0; font-size: 12px; color: #92400e; background: #fffbeb; border: 1px solid #fde68a;
   border-radius: 6px; padding: 4px 8px; overflow-wrap: anywhere; }
-.panel { background: var(--panel); border: 1px solid #e2e8f0; border-radius: 10px; padding: 12px; display: flex;
+.panel { background: var(--panel); border: 1px solid #e2e8f0; border-radius: var(--radius); padding: 12px; display: flex;
   flex-direction: column; gap: 10px; min-width: 0; }
 :host([controls="none"]) .panel { display: none; }
 :host([controls="none"]) .grid { grid-template-columns: 1fr; }
@@ -66,7 +68,7 @@ select, button { font: inherit; font-size: 13px; padding: 5px 8px; min-height: 4
   background: #fff; color: #0f172a; }
 button { cursor: pointer; font-weight: 600; }
 button:disabled, select:disabled { opacity: .45; cursor: not-allowed; }
-button:focus-visible, select:focus-visible, input:focus-visible { outline: 2px solid #2563eb; outline-offset: 1px; }
+button:focus-visible, select:focus-visible, input:focus-visible { outline: 2px solid var(--focus); outline-offset: 1px; }
 .row { display: flex; flex-wrap: wrap; gap: 8px; align-items: end; }
 .row > label { flex: 1 1 120px; }
 .row > label.check { flex: 1 1 100px; }
@@ -111,7 +113,7 @@ kbd { font: 11px ui-monospace, monospace; border: 1px solid #cbd5e1; border-bott
    legend) inherits the host page's colour, so it reads on the host's background either way. */
 .panel { color: #1e293b; }
 @media (prefers-color-scheme: dark) {
-  :host { --ok: #4ade80; --bad: #f87171; --panel: #0f172a; }
+  :host { --ok: var(--ik-ok, #4ade80); --bad: var(--ik-bad, #f87171); --panel: var(--ik-panel-background, #0f172a); }
   .panel { color: #e2e8f0; border-color: #334155; }
   label, .check { color: #cbd5e1; }
   .readouts dt, .sub, .help, .mult .none { color: #94a3b8; }
