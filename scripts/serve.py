@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A tiny static server for www/ on 127.0.0.1 (standard library only).
+"""A tiny static server for www/ on 127.0.0.1, or on the network with --host (standard library only).
 
 Serves www/ with the right MIME types (.wasm, .mjs, .safetensors), no caching, and the two
 headers that make the page cross-origin isolated (so performance.now() has microsecond
@@ -13,10 +13,13 @@ lead out included; directories are never listed (404 unless they hold an index.h
 request head is at most 16 KiB (431), its line at most 4 KiB (414), any body is refused (413);
 a connection idle for 10 s is closed.
 
-Usage: python3 scripts/serve.py [--port 8000] [--models DIR] [--idle-timeout S] [--www DIR]
+Usage: python3 scripts/serve.py [--host 127.0.0.1] [--port 8000] [--models DIR] [--idle-timeout S] [--www DIR]
+  --host 0.0.0.0 serves every network interface (a classroom: the students open
+  http://<this machine's address>:PORT/); the default serves this machine only.
   --port 0 picks a free port; --models serves /models/ from DIR instead of www/models/
   (e.g. a training run's output folder with ours/ and paper-recipe/ inside).
-Prints "serving http://127.0.0.1:PORT/" once it accepts connections.
+Prints "serving http://HOST:PORT/" (127.0.0.1 for 0.0.0.0) once it accepts connections, and for
+--host 0.0.0.0 also the addresses others can open.
 """
 
 import argparse
@@ -25,6 +28,7 @@ import gzip
 import http.server
 import io
 import os
+import socket
 import sys
 import urllib.parse
 
@@ -180,8 +184,20 @@ class Handler(http.server.SimpleHTTPRequestHandler):
             super().log_message(fmt, *args)
 
 
+def network_address():
+    """This machine's address on its default route (no packet is sent), or its host name."""
+    try:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.connect(("192.0.2.1", 9))  # TEST-NET-1: connect() on UDP only picks the route
+            return s.getsockname()[0]
+    except OSError:
+        return socket.gethostname()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--host", default="127.0.0.1",
+                        help="the address to serve on (0.0.0.0: every interface, for a classroom)")
     parser.add_argument("--port", type=int, default=8000)
     parser.add_argument("--models", help="serve /models/ from this folder instead of www/models/")
     parser.add_argument("--www", default=WWW, help="serve this folder instead of www/ (tests)")
@@ -193,9 +209,13 @@ def main():
     if args.models:
         Handler.models_dir = os.path.abspath(args.models)
     handler = functools.partial(Handler, directory=Handler.www)
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", args.port), handler)
+    server = http.server.ThreadingHTTPServer((args.host, args.port), handler)
     port = server.server_address[1]
-    print(f"serving http://127.0.0.1:{port}/", flush=True)
+    local = "127.0.0.1" if args.host in ("0.0.0.0", "") else args.host
+    print(f"serving http://{local}:{port}/", flush=True)
+    if args.host in ("0.0.0.0", ""):
+        print(f"note: on the network too: http://{network_address()}:{port}/ (every interface; "
+              "anyone who can reach this machine can open it)", flush=True)
     if not os.path.isdir(CHECKPOINTS):
         print("note: ../shared/reference/paper-checkpoints is absent; the page offers only the committed models",
               file=sys.stderr, flush=True)
