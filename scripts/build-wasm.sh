@@ -3,19 +3,21 @@
 # prints the shipped sizes: wasm + JS gzipped (budget 400 KB) and each model file (budget 300 KB).
 # Two builds: the page's module without the `trainer` feature (www/pkg/ldl_ik.js), and the
 # training worker's with it (www/pkg/ldl_ik_train.js: Solver and Trainer), loaded only when the
-# page trains, so outside the page's budget.
+# page trains, so outside the page's budget. wasm-bindgen writes TypeScript declarations beside
+# each (ldl_ik.d.ts, ldl_ik_bg.wasm.d.ts): dist/ ships the page's as the wasm API's types.
 set -euo pipefail
 shopt -s nullglob
 cd "$(dirname "$0")/.."
 
 nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown --no-default-features
-wasm-bindgen --target web --no-typescript --out-dir www/pkg \
+wasm-bindgen --target web --out-dir www/pkg \
   target/wasm32-unknown-unknown/release/ldl_ik.wasm
 nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown
-wasm-bindgen --target web --no-typescript --out-dir www/pkg --out-name ldl_ik_train \
+wasm-bindgen --target web --out-dir www/pkg --out-name ldl_ik_train \
   target/wasm32-unknown-unknown/release/ldl_ik.wasm
 grep -q "class Trainer" www/pkg/ldl_ik_train.js || { echo "wasm: FAIL ldl_ik_train.js has no Trainer" >&2; exit 1; }
 if grep -q "class Trainer" www/pkg/ldl_ik.js; then echo "wasm: FAIL the page's ldl_ik.js carries the Trainer" >&2; exit 1; fi
+grep -q "export class Solver" www/pkg/ldl_ik.d.ts || { echo "wasm: FAIL ldl_ik.d.ts declares no Solver" >&2; exit 1; }
 printf 'size: training worker wasm %d B gzipped (loaded only when the page trains)\n' \
   "$(gzip -9 -c www/pkg/ldl_ik_train_bg.wasm | wc -c)"
 

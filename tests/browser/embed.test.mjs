@@ -58,6 +58,48 @@ async function main() {
         `dist/embed.html: ready (${d.model}), its URL parameters applied (refined ${d.refined}, goal ${d.goalX}, ${d.goalY}), ${problems.length} errors`);
       await page.close();
     }
+    // A host page the project never saw, on another origin, programs the element: ik-ready,
+    // el.goal = [x, y] → ik-solve whose theta reaches [x, y] within the reported error (three
+    // 1 m links, relative angles), el.heatmap = true reflected, nonsense refused with ik-error.
+    {
+      const page = await browser.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${H}/api.html`);
+      await waitFor(page, () => window.__events?.ready.length > 0);
+      const r = await page.evaluate(async () => {
+        const el = document.querySelector('ik-demo');
+        const goal = [0.7, 1.6];
+        el.goal = goal;
+        const until = (fn) => new Promise((resolve) => {
+          const tick = () => (fn() ? resolve() : requestAnimationFrame(tick));
+          tick();
+        });
+        await until(() => window.__events.solve.some((d) => d.goal[0] === goal[0] && d.goal[1] === goal[1]));
+        const d = window.__events.solve.findLast((s) => s.goal[0] === goal[0]);
+        let a = 0, x = 0, y = 0;
+        for (const t of d.theta) {
+          a += t;
+          x += Math.cos(a);
+          y += Math.sin(a);
+        }
+        el.heatmap = true;
+        const reflected = el.getAttribute('heatmap') === '';
+        const errors = window.__events.error.length;
+        el.goal = [NaN, 1];
+        el.task = 'no-such-task';
+        return { ready: window.__events.ready[0], d, reach: Math.hypot(x - goal[0], y - goal[1]), reflected, refused: window.__events.error.length - errors,
+          goalAfter: el.goal, taskAfter: el.task, notice: el.shadowRoot.querySelector('.notice').textContent };
+      });
+      check(r.ready.task === 'p-jl' && r.ready.model === 'ours', `a host on another origin gets ik-ready ${JSON.stringify(r.ready)}`);
+      check(Math.abs(r.reach - r.d.error) < 1e-4 && r.d.error < 0.01 && r.d.feasible,
+        `el.goal = [0.7, 1.6] → ik-solve: theta reaches the goal within the reported error (${r.reach.toExponential(3)} m vs error ${r.d.error.toExponential(3)} m, feasible ${r.d.feasible})`);
+      check(r.reflected, 'el.heatmap = true reflects to the heatmap attribute');
+      check(r.refused === 2 && r.goalAfter[0] === 0.7 && r.taskAfter === 'p-jl' && /is refused/.test(r.notice),
+        `el.goal = [NaN, 1] and el.task = 'no-such-task': ${r.refused} ik-error(s), the goal and task kept, the notice says: ${r.notice.slice(0, 80)}…`);
+      check(problems.length === 0, `the API host: ${problems.length} console error(s) or failed request(s)${problems.length ? ': ' + problems.slice(0, 3).join('; ') : ''}`);
+      await page.close();
+    }
     for (const [name, url, mode] of [
       ['another origin', `${H}/cross.html`, 'main'],
       ['the same origin', `${D}/same.html`, 'worker'],

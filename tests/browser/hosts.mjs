@@ -18,6 +18,15 @@ const HOST_WATCH = `window.__violations = [];
 document.addEventListener('securitypolicyviolation', (e) => window.__violations.push(e.violatedDirective + ' ' + e.blockedURI + ' ' + e.sourceFile + ':' + e.lineNumber));
 `;
 
+// A host script that knows the element only through its API: it listens for the events (before
+// the element upgrades: the module loads after this classic script) and keeps their details.
+const HOST_API = `window.__events = { ready: [], solve: [], error: [] };
+const el = document.querySelector('ik-demo');
+el.addEventListener('ik-ready', (e) => window.__events.ready.push(e.detail));
+el.addEventListener('ik-solve', (e) => window.__events.solve.push(e.detail));
+el.addEventListener('ik-error', (e) => window.__events.error.push(e.detail));
+`;
+
 export const csp = (distOrigin) => `default-src 'self'; script-src 'self' ${distOrigin} 'wasm-unsafe-eval'; style-src 'self'`;
 const hostPage = (src, body) => `<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>host page</title>
@@ -65,7 +74,8 @@ export async function serveDir(dir) {
 
 /**
  * Starts both servers. Host pages: `${H}/cross.html` (the element from the dist origin) and
- * `${D}/same.html` (from its own origin), each `<ik-demo heatmap task="p-jl-4d">`; `${D}/bad/`
+ * `${D}/same.html` (from its own origin), each `<ik-demo heatmap task="p-jl-4d">`; `${H}/api.html`
+ * (`<ik-demo task="p-jl">` and a host script that records its events); `${D}/bad/`
  * holds a corrupt model; `${H}/control.html` has an inline style the CSP must block and report.
  * `{ D, H, policy, close }`.
  */
@@ -73,7 +83,7 @@ export async function startHosts() {
   if (!existsSync(path.join(DIST, 'ik-demo.js'))) throw new Error('dist/ is not built: run bash scripts/dist.sh');
   let pages = {};
   const common = (p) =>
-    p === '/host.css' ? { body: HOST_CSS, type: 'text/css' } : p === '/host-watch.js' ? { body: HOST_WATCH, type: 'text/javascript' } : pages[p] ? { body: pages[p], type: 'text/html' } : null;
+    p === '/host.css' ? { body: HOST_CSS, type: 'text/css' } : p === '/host-watch.js' ? { body: HOST_WATCH, type: 'text/javascript' } : p === '/host-api.js' ? { body: HOST_API, type: 'text/javascript' } : pages[p] ? { body: pages[p], type: 'text/html' } : null;
   let policy = '';
   const headers = (cors) => (p) => ({ ...(cors ? { 'access-control-allow-origin': '*' } : {}), ...(p.endsWith('.html') ? { 'content-security-policy': policy } : {}) });
   const dist = await start(
@@ -86,6 +96,8 @@ export async function startHosts() {
   pages = {
     '/cross.html': hostPage(`${D}/ik-demo.js`, '<ik-demo heatmap task="p-jl-4d"></ik-demo>'),
     '/same.html': hostPage('/ik-demo.js', '<ik-demo heatmap task="p-jl-4d"></ik-demo>'),
+    // A host that drives the element through its properties and events only (embed.test.mjs).
+    '/api.html': hostPage(`${D}/ik-demo.js`, '<ik-demo task="p-jl"></ik-demo><script src="/host-api.js"></script>'),
     // The negative control: an inline style the CSP blocks, so the listener is seen to report.
     '/control.html': hostPage(`${D}/ik/names.js`, '<p style="color: red">an inline style the policy blocks</p>'),
   };
