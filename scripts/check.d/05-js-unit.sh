@@ -3,8 +3,10 @@
 # and keys, the viewport, the readout's text and test hooks, the heat map's colours, the path
 # mode's shapes, resampling and moving obstacles, and a guard
 # that no page file parses markup or inlines scripts or styles) with node:test: no browser, no
-# wasm build needed.
+# wasm build needed. Then the docs' facts (scripts/doc-facts.mjs): every path, attribute, task,
+# hook and command README.md and the book name exists, and the book's API table is api.js's.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 command -v node >/dev/null || { echo "js unit tests: node is missing (scripts/setup.sh installs it)" >&2; exit 1; }
 node --test tests/js/
+node scripts/doc-facts.mjs

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The docs-site example: docs/book/ (an mdBook whose chapter embeds <ik-demo>) built into
-# target/book with dist/ copied in as ldl-ik/, then checked in Chromium
-# (tests/browser/book.test.mjs: ready, arrow keys stay in the element, fits the column, axe-core
-# in the light and navy themes).
+# The docs site: docs/book/ (an mdBook whose chapters embed <ik-demo>) built into target/book
+# with dist/ copied in as ldl-ik/ and the screenshots as images/, its facts checked against the
+# repository and dist/ (scripts/doc-facts.mjs), then checked in Chromium
+# (tests/browser/book.test.mjs: every live element ready, arrow keys stay in the element, fits
+# the column, axe-core on every chapter in the light and navy themes).
+#   bash scripts/check.d/38-book.sh    then: python3 scripts/serve.py --www target/book
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 command -v mdbook >/dev/null || { echo "book: mdbook not found (scripts/setup.sh installs it)" >&2; exit 1; }
@@ -10,6 +12,9 @@ bash scripts/dist.sh
 rm -rf target/book
 mdbook build docs/book -d "$PWD/target/book"
 cp -r dist target/book/ldl-ik
+mkdir -p target/book/images
+cp docs/*.png target/book/images/
+node scripts/doc-facts.mjs
 if [ ! -d tests/browser/node_modules/playwright-core ] || [ ! -d tests/browser/node_modules/axe-core ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi

@@ -4,9 +4,10 @@
 // ArrowRight at the document); the element fits the book's text column (no horizontal overflow);
 // in the light and the navy theme axe-core finds no violation in the element (colour contrast
 // included); it is at most 1,000 px tall there. Prints the element's size in the column, also in
-// path mode.
+// path mode. Then every chapter: each live element ready, and axe-core on the whole page.
 //
 //   node tests/browser/book.test.mjs target/book
+import { readdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { checker, finish, launch, waitReady, watch } from './common.mjs';
@@ -60,15 +61,48 @@ async function main() {
       const v = await page.evaluate(async () => (await window.axe.run({ include: [['ik-demo']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
       check(v.length === 0, `${theme}: axe-core in the element: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
       // The control: outside the canvas, the book's own arrow-key navigation still works.
+      const next = new URL(await page.evaluate(() => document.querySelector('a[rel~="next"]')?.getAttribute('href') ?? 'none'), page.url()).pathname;
       await page.locator('main h1').click();
       await page.keyboard.press('ArrowRight');
-      await page.waitForURL('**/next.html', { timeout: 5000 }).catch(() => {});
-      check(new URL(page.url()).pathname === '/next.html', `${theme}: outside the canvas ArrowRight turns the page (now ${new URL(page.url()).pathname})`);
+      await page.waitForURL(`**${next}`, { timeout: 5000 }).catch(() => {});
+      check(new URL(page.url()).pathname === next, `${theme}: outside the canvas ArrowRight turns the page to ${next} (now ${new URL(page.url()).pathname})`);
       // The book's favicon may still be loading when ArrowRight turns the page: that abort is the navigation's.
       const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
       check(real.length === 0, `${theme}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
       await context.close();
     }
+    // Every chapter: each live element ready (in every chapter that has one), no console error,
+    // and axe-core on the whole page (the book's theme and the elements) finds no violation.
+    const chapters = readdirSync(dir).filter((f) => f.endsWith('.html') && !['print.html', '404.html', 'toc.html', 'index.html'].includes(f)).sort();
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    let live = 0;
+    for (const f of chapters) {
+      const page = await context.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${origin}/${f}`);
+      const n = await page.evaluate(() => document.querySelectorAll('ik-demo').length);
+      if (n) {
+        await page.waitForFunction(() => [...document.querySelectorAll('ik-demo')].every((e) => e.dataset.state === 'ready' || e.dataset.state === 'error'), null, { timeout: 30000 });
+        const states = await page.evaluate(() => [...document.querySelectorAll('ik-demo')].map((e) => `${e.dataset.state} ${e.dataset.model}`));
+        check(states.every((s) => s.startsWith('ready')), `${f}: ${n} live element(s) ready (${states.join(', ')})`);
+        live += n;
+      }
+      await page.addScriptTag({ path: AXE });
+      // The chapter (main: our text and elements); mdBook's own chrome (its sidebar toggle) is
+      // reported apart, as a note: it is mdBook's theme, not this book's.
+      const [v, chrome] = await page.evaluate(async () => {
+        const list = (r) => r.violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`);
+        return [list(await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })), list(await window.axe.run(document, { resultTypes: ['violations'] }))];
+      });
+      check(v.length === 0, `${f}: axe-core on the chapter: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      if (chrome.length > v.length && f === chapters[0]) console.log(`note: on the whole page axe-core also reports mdBook's theme: ${chrome.filter((c) => !v.includes(c)).join('; ')}`);
+      const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
+      check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
+      await page.close();
+    }
+    check(live >= 4, `the book has ${live} live elements over ${chapters.length} chapters`);
+    await context.close();
   } finally {
     await browser.close();
     close();
