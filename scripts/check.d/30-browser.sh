@@ -2,7 +2,8 @@
 # The real-browser tests of the demo page (Playwright + Debian's Chromium): builds the wasm
 # (prints wasm + JS gzipped size and each model file's size, failing past the budgets), then
 # drags, switches, embeds, and prints per-frame times (demo.test.mjs; screenshots:
-# target/browser/), then sends hostile values through every URL parameter and attribute and loads
+# target/browser/), then sends hostile values through every URL parameter, attribute and property (and
+# drives the element through its properties and events) and loads
 # the pages under a strict CSP (hostile.test.mjs; prints script runs, injected elements and
 # requests to other origins, all of which must be 0), then the path mode (path.test.mjs: each
 # shape solved in one solvePath call, played, plotted, scrubbed, drawn by mouse and finger; prints

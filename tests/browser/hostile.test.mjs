@@ -1,4 +1,4 @@
-// Hostile input through every URL parameter of index.html and embed.html and every attribute of
+// Hostile input through every URL parameter of index.html and embed.html, every attribute and every property of
 // <ik-demo> (and a model file whose contents are markup): fails if any script runs, any element is
 // injected, or the page requests another origin. Then the pages under a strict CSP.
 //
@@ -196,6 +196,26 @@ run('hostile-input test', async (browser, url) => {
     `el.goal = [0.9, 1.3] → ik-solve at that goal (theta ${good.d.theta.map((t) => t.toFixed(3))}, error ${good.d.error?.toExponential(2)} m)`);
   check(good.reflected && good.removed && good.goal[0] === 0.9, 'el.heatmap = true / false reflects to the attribute; el.goal reads back');
   check(good.notice === '', `a good value clears the refusal notice (${good.notice.slice(0, 60)})`);
+  // Properties set before the element is connected are kept and used when it connects.
+  const pre = await page.evaluate(() => {
+    document.querySelectorAll('ik-demo.probe').forEach((e) => e.remove());
+    const el = document.createElement('ik-demo');
+    el.className = 'probe';
+    el.task = 'p-jl';
+    el.goal = [0.5, 1.5];
+    el.heatmap = true;
+    el.goal = 'nonsense'; // refused before connecting too: the goal stays
+    const before = { task: el.task, goal: el.goal, heatmap: el.heatmap, attr: el.getAttribute('goal') };
+    document.body.append(el);
+    return before;
+  });
+  await settle(page, 'ik-demo.probe');
+  const after = await page.evaluate(() => {
+    const el = document.querySelector('ik-demo.probe');
+    return { model: el.dataset.model, goalX: el.dataset.goalX, goalY: el.dataset.goalY, heat: el.hasAttribute('heatmap'), task: el.task };
+  });
+  check(pre.task === 'p-jl' && pre.goal[0] === 0.5 && pre.heatmap && pre.attr === '0.5,1.5' && after.model === 'ours/p-jl' && after.goalX === '0.5000' && after.goalY === '1.5000' && after.heat,
+    `properties set before connecting read back (${JSON.stringify(pre)}) and apply on connect (${JSON.stringify(after)})`);
 
   // `models` is the embedder's choice of folder: same-origin markup paths fail as text, another
   // origin is where the embedder points (those requests are counted apart and aborted).
