@@ -3,7 +3,8 @@
 # with dist/ copied in as ldl-ik/ and the screenshots as images/, its facts checked against the
 # repository and dist/ (scripts/doc-facts.mjs), then checked in Chromium
 # (tests/browser/book.test.mjs: every live element ready, arrow keys stay in the element, fits
-# the column, axe-core on every chapter in the light and navy themes).
+# the column, axe-core on the element in the light and navy themes and on every chapter), and every live element
+# ready in Chromium, Firefox and WebKit (tests/browser/book-engines.test.mjs).
 #   bash scripts/check.d/38-book.sh    then: python3 scripts/serve.py --www target/book
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,3 +20,5 @@ if [ ! -d tests/browser/node_modules/playwright-core ] || [ ! -d tests/browser/n
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/book.test.mjs target/book
+# Every live element of the book ready in Chromium, Firefox ESR and WebKitGTK through WebDriver.
+node tests/browser/book-engines.test.mjs target/book chromium firefox webkit
