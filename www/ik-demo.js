@@ -120,7 +120,8 @@ export class IkDemo extends Trained(Base) {
       this.changed(false);
     } else if (name === 'path') this.pathMode.setShape(this.readSettings().path ?? 'none');
     else if (name === 'goal' || name === 'obstacles') this.place();
-    else if (name !== 'controls') this.scheduleReload();
+    else if (name === 'controls') this.readSettings(); // the stylesheet hides the panel; a bad value is a notice
+    else this.scheduleReload();
   }
 
   /** Validated settings from the attributes (a refused value keeps the one before); `place` also moves the goal and obstacles to theirs. */

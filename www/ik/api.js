@@ -3,11 +3,11 @@
 // test-only hooks. One definition: ik-demo.js makes its properties from ATTRIBUTES, scripts/dist.sh
 // writes dist/custom-elements.json and dist/ik-demo.d.ts from all of it (ik/manifest.js), and the book's API table (docs/book/src/embedding.md)
 // is checked against it (scripts/doc-facts.mjs). Pure data: no DOM, no wasm.
-import { DEFAULT_GOAL, DEFAULT_ORIGIN, DEFAULT_TASK, TASKS } from './names.js';
+import { DEFAULT_GOAL, DEFAULT_ORIGIN, DEFAULT_TASK, ORIGINS, TASKS } from './names.js';
 
 const union = (ids) => ids.map((id) => `'${id}'`).join(' | ');
 const TASK_TYPE = union(TASKS.map((t) => t.id));
-const ORIGIN_TYPE = "'ours' | 'compact' | 'paper-recipe' | 'paper-checkpoints'";
+const ORIGIN_TYPE = union(ORIGINS.map((o) => o.id));
 
 /**
  * Every attribute, each with a property of the same name. `kind` says how the two relate:
