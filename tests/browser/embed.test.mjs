@@ -19,7 +19,7 @@ const { check, failures } = checker();
 const require = createRequire(import.meta.url);
 const AXE = require.resolve('axe-core/axe.min.js');
 const AXE_VERSION = require('axe-core/package.json').version;
-const README_IFRAME_HEIGHT = 1120; // the README's <iframe> snippet
+const IFRAME_SNIPPET_HEIGHT = 1120; // the <iframe> snippet of the book's Embedding chapter (docs/book/src/embedding.md)
 async function violationsOf(page) {
   const seen = [];
   await page.exposeFunction('__cspViolation', (v) => seen.push(v));
@@ -56,6 +56,48 @@ async function main() {
       const d = await data(page);
       check(d.refined === 'true' && d.goalX === '1.5000' && problems.length === 0,
         `dist/embed.html: ready (${d.model}), its URL parameters applied (refined ${d.refined}, goal ${d.goalX}, ${d.goalY}), ${problems.length} errors`);
+      await page.close();
+    }
+    // A host page the project never saw, on another origin, programs the element: ik-ready,
+    // el.goal = [x, y] → ik-solve whose theta reaches [x, y] within the reported error (three
+    // 1 m links, relative angles), el.heatmap = true reflected, nonsense refused with ik-error.
+    {
+      const page = await browser.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${H}/api.html`);
+      await waitFor(page, () => window.__events?.ready.length > 0);
+      const r = await page.evaluate(async () => {
+        const el = document.querySelector('ik-demo');
+        const goal = [0.7, 1.6];
+        el.goal = goal;
+        const until = (fn) => new Promise((resolve) => {
+          const tick = () => (fn() ? resolve() : requestAnimationFrame(tick));
+          tick();
+        });
+        await until(() => window.__events.solve.some((d) => d.goal[0] === goal[0] && d.goal[1] === goal[1]));
+        const d = window.__events.solve.findLast((s) => s.goal[0] === goal[0]);
+        let a = 0, x = 0, y = 0;
+        for (const t of d.theta) {
+          a += t;
+          x += Math.cos(a);
+          y += Math.sin(a);
+        }
+        el.heatmap = true;
+        const reflected = el.getAttribute('heatmap') === '';
+        const errors = window.__events.error.length;
+        el.goal = [NaN, 1];
+        el.task = 'no-such-task';
+        return { ready: window.__events.ready[0], d, reach: Math.hypot(x - goal[0], y - goal[1]), reflected, refused: window.__events.error.length - errors,
+          goalAfter: el.goal, taskAfter: el.task, notice: el.shadowRoot.querySelector('.notice').textContent };
+      });
+      check(r.ready.task === 'p-jl' && r.ready.model === 'ours', `a host on another origin gets ik-ready ${JSON.stringify(r.ready)}`);
+      check(Math.abs(r.reach - r.d.error) < 1e-4 && r.d.error < 0.01 && r.d.feasible,
+        `el.goal = [0.7, 1.6] → ik-solve: theta reaches the goal within the reported error (${r.reach.toExponential(3)} m vs error ${r.d.error.toExponential(3)} m, feasible ${r.d.feasible})`);
+      check(r.reflected, 'el.heatmap = true reflects to the heatmap attribute');
+      check(r.refused === 2 && r.goalAfter[0] === 0.7 && r.taskAfter === 'p-jl' && /is refused/.test(r.notice),
+        `el.goal = [NaN, 1] and el.task = 'no-such-task': ${r.refused} ik-error(s), the goal and task kept, the notice says: ${r.notice.slice(0, 80)}…`);
+      check(problems.length === 0, `the API host: ${problems.length} console error(s) or failed request(s)${problems.length ? ': ' + problems.slice(0, 3).join('; ') : ''}`);
       await page.close();
     }
     for (const [name, url, mode] of [
@@ -255,14 +297,14 @@ async function main() {
       const lastH = heights.at(-1);
       check(heights.length > 0 && lastH[0] && lastH[1] === inner, `the iframe page posts its height to the host: ${heights.map((x) => x[1]).join(' → ')} px (its document: ${inner} px)`);
       await context.close();
-      // The README's iframe snippet (900 wide, 1120 tall, heatmap and refine) holds the page.
+      // The Embedding chapter's iframe snippet (900 wide, 1120 tall, heatmap and refine) holds the page.
       for (const q of ['', '?controls=none', '?task=p-jl-4d&model=ours&heatmap=1&refine=1&goal=1.5,1']) {
         const p = await browser.newPage({ viewport: { width: 900, height: 900 } });
         await p.goto(`${url}embed.html${q}`);
         await waitReady(p, 'ik-demo');
         await p.waitForTimeout(300);
         const hgt = await p.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
-        if (q.includes('refine')) check(hgt <= README_IFRAME_HEIGHT, `embed.html${q} at 900 × 900: ${hgt} px tall, within the README snippet's ${README_IFRAME_HEIGHT}`);
+        if (q.includes('refine')) check(hgt <= IFRAME_SNIPPET_HEIGHT, `embed.html${q} at 900 × 900: ${hgt} px tall, within the Embedding chapter's snippet's ${IFRAME_SNIPPET_HEIGHT}`);
         else console.log(`embed.html${q} at 900 × 900: ${hgt} px tall`);
         await p.close();
       }
