@@ -24,7 +24,7 @@ pub const AIM_FROM_M: f32 = REACH_M;
 
 /// ... and by less than this (metres). A head further off is in a part of the goal space it was
 /// not trained to cover, where its miss says little about what it does at the moved goal
-/// (docs/lab-log.md, "AIM_UP_TO_M").
+/// (docs/book/src/lab-continuity.md, "AIM_UP_TO_M").
 pub const AIM_UP_TO_M: f32 = 0.1;
 
 /// Whether a head whose hand is `error_m` from the goal is re-aimed.

@@ -8,7 +8,7 @@ pub const REACH_M: f32 = 0.01;
 
 /// Cost of an infeasible candidate, against a jump's (`JUMP_COST` in path.rs): a path takes
 /// up to a hundred infeasible waypoints to avoid one jump. Tuned on path-bench
-/// (docs/lab-log.md, "INFEASIBLE_COST").
+/// (docs/book/src/lab-continuity.md, "INFEASIBLE_COST").
 const INFEASIBLE_COST: f32 = 10.0;
 /// Radians of joint motion a metre of selection score is worth (1 cm ≈ 0.1 rad).
 pub(crate) const SCORE_WEIGHT: f32 = 10.0;

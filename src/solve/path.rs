@@ -676,7 +676,7 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 /// its margin, and the poses turned clear follow a branch where it passes an obstacle the
 /// network's heads put their first joint in. Three (six) times the candidates and nine (36)
 /// times the edges a waypoint, so only there; where no head is re-aimed, a window's answer costs
-/// no more than the choice it replaces, which is among its own. (docs/lab-log.md has the paths
+/// no more than the choice it replaces, which is among its own. (docs/book/src/lab-continuity.md has the paths
 /// each of these was added for.)
 fn reprogramme_with_folds(
     solver: &Solver,
@@ -1012,7 +1012,7 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// One waypoint of [`programme`]: for each candidate (angles `now`, one slice per joint), the
 /// cheapest way in from the previous waypoint's candidates (`prev`, at `cost`): `best` its cost,
 /// `arg` its predecessor (the first of equal ones). Dispatched by `pulp` so the loop over the
-/// candidates is compiled, and vectorised, for the widest SIMD the CPU has (docs/lab-log.md has
+/// candidates is compiled, and vectorised, for the widest SIMD the CPU has (docs/book/src/lab-continuity.md has
 /// what it saves).
 struct Relax<'a> {
     prev: [&'a [f32]; DOF],
