@@ -1,6 +1,6 @@
 // <ik-demo>: the interactive arm, as one custom element. This file is the element: its
-// attributes and properties, loading a model, and the frame loop's scheduling; each feature is a
-// module under ik/ (scene, viewport, drawing, heat map, readout, path mode, trained networks, …).
+// attributes and properties and the frame loop's scheduling; each feature is a module under ik/
+// (loading a model, scene, viewport, drawing, heat map, readout, path mode, trained networks, …).
 //
 //   <script type="module" src="ik-demo.js"></script>
 //   <ik-demo task="p-jl-4d" heatmap></ik-demo>
@@ -18,19 +18,17 @@
 // writes on itself (data-state, data-model, data-ee-x, …) and the methods toClient(x, y),
 // frameTimes() and frameMoves(since).
 import { ATTRIBUTE_NAMES } from './ik/api.js';
-import { PACKED } from './ik/build.js';
 import { emit, errorDetail } from './ik/events.js';
-import { frame, factsOf } from './ik/frame.js';
+import { frame } from './ik/frame.js';
 import { HeatMap } from './ik/heatmap.js';
 import { wireCanvas } from './ik/input.js';
 import { KeptModels } from './ik/kept.js';
-import { ensureWasm, loadModel } from './ik/models.js';
-import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById, originLabel } from './ik/names.js';
+import { Loading } from './ik/loading.js';
+import { DEFAULT_DYNAMIC, ORIGINS, TASKS, VIEW, originById } from './ik/names.js';
 import { buildPanel, fillSelect } from './ik/panel.js';
 import { applyUrlParams, modelUrl, modelsBase, readAttributes } from './ik/params.js';
 import { PathMode } from './ik/pathmode.js';
 import { propertyToAttribute } from './ik/props.js';
-import { renderModel } from './ik/readout.js';
 import { defineProperties, upgradeProperties } from './ik/reflect.js';
 import { Scene } from './ik/scene.js';
 import { stylesheet } from './ik/styles.js';
@@ -45,7 +43,7 @@ const UNFOLDED_PX = 1000; // from this element width the multipliers and the hel
 // Without a DOM (Node, server-side rendering) the class extends a stand-in and is not defined.
 const Base = globalThis.HTMLElement ?? class {};
 
-export class IkDemo extends Trained(Base) {
+export class IkDemo extends Loading(Trained(Base)) {
   static observedAttributes = ATTRIBUTE_NAMES;
 
   constructor() {
@@ -184,19 +182,6 @@ export class IkDemo extends Trained(Base) {
     if (fresh) emit(this, 'ik-error', errorDetail(text));
   }
 
-  /** Loads once for a burst of attribute changes (e.g. URL parameters applied right after upgrade). */
-  scheduleReload() {
-    if (this.reloadQueued) return;
-    this.reloadQueued = true;
-    queueMicrotask(() => {
-      this.reloadQueued = false;
-      if (!this.isConnected) return;
-      this.readSettings();
-      this.fillSelects();
-      this.reload();
-    });
-  }
-
   modelUrl(origin) {
     return modelUrl(this.getAttribute('models'), new URL('./models/', import.meta.url).href, origin, this.settings.task, document.baseURI);
   }
@@ -204,12 +189,6 @@ export class IkDemo extends Trained(Base) {
   /** The folder every model file of this element comes from (a URL ending in `/`). */
   modelsBase() {
     return modelsBase(this.getAttribute('models'), new URL('./models/', import.meta.url).href, document.baseURI);
-  }
-
-  /** How model files load: dist/'s packed twins for its own models, else a fetch (ik/build.js). */
-  loadOptions() {
-    const wasm = this.getAttribute('wasm');
-    return { packed: PACKED && !this.getAttribute('models'), wasmUrl: wasm ? new URL(wasm, document.baseURI).href : undefined };
   }
 
   wire() {
@@ -253,83 +232,6 @@ export class IkDemo extends Trained(Base) {
 
   get refining() {
     return !!this.settings?.refine;
-  }
-
-  async reload() {
-    const token = ++this.loadToken;
-    this.dropReplay(); // a reload (another task, model or compare) ends a replay
-    const { task, origin, compare } = this.settings;
-    const hadModel = !!this.primary;
-    this.dataset.state = 'loading';
-    if (!hadModel) this.showStatus(`Loading the ${originLabel(origin)} model for ${task}…`);
-    const opts = this.loadOptions();
-    const chosen = this.chosen();
-    if (!chosen) this.choice = null;
-    try {
-      const [p, g, w] = await Promise.all([
-        chosen ? this.fromBytes(chosen.bytes) : loadModel(this.modelUrl(origin), task, opts),
-        compare ? loadModel(this.modelUrl(compare), task, opts) : null,
-        ensureWasm(opts.wasmUrl),
-      ]);
-      if (token !== this.loadToken) return;
-      this.ghost = g && { ...g, key: `${compare}/${task}`, label: originLabel(compare) };
-      this.setPrimary(p, chosen ? chosen.origin : origin, w.module);
-      this.timed = null;
-      this.warmUp(p.solver);
-      this.showStatus(null);
-      this.setNotice('load', '');
-      delete this.dataset.loadError;
-      this.heatImage = null;
-      this.readyPending = true; // 'ready' (and ik-ready) once a frame with this model has been drawn
-      this.changed(true);
-    } catch (err) {
-      if (token !== this.loadToken) return;
-      const text = `${err?.message ?? err}`;
-      this.dataset.loadError = text;
-      if (hadModel) {
-        // The model shown before stays loaded and usable; the selects show it again.
-        this.setNotice('load', `${text}; still showing ${this.primary.name}`);
-        this.ui.task.value = this.primary.solver.task;
-        this.ui.model.value = this.primary.origin === 'trained' ? 'live' : this.primary.origin;
-        this.dataset.state = 'ready';
-      } else {
-        this.dataset.state = 'error';
-        this.showStatus(text, true);
-        emit(this, 'ik-error', errorDetail(text));
-      }
-    }
-  }
-
-  /**
-   * Makes `p` (`{ solver, bytes, owned }`) the arm's model, named `origin` (a committed origin,
-   * 'trained' or a kept id): the readouts, the test hooks, the heat map and the scene follow.
-   */
-  setPrimary(p, origin, module) {
-    const old = this.primary;
-    const { solver } = p;
-    const name = `${origin}/${solver.task}`;
-    // A key per network from bytes, so the heat map's worker takes each one (data-model stays the name).
-    const key = p.owned ? `${name}@${++this.version}` : name;
-    this.primary = { ...p, facts: factsOf(solver), origin, name, module, key };
-    if (old?.solver.task !== solver.task) this.scene.resetFor(solver.maxDynamicObstacles);
-    if (old?.owned && old.solver !== solver) old.solver.free(); // only our own: the loaded models are cached
-    Object.assign(this.dataset, { model: name, task: solver.task, heads: String(solver.heads) });
-    renderModel(this.ui, solver, this.ghost);
-    if (this.settings.heatmap) this.setHeatmap(true);
-  }
-
-  /** A few untimed solves, so the readout does not show the first calls' one-off costs. */
-  warmUp(solver) {
-    const obstacles = new Float32Array(DEFAULT_DYNAMIC.slice(0, solver.maxDynamicObstacles).flat());
-    for (let k = 0; k < 20; k++) solver.solve(0.5 + 0.05 * k, 1.0, obstacles).free();
-  }
-
-  /** The status over the canvas (loading, or a failure): text only. */
-  showStatus(text, isError = false) {
-    const s = this.ui.status;
-    s.textContent = text ?? '';
-    s.classList.toggle('show', !!text);
-    s.classList.toggle('error', isError);
   }
 
   setHeatmap(on) {

@@ -4,6 +4,7 @@
 // and scrub along it; a plot of the joint angles with unavoidable jumps marked. Also the toggle
 // that draws every hypothesis of the network faintly, in either mode. The arm at a waypoint is
 // scored by wasm (`Solver.pose`): points and violation flags are the core's.
+// Its pointer and keys are ik/path-input.js.
 //
 // On tasks with movable obstacles they can move along the path (each on a small loop, starting
 // and ending where it was placed): every waypoint is solved with the obstacles where they are at
@@ -12,17 +13,18 @@
 // positions, is hidden.
 import { plainSolution } from './models.js';
 import { fillSelect, h } from './panel.js';
-import { JUMP_RAD, PATH_SHAPES, WAYPOINTS, countJumps, extendStroke, isClosed, obstacleTrack, obstaclesAt, resample, shapeWaypoints } from './path.js';
+import { JUMP_RAD, PATH_SHAPES, WAYPOINTS, countJumps, isClosed, obstacleTrack, obstaclesAt, shapeWaypoints } from './path.js';
+import { PathInput } from './path-input.js';
 import { drawPlot, waypointAt } from './plot.js';
 
 const PLAY_SECONDS = 8; // one pass along a path
-const HIT_PX = 12; // as ik/input.js: which press is on an obstacle
 
 const fmtMm = (m) => (m < 0.001 ? `${(m * 1000).toFixed(3)} mm` : m < 0.01 ? `${(m * 1000).toFixed(2)} mm` : `${(m * 100).toFixed(1)} cm`);
 
-export class PathMode {
+export class PathMode extends PathInput(Object) {
   /** Builds its controls into the element's panel and its plot under the canvas. */
   constructor(el) {
+    super();
     this.el = el;
     this.shape = 'none';
     this.builtIn = null; // a built-in shape's goals (flat x, y)
@@ -145,71 +147,6 @@ export class PathMode {
     this.phase = this.at;
     if (this.playing) this.setPlaying(false);
     this.el.schedule();
-  }
-
-  // ---- pointer and keys on the canvas (ik/input.js asks first) ---------------------------------
-
-  /** A press in path mode: starts a stroke on a drawn path; returns whether it took the press. */
-  pointerDown(e) {
-    if (!this.active) return false;
-    const vp = this.el.viewport();
-    const w = vp.toWorld(e.clientX, e.clientY);
-    if (this.shape === 'drawn') {
-      this.stroke = [w];
-      this.strokeId = e.pointerId;
-      this.setPlaying(false);
-      this.el.ui.canvas.setPointerCapture(e.pointerId);
-      e.preventDefault();
-      this.el.schedule();
-      return true;
-    }
-    // The target follows the path; a still obstacle can be dragged as usual.
-    const scene = this.el.scene;
-    const hit = scene.hit(w, HIT_PX / vp.scale);
-    const took = this.moves(scene) || !hit || hit.handle === 0;
-    if (took && e.pointerType === 'mouse') this.el.ui.canvas.focus({ preventScroll: true }); // for Space, `,` and `.`
-    return took;
-  }
-
-  pointerMove(e) {
-    if (!this.stroke || e.pointerId !== this.strokeId) return false;
-    if (extendStroke(this.stroke, this.el.viewport().toWorld(e.clientX, e.clientY))) this.el.schedule();
-    return true;
-  }
-
-  /** A stroke cancelled (the browser took the pointer) is dropped. */
-  pointerCancel(e) {
-    if (this.stroke && e.pointerId === this.strokeId) this.stroke = null;
-    this.el.schedule();
-  }
-
-  pointerUp(e) {
-    if (!this.stroke || e.pointerId !== this.strokeId) return;
-    const goals = resample(this.stroke);
-    this.stroke = null;
-    if (goals) {
-      this.drawn = goals;
-      this.version += 1;
-      this.seek(0);
-    }
-    this.el.schedule();
-  }
-
-  /** Whether a touch on the canvas is the path's (drawing), so the page must not scroll. */
-  takesTouch() {
-    return this.shape === 'drawn';
-  }
-
-  /**
-   * Keys on the canvas in path mode: Space plays or pauses, `,` and `.` step back and forward
-   * (the slider takes arrows too); the arrows keep moving the selected obstacle.
-   */
-  key(e) {
-    if (!this.active || !this.result) return false;
-    if (e.key === ' ') this.setPlaying(!this.playing);
-    else if (e.key === ',' || e.key === '.') this.seek(this.at + (e.key === ',' ? -1 : 1));
-    else return false;
-    return true;
   }
 
   // ---- solving and one frame --------------------------------------------------------------------
