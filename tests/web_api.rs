@@ -802,3 +802,21 @@ fn base_angle_names_the_frame_of_the_networks_first_output() {
         }
     }
 }
+
+/// A path's jump count and threshold are the core's: the page shows them without counting.
+#[test]
+fn a_path_counts_its_own_jumps() {
+    let s = solver(TaskId::PJl);
+    // Goals that alternate between two sides of the base: the arm must jump between them.
+    let goals: Vec<f32> = (0..8)
+        .flat_map(|t| if t % 2 == 0 { [1.5, 0.5] } else { [-1.5, -0.5] })
+        .collect();
+    let path = s.solve_path(&goals, &[], false).unwrap();
+    assert_eq!(path.jump_rad(), jump_rad());
+    let counted = path.change().iter().filter(|&&c| c > jump_rad()).count();
+    assert!(
+        counted > 0,
+        "the alternating goals should make the arm jump"
+    );
+    assert_eq!(path.jumps(), counted);
+}

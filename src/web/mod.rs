@@ -1164,6 +1164,18 @@ impl Path {
     pub fn violated(&self) -> Vec<u8> {
         self.violated.clone()
     }
+
+    /// How many waypoints the arm reaches with a jump: a joint change above [`Self::jump_rad`].
+    #[wasm_bindgen(getter)]
+    pub fn jumps(&self) -> usize {
+        self.change.iter().filter(|&&c| c > solve::JUMP_RAD).count()
+    }
+
+    /// The joint change (radians) above which a step counts as a jump (`ldl_ik::JUMP_RAD`).
+    #[wasm_bindgen(getter, js_name = jumpRad)]
+    pub fn jump_rad(&self) -> f32 {
+        solve::JUMP_RAD
+    }
 }
 
 /// A refinement step by step ([`Solver::refine_steps`]): per iterate the angles, joint points,

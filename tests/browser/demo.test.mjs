@@ -316,12 +316,12 @@ async function demo(browser, url) {
   }
   await setRefine(page, false);
   {
-    // The path mode's jump threshold (pure JS, ik/path.js) is the core's.
-    const [js, core] = await page.evaluate(async () => {
-      const [{ JUMP_RAD }, glue] = await Promise.all([import('./ik/path.js'), import('./pkg/ldl_ik.js')]);
-      return [JUMP_RAD, glue.jumpRad()];
+    // The path mode's jump threshold and count are the core's: the page keeps no copy.
+    const [copy, core] = await page.evaluate(async () => {
+      const [path, glue] = await Promise.all([import('./ik/path.js'), import('./pkg/ldl_ik.js')]);
+      return ['JUMP_RAD' in path || 'countJumps' in path, glue.jumpRad()];
     });
-    check(js === core, `ik/path.js's JUMP_RAD (${js}) is the core's (${core})`);
+    check(!copy && core === 0.5, `ik/path.js keeps no jump threshold of its own (the core's is ${core} rad)`);
   }
 
   // 4. Switch models, then overlay the other one.

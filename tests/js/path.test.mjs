@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  PATH_SHAPES, WAYPOINTS, circle, countJumps, extendStroke, figureEight, isClosed, line, obstacleTrack, obstaclesAt, resample, shapeWaypoints,
+  PATH_SHAPES, WAYPOINTS, circle, extendStroke, figureEight, isClosed, line, obstacleTrack, obstaclesAt, resample, shapeWaypoints,
 } from '../../www/ik/path.js';
 import { angleRange, waypointAt } from '../../www/ik/plot.js';
 
@@ -93,11 +93,6 @@ test('obstacleTrack: moving obstacles start and end where placed, on loops of th
   const still = obstacleTrack(placed, n, false);
   for (let w = 0; w < n; w++) assert.deepEqual(obstaclesAt(still, 2, w).map((o) => o.map((v) => +v.toFixed(5) + 0)), placed);
   assert.equal(obstacleTrack([], n).length, 0);
-});
-
-test('countJumps: steps above 0.5 rad', () => {
-  assert.equal(countJumps([0, 0.1, 0.51, 0.5, 3.1]), 2);
-  assert.equal(countJumps(new Float32Array([0, 0.7]), 1), 0);
 });
 
 test('angleRange: the angles\' own range, padded, never narrower than ±1 rad', () => {

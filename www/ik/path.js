@@ -17,8 +17,6 @@ export const WAYPOINTS = 121;
 export const OBSTACLE_LOOP_M = 0.1;
 /** A drawn stroke keeps a point only this far (m) from the last one kept. */
 export const STROKE_STEP_M = 0.01;
-/** A joint change above this (radians) in one step is a jump (the core's `JUMP_RAD`). */
-export const JUMP_RAD = 0.5;
 
 // The built-in shapes: within reach, clear of the default obstacles (as they move, too), and
 // away from the base, where the arm must fold and the obstacles near its elbow can cut the
@@ -124,13 +122,6 @@ export function obstaclesAt(track, k, t) {
     out.push([track[i], track[i + 1], track[i + 2]]);
   }
   return out;
-}
-
-/** Steps whose joint change (radians, `Path.change`) is above `limit`. */
-export function countJumps(change, limit = JUMP_RAD) {
-  let n = 0;
-  for (const c of change) if (c > limit) n++;
-  return n;
 }
 
 /** `n` points `f(u)` for u evenly spaced over [0, 1], as flat x, y pairs. */

@@ -13,7 +13,7 @@
 // positions, is hidden.
 import { plainSolution } from './models.js';
 import { fillSelect, h } from './panel.js';
-import { JUMP_RAD, PATH_SHAPES, WAYPOINTS, countJumps, isClosed, obstacleTrack, obstaclesAt, shapeWaypoints } from './path.js';
+import { PATH_SHAPES, WAYPOINTS, isClosed, obstacleTrack, obstaclesAt, shapeWaypoints } from './path.js';
 import { PathInput } from './path-input.js';
 import { drawPlot, waypointAt } from './plot.js';
 
@@ -173,7 +173,8 @@ export class PathMode extends PathInput(Object) {
       const t0 = performance.now();
       const p = primary.solver.solvePath(goals, this.track, refine);
       const ms = performance.now() - t0;
-      this.result = { theta: p.theta, change: p.change, unavoidable: p.unavoidable, errors: p.errors, violated: p.violated, n, k, ms, refine };
+      // The jumps and their threshold are the core's (one owner): the page counts nothing itself.
+      this.result = { theta: p.theta, change: p.change, unavoidable: p.unavoidable, errors: p.errors, violated: p.violated, jumps: p.jumps, jumpRad: p.jumpRad, n, k, ms, refine };
       p.free();
       this.error = '';
     } catch (err) {
@@ -249,12 +250,12 @@ export class PathMode extends PathInput(Object) {
     p.at.value = String(this.at);
     p.atOut.textContent = `${this.at + 1} of ${r.n}`;
     p.at.setAttribute('aria-valuetext', `waypoint ${this.at + 1} of ${r.n}`);
-    const jumps = countJumps(r.change);
+    const { jumps } = r;
     const unavoidable = r.unavoidable.reduce((a, b) => a + b, 0);
     const violated = r.violated.reduce((a, b) => a + b, 0);
     const worst = r.errors.reduce((a, b) => Math.max(a, b), 0);
     const text = `${r.n} waypoints solved in one call${r.refine ? ' (refined)' : ''}, ${r.ms.toFixed(1)} ms: ` +
-      `${jumps} jump${jumps === 1 ? '' : 's'} > ${JUMP_RAD} rad (${unavoidable} unavoidable), ` +
+      `${jumps} jump${jumps === 1 ? '' : 's'} > ${r.jumpRad} rad (${unavoidable} unavoidable), ` +
       `${violated} waypoint${violated === 1 ? '' : 's'} with a constraint broken, largest error ${fmtMm(worst)}.`;
     p.summary.textContent = text;
     p.plot.setAttribute('aria-label', `Joint angles θ1, θ2, θ3 along the path. ${text}`);
@@ -270,7 +271,7 @@ export class PathMode extends PathInput(Object) {
     const dpr = window.devicePixelRatio || 1;
     const [w, hgt] = [Math.round(rect.width * dpr), Math.round(rect.height * dpr)];
     if (c.width !== w || c.height !== hgt) [c.width, c.height] = [w, hgt];
-    drawPlot(c.getContext('2d'), rect.width, rect.height, dpr, r, this.at, JUMP_RAD);
+    drawPlot(c.getContext('2d'), rect.width, rect.height, dpr, r, this.at, r.jumpRad);
     this.el.dataset.pathPlotted = String(r.n);
   }
 
@@ -291,7 +292,7 @@ export class PathMode extends PathInput(Object) {
       return;
     }
     d.pathWaypoints = String(r.n);
-    d.pathJumps = String(countJumps(r.change));
+    d.pathJumps = String(r.jumps);
     d.pathLargest = r.change.reduce((a, b) => Math.max(a, b), 0).toFixed(4);
     d.pathUnavoidable = String(r.unavoidable.reduce((a, b) => a + b, 0));
     d.pathViolated = String(r.violated.reduce((a, b) => a + b, 0));
