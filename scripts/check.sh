@@ -18,6 +18,11 @@ cargo clippy --lib --tests --release --target wasm32-unknown-unknown -- -D warni
 
 step "native tests (release)"
 cargo test --workspace --release
+if [ ! -d ../shared/reference/paper-checkpoints ]; then
+  # tests/model_file.rs: its tests of the paper's checkpoints returned early (LDL_IK_REFERENCE
+  # unset; .ci/run sets it to required, which makes the missing folder a failure).
+  echo "note: SKIPPED the tests of the paper's checkpoints: ../shared/reference/paper-checkpoints is absent"
+fi
 
 step "benches compile"
 cargo check --benches --release
