@@ -150,7 +150,8 @@ fn paths_jump_less_than_solving_each_waypoint() {
             "{id:?}: refined paths reach {reached_r} of {total_r}"
         );
         // The network alone: no jump, and one floor for every task on these six paths (the
-        // 99 % target is path-bench's, over sets of 200 paths; docs/book/src/lab-continuity.md has the history).
+        // 99 % target is path-bench's, over sets of 200 paths; the history is in
+        // docs/book/src/lab-continuity.md).
         assert_eq!(flips, 0, "{id:?}: the network alone jumps on paths");
         assert!(
             reached * 100 >= total * 97,

@@ -40,7 +40,7 @@ use crate::task::{encode, encode_batch};
 use crate::task::{scored, scored_at, scored_many, Scored};
 use crate::task::{Instance, Problem, Task};
 
-pub use crate::solve::REACH_M;
+use crate::solve::REACH_M;
 
 /// A change of any joint above this (radians) between two waypoints counts as a jump.
 pub const JUMP_RAD: f32 = 0.5;
@@ -676,8 +676,8 @@ type Picked = (usize, [f32; DOF], Option<Vec2>);
 /// its margin, and the poses turned clear follow a branch where it passes an obstacle the
 /// network's heads put their first joint in. Three (six) times the candidates and nine (36)
 /// times the edges a waypoint, so only there; where no head is re-aimed, a window's answer costs
-/// no more than the choice it replaces, which is among its own. (docs/book/src/lab-continuity.md has the paths
-/// each of these was added for.)
+/// no more than the choice it replaces, which is among its own. (The lab log,
+/// docs/book/src/lab-continuity.md, has the paths each of these was added for.)
 fn reprogramme_with_folds(
     solver: &Solver,
     waypoints: &[Problem],
@@ -1012,8 +1012,8 @@ fn programme(cands: &[[f32; DOF]], node: &[f32], k: usize) -> Vec<usize> {
 /// One waypoint of [`programme`]: for each candidate (angles `now`, one slice per joint), the
 /// cheapest way in from the previous waypoint's candidates (`prev`, at `cost`): `best` its cost,
 /// `arg` its predecessor (the first of equal ones). Dispatched by `pulp` so the loop over the
-/// candidates is compiled, and vectorised, for the widest SIMD the CPU has (docs/book/src/lab-continuity.md has
-/// what it saves).
+/// candidates is compiled, and vectorised, for the widest SIMD the CPU has (the lab log,
+/// docs/book/src/lab-continuity.md, has what it saves).
 struct Relax<'a> {
     prev: [&'a [f32]; DOF],
     now: [&'a [f32]; DOF],
