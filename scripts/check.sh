@@ -4,7 +4,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
 
-step() { printf '\n== check: %s\n' "$*"; }
+# Each step says how long the one before it took (wall clock, seconds), and the last the total.
+previous="" started=$SECONDS since=$SECONDS
+step() {
+  [ -z "$previous" ] || printf '== took %4d s: %s\n' $((SECONDS - since)) "$previous"
+  previous="$*" since=$SECONDS
+  printf '\n== check: %s\n' "$*"
+}
 
 step "setup"
 bash scripts/setup.sh
@@ -33,3 +39,4 @@ for extra in scripts/check.d/*.sh; do
   bash "$extra"
 done
 step "all checks passed"
+printf '== total %d s\n' $((SECONDS - started))

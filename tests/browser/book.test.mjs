@@ -4,7 +4,8 @@
 // ArrowRight at the document); the element fits the book's text column (no horizontal overflow);
 // in the light and the navy theme axe-core finds no violation in the element (colour contrast
 // included); it is at most 1,000 px tall there. Prints the element's size in the column, also in
-// path mode. Then every chapter: each live element ready, and axe-core on the whole page.
+// path mode. Then every chapter: each live element ready, and axe-core on the whole page (mdBook's
+// chrome included); the sidebar toggle opens and closes the sidebar.
 //
 //   node tests/browser/book.test.mjs target/book
 import { readdirSync } from 'node:fs';
@@ -89,14 +90,23 @@ async function main() {
         live += n;
       }
       await page.addScriptTag({ path: AXE });
-      // The chapter (main: our text and elements); mdBook's own chrome (its sidebar toggle) is
-      // reported apart, as a note: it is mdBook's theme, not this book's.
-      const [v, chrome] = await page.evaluate(async () => {
-        const list = (r) => r.violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`);
-        return [list(await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })), list(await window.axe.run(document, { resultTypes: ['violations'] }))];
-      });
-      check(v.length === 0, `${f}: axe-core on the chapter: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
-      if (chrome.length > v.length && f === chapters[0]) console.log(`note: on the whole page axe-core also reports mdBook's theme: ${chrome.filter((c) => !v.includes(c)).join('; ')}`);
+      // The whole page: the chapter and mdBook's chrome around it (whose sidebar toggle and menu
+      // bar the book's theme/ldl-ik.js makes a button and a banner).
+      const v = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}: axe-core on the whole page: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      if (f === chapters[0]) {
+        // The sidebar toggle is a button that opens and closes the sidebar, and says which.
+        const toggle = page.locator('#mdbook-sidebar-toggle');
+        const seen = [];
+        for (let k = 0; k < 2; k++) {
+          await toggle.click();
+          await page.waitForTimeout(400);
+          seen.push(await page.evaluate(() => `${document.documentElement.classList.contains('sidebar-visible')}/${document.getElementById('mdbook-sidebar-toggle').getAttribute('aria-expanded')}`));
+        }
+        const tag = await toggle.evaluate((e) => e.tagName);
+        check(tag === 'BUTTON' && seen[0] !== seen[1] && seen.every((s) => s.split('/')[0] === s.split('/')[1]),
+          `${f}: the sidebar toggle is a <${tag.toLowerCase()}>; two clicks give visible/aria-expanded ${seen.join(' then ')}`);
+      }
       const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
       check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
       await page.close();
