@@ -96,6 +96,10 @@ pub enum Error {
     #[error("the model produced a non-finite angle ({value}) at output {index}")]
     NonFiniteOutput { index: usize, value: f32 },
 
+    /// A chain (links and joint limits) that no arm has: see [`Chain`](crate::geometry::Chain).
+    #[error("bad chain: {reason}")]
+    BadChain { reason: String },
+
     /// Metadata that does not parse or contradicts the tensors.
     #[error("bad model metadata: {reason}")]
     BadMetadata { reason: String },

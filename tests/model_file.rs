@@ -754,3 +754,41 @@ fn the_base_angle_frame_round_trips_and_an_unknown_frame_is_refused() {
         assert!((g[j] - a[j] - turn).abs() < 1e-5, "{a:?} {g:?}");
     }
 }
+
+#[test]
+fn a_file_records_its_chain_and_one_without_is_the_papers_arm() {
+    let (meta, tensors) = fresh(TaskId::PJl);
+    let task = TaskId::PJl.task();
+    assert_eq!(meta.chain.as_ref(), Some(&task.chain));
+    let bytes = bytes_of(&meta, &tensors);
+    assert_eq!(
+        Model::from_bytes(&bytes, None).unwrap().meta.chain(),
+        task.chain
+    );
+
+    let mut json: serde_json::Value = serde_json::to_value(&meta).unwrap();
+    json["format"] = LEGACY_FORMAT.into();
+    // Written before chains were recorded: the paper's arm at the file's joint limit.
+    let mut old = json.clone();
+    old.as_object_mut().unwrap().remove("chain");
+    let model = Model::from_bytes(&with_meta_json(&bytes, &old.to_string()), None).unwrap();
+    assert_eq!(
+        (model.meta.chain.as_ref(), model.meta.chain()),
+        (None, task.chain.clone())
+    );
+
+    let tampered = [
+        serde_json::json!({"links": [1.0, 1.0, 1.0], "lower": [-2.0, 0.5, -2.0], "upper": [2.0, 0.2, 2.0]}),
+        serde_json::json!({"links": [1.0, 1.0, 1.0, 1.0], "lower": [-2.0, -2.0, -2.0, -2.0], "upper": [2.0, 2.0, 2.0, 2.0]}),
+        serde_json::json!({"links": [1.0, -1.0, 1.0], "lower": [-2.0, -2.0, -2.0], "upper": [2.0, 2.0, 2.0]}),
+        serde_json::json!({"links": [1.0, 1.0, 1.0], "lower": [-1.0, -1.0, -1.0], "upper": [1.0, 1.0, 1.0]}),
+        serde_json::json!({"links": [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0], "lower": [-1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0], "upper": [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]}),
+        serde_json::json!("three links"),
+    ];
+    for chain in tampered {
+        let mut j = json.clone();
+        j["chain"] = chain.clone();
+        let err = Model::from_bytes(&with_meta_json(&bytes, &j.to_string()), None).unwrap_err();
+        assert!(matches!(err, Error::BadMetadata { .. }), "{chain}: {err}");
+    }
+}

@@ -326,7 +326,7 @@ fn every_sampled_instance_is_feasible_and_reached_by_its_angles() {
                     }
                 }
             }
-            assert!(inst.theta.iter().all(|t| t.abs() <= task.joint_range));
+            assert!(inst.theta.iter().all(|t| t.abs() <= task.joint_range()));
             assert_eq!(inst.problem.obstacles.len(), task.obstacle_count());
             assert!(inst
                 .problem

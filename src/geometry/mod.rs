@@ -1,12 +1,14 @@
-//! Geometry: the arm and its forward kinematics, circles, and distances between links and
+//! Geometry: the arm as data (its chain) and its forward kinematics, circles, and distances between links and
 //! circles. Nothing here knows of tasks, networks or solvers.
 
 mod arm;
+mod chain;
 mod collision;
 mod obstacle;
 
 pub use arm::{at_limits, joint_change, Arm, Fold, DOF, LIMIT_BAND_RAD};
 pub(crate) use arm::{nearer, wrap_angle};
+pub use chain::Chain;
 pub(crate) use collision::LinkBounds;
 pub use collision::{
     closest_fraction, link_segments, segment_clearance, segment_distance, segment_distance_tensor,

@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::error::{Error, Result};
-use crate::geometry::Arm;
 use crate::geometry::Circle;
 use crate::geometry::CollisionModel;
+use crate::geometry::{Arm, Chain};
 use crate::network::{Architecture, BaseAngle, Mlp};
 use crate::task::Constraints;
 use crate::task::Summary;
@@ -55,6 +55,11 @@ pub struct ModelMeta {
     pub encoding: String,
     /// The arm it was trained on.
     pub arm: Arm,
+    /// The chain it was trained on: its links and joint limits. A file without one (every file
+    /// written before chains were recorded) is the paper's arm, [`Chain::paper`] at
+    /// `joint_limit` (π where the task enforces none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<Chain>,
     /// θmax (radians) if the task enforces limits.
     pub joint_limit: Option<f32>,
     /// The task's static obstacles.
@@ -90,6 +95,7 @@ impl ModelMeta {
             architecture,
             encoding: ENCODING.to_owned(),
             arm: Arm::default(),
+            chain: Some(task.chain.clone()),
             joint_limit: task.joint_limit(),
             static_obstacles: task.static_obstacles.clone(),
             collision: task.collision,
@@ -100,6 +106,13 @@ impl ModelMeta {
             seed: None,
             metrics: None,
         }
+    }
+
+    /// The chain the model was trained on: the recorded one, or the paper's arm.
+    pub fn chain(&self) -> Chain {
+        self.chain
+            .clone()
+            .unwrap_or_else(|| Chain::paper(self.joint_limit.unwrap_or(std::f32::consts::PI)))
     }
 
     fn check(&self, task: &Task) -> Result<()> {
@@ -123,6 +136,13 @@ impl ModelMeta {
             return bad(format!(
                 "joint limit or static obstacles differ from task {}",
                 task.id
+            ));
+        }
+        let chain = self.chain();
+        if chain != task.chain {
+            return bad(format!(
+                "chain {:?} differs from task {}'s {:?}",
+                chain, task.id, task.chain
             ));
         }
         if self.collision != task.collision {

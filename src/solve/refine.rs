@@ -383,13 +383,13 @@ impl Lm<'_> {
         }
     }
 
-    /// A uniform pose in the joint range, redrawn a few times while it collides under the
+    /// A uniform pose within the chain's limits, redrawn a few times while it collides under the
     /// task's model.
     fn random_start(&self, rng: &mut ChaCha8Rng) -> [f32; DOF] {
-        let range = self.task.joint_range;
+        let (lower, upper) = (self.task.chain.lower(), self.task.chain.upper());
         let mut theta = [0.0; DOF];
         for _ in 0..START_DRAWS {
-            theta = std::array::from_fn(|_| rng.random_range(-range..=range));
+            theta = std::array::from_fn(|j| rng.random_range(lower[j]..=upper[j]));
             let points = self.arm.joint_positions(&theta);
             if !self
                 .task

@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, Error, Result};
-use crate::geometry::{Arm, DOF};
+use crate::geometry::{Arm, Chain, DOF};
 use crate::geometry::{Circle, Obstacle};
 use crate::geometry::{CollisionModel, LinkBounds};
 use crate::task::Slopes;
@@ -175,9 +175,11 @@ pub struct DynamicObstacles {
 pub struct Task {
     /// Which task.
     pub id: TaskId,
-    /// Angles are sampled in `[-joint_range, joint_range]` (radians).
-    pub joint_range: f32,
-    /// Whether `|θj| <= joint_range` is a constraint (false only for `p`).
+    /// The arm: its links and each joint's limits. Instances draw each angle uniformly within
+    /// its limits.
+    pub chain: Chain,
+    /// Whether the chain's joint limits are a constraint (false only for `p`, whose chain
+    /// turns freely within ±π).
     pub limits_enforced: bool,
     /// The value of the encoding's limit inputs (`±limit_input`, radians).
     pub limit_input: f32,
@@ -265,7 +267,7 @@ impl Task {
         let joint_satisfied = if id == TaskId::PJl { 0.001 } else { 0.005 };
         Self {
             id,
-            joint_range,
+            chain: Chain::paper(joint_range),
             limits_enforced,
             limit_input,
             static_obstacles,
@@ -368,9 +370,18 @@ impl Task {
             .any(|&c| c < 0.0)
     }
 
-    /// The joint limit θmax (radians) if the task enforces one.
+    /// The joint limit θmax (radians) if the task enforces one, every joint within `±θmax`
+    /// (the chain's [`Chain::symmetric_limit`], which every task's chain has).
     pub fn joint_limit(&self) -> Option<f32> {
-        self.limits_enforced.then_some(self.joint_range)
+        self.limits_enforced
+            .then(|| self.chain.symmetric_limit())
+            .flatten()
+    }
+
+    /// The largest |angle| (radians) any joint reaches within its limits.
+    pub fn joint_range(&self) -> f32 {
+        let (lower, upper) = (self.chain.lower(), self.chain.upper());
+        lower.iter().chain(upper).fold(0.0, |m, a| m.max(a.abs()))
     }
 
     /// A checked problem of this task: the goal and the instance's dynamic obstacles
@@ -403,7 +414,7 @@ impl Task {
 
     /// One instance per Sec. 3.4, with every obstacle re-checked on every draw.
     pub fn sample(&self, arm: &Arm, rng: &mut impl Rng) -> Instance {
-        let range = self.joint_range;
+        let (lower, upper) = (self.chain.lower(), self.chain.upper());
         let statics: Vec<Obstacle> = self
             .static_obstacles
             .iter()
@@ -414,7 +425,7 @@ impl Task {
             .collect();
         let fixed: Vec<&Circle> = self.static_obstacles.iter().chain(&self.scene).collect();
         let (theta, points) = loop {
-            let theta: [f32; DOF] = std::array::from_fn(|_| rng.random_range(-range..=range));
+            let theta: [f32; DOF] = std::array::from_fn(|j| rng.random_range(lower[j]..=upper[j]));
             let points = arm.joint_positions(&theta);
             if !fixed.iter().any(|c| self.pose_hits(&points, c)) {
                 break (theta, points);

@@ -2,7 +2,7 @@
 //! checks (one owner: the names and labels are the core's).
 
 use anyhow::Result;
-use ldl_ik::geometry::DOF;
+use ldl_ik::geometry::Circle;
 use ldl_ik::{CollisionModel, TaskId};
 use serde::Serialize;
 
@@ -13,40 +13,79 @@ pub struct Args {
     pub json: bool,
 }
 
-/// One task as `trainer tasks --json` prints it.
+/// One task as `trainer tasks --json` prints it: what an independent check needs to draw its
+/// own instances (the chain, the obstacles and their rule, the collision model).
 #[derive(Debug, Serialize)]
 struct Row {
     /// The short name (`p-jl-4d`), as in file names, flags and the page.
+    name: &'static str,
+    /// The same name, under the key the page's checks read.
     id: &'static str,
     /// The paper's label (`P + JL + 4D`).
     label: &'static str,
     /// One of the paper's five tasks.
     paper: bool,
-    /// Joints of the chain.
-    joints: usize,
-    /// `|θj|` limit (radians) where joint limits are a constraint.
-    joint_limit: Option<f32>,
+    /// The arm: link lengths (metres) and each joint's limits (radians).
+    chain: ChainRow,
+    /// Whether the joint limits are a constraint (`p`'s chain turns freely within ±π).
+    limits_enforced: bool,
+    /// The fixed obstacles the input carries, `[x, y, r]` (metres).
+    static_obstacles: Vec<[f32; 3]>,
+    /// The obstacles drawn per instance, if any: centres uniform in `[-half_box, half_box]²`,
+    /// each redrawn while it covers the base or overlaps the instance's pose (under the task's
+    /// collision model).
+    dynamic_obstacles: Option<DynamicRow>,
+    /// The fixed scene the input does not carry (the shelf), `[x, y, r]`.
+    scene: Vec<[f32; 3]>,
     /// `joints` (the paper's checked points) or `arm` (every link).
     collision: CollisionModel,
-    /// Fixed obstacles the input carries, and those drawn per instance.
-    static_obstacles: usize,
-    dynamic_obstacles: usize,
-    /// Circles of the fixed scene the input does not carry (the shelf).
-    scene_circles: usize,
+    /// Capsule radius of the links (metres) under the whole-arm model.
+    link_radius: f32,
+}
+
+#[derive(Debug, Serialize)]
+struct ChainRow {
+    links: Vec<f32>,
+    lower: Vec<f32>,
+    upper: Vec<f32>,
+}
+
+#[derive(Debug, Serialize)]
+struct DynamicRow {
+    count: usize,
+    radius: f32,
+    half_box: f32,
+}
+
+fn circles<'a>(circles: impl IntoIterator<Item = &'a Circle>) -> Vec<[f32; 3]> {
+    circles
+        .into_iter()
+        .map(|c| [c.center.x, c.center.y, c.radius])
+        .collect()
 }
 
 fn row(id: TaskId) -> Row {
     let task = id.task();
     Row {
+        name: id.name(),
         id: id.name(),
         label: id.label(),
         paper: TaskId::PAPER.contains(&id),
-        joints: DOF,
-        joint_limit: task.joint_limit(),
+        chain: ChainRow {
+            links: task.chain.links().to_vec(),
+            lower: task.chain.lower().to_vec(),
+            upper: task.chain.upper().to_vec(),
+        },
+        limits_enforced: task.limits_enforced,
+        static_obstacles: circles(&task.static_obstacles),
+        dynamic_obstacles: task.dynamic.map(|d| DynamicRow {
+            count: d.count,
+            radius: d.radius,
+            half_box: d.half_box,
+        }),
+        scene: circles(&task.scene),
         collision: task.collision,
-        static_obstacles: task.static_obstacles.len(),
-        dynamic_obstacles: task.dynamic.as_ref().map_or(0, |d| d.count),
-        scene_circles: task.scene.len(),
+        link_radius: task.link_radius,
     }
 }
 
@@ -61,7 +100,13 @@ pub fn run(args: &Args) -> Result<()> {
     );
     println!("|---|---|---|---|---|---|");
     for r in rows {
-        let limit = r.joint_limit.map_or("none".into(), |l| format!("{l:.3}"));
+        let (lo, hi) = (r.chain.lower[0], r.chain.upper[0]);
+        let same = r.chain.lower.iter().all(|&l| l == lo) && r.chain.upper.iter().all(|&u| u == hi);
+        let limit = match (r.limits_enforced, same) {
+            (false, _) => "none".into(),
+            (true, true) => format!("[{lo:.3}, {hi:.3}] each"),
+            (true, false) => "per joint".into(),
+        };
         let collision = if r.collision == CollisionModel::Arm {
             "every link"
         } else {
@@ -69,7 +114,12 @@ pub fn run(args: &Args) -> Result<()> {
         };
         println!(
             "| `{}` | {} | {} | {limit} | {collision} | {} + {} + {} |",
-            r.id, r.label, r.joints, r.static_obstacles, r.dynamic_obstacles, r.scene_circles
+            r.name,
+            r.label,
+            r.chain.links.len(),
+            r.static_obstacles.len(),
+            r.dynamic_obstacles.map_or(0, |d| d.count),
+            r.scene.len()
         );
     }
     Ok(())
