@@ -4,8 +4,10 @@
 // Inside an iframe it also tells the host page its height, whenever it changes:
 //   { type: 'ldl-ik:height', height } (CSS px), posted to the parent (the README has the host's side).
 import { applyUrlParams } from './ik-demo.js';
+import { explainAll } from './ik/explain.js';
 
 applyUrlParams(document.querySelector('ik-demo'));
+explainAll(document); // index.html's explanation: the shown model's recipe and collision check
 
 if (window.parent !== window) {
   let last = 0;
