@@ -46,29 +46,40 @@ function offered() {
   return out;
 }
 
+/** The core's task facts (target/tasks.json) by task id. */
+const coreTasks = () => new Map(JSON.parse(readFileSync(TASKS_JSON, 'utf8')).map((t) => [t.id, t]));
+
+/**
+ * A model's facts as www/ik/explain.js takes them (`facts`: the file's collision check and the
+ * core's task, read here; its recipe by recipeOf), and as the mechanisms' `uses` read them (`f`).
+ */
+function factsFor(core, task, origin, bytes = new Uint8Array(readFileSync(new URL(`www/models/${origin}/${task}.safetensors`, ROOT)))) {
+  const meta = metaOf(bytes);
+  const s = meta.training.settings;
+  const t = core.get(task);
+  const facts = {
+    task,
+    taskLabel: t.label,
+    collision: meta.collision ?? 'joints', // the core's default when a file names none
+    linkRadius: meta.link_radius ?? 0,
+    obstacles: t.static_obstacles + t.dynamic_obstacles + t.scene_circles > 0,
+    jointLimit: t.joint_limit,
+    recipe: recipeOf(bytes),
+  };
+  return { facts, s, f: { ...facts, s, rules: t.joint_limit !== null || facts.obstacles } };
+}
+
 const named = (text) => MECHANISMS.filter((m) => m.words.test(text)).map((m) => m.name);
 
 test('every offered model: its sentences name its own recipe and collision check, and no other', () => {
   assert.ok(existsSync(TASKS_JSON), 'target/tasks.json is missing (05-js-unit.sh writes it)');
-  const core = new Map(JSON.parse(readFileSync(TASKS_JSON, 'utf8')).map((t) => [t.id, t]));
+  const core = coreTasks();
   const models = offered();
   assert.ok(models.length >= 20, `${models.length} models offered`);
   const seen = new Set();
   for (const { task, origin, bytes } of models) {
-    const meta = metaOf(bytes);
-    const s = meta.training.settings;
-    const t = core.get(task);
-    const facts = {
-      task,
-      taskLabel: t.label,
-      collision: meta.collision ?? 'joints', // the core's default when a file names none
-      linkRadius: meta.link_radius ?? 0,
-      obstacles: t.static_obstacles + t.dynamic_obstacles + t.scene_circles > 0,
-      jointLimit: t.joint_limit,
-      recipe: recipeOf(bytes),
-    };
+    const { facts, f, s } = factsFor(core, task, origin, bytes);
     assert.deepEqual([facts.recipe.penalty, facts.recipe.dual, facts.recipe.positionLoss], [s.penalty, s.dual, s.position_loss], `${origin}/${task}: recipeOf reads the file's settings`);
-    const f = { ...facts, s, rules: t.joint_limit !== null || facts.obstacles };
     const text = Object.values(explanation(facts, ORIGINS.filter((o) => !o.optional).map((o) => o.id))).join(' ');
     for (const m of MECHANISMS) {
       assert.equal(m.words.test(text), m.uses(f), `${origin}/${task}: ${m.uses(f) ? 'does not name' : 'names'} ${m.name}, which it ${m.uses(f) ? 'uses' : 'does not use'}: ${text}`);
@@ -90,12 +101,26 @@ test('a file without recorded settings gets no recipe sentence, only that it is 
 /** The text of an HTML fragment, tags dropped. */
 const text = (html) => html.replace(/<[^>]*>/g, ' ').replace(/\s+/g, ' ');
 
-test('the fixed text of the page and the lessons names no mechanism (the slots name them)', () => {
+test("the fixed text of the page names no mechanism; a lesson's names only those of its figures (the slots name them)", () => {
   const page = readFileSync(new URL('www/index.html', ROOT), 'utf8');
   const explain = page.slice(page.indexOf('<header>'), page.indexOf('</main>'));
   assert.ok(explain.includes('data-explain="collision"') && explain.includes('data-explain="penalty"'), 'index.html has the slots');
   assert.deepEqual(named(text(explain)), [], 'index.html names a mechanism in fixed text');
+  const core = coreTasks();
   const dir = new URL('docs/book/src/lessons/', ROOT);
-  const lessons = existsSync(dir) ? readdirSync(dir).filter((f) => f.endsWith('.md')) : [];
-  for (const f of lessons) assert.deepEqual(named(text(readFileSync(new URL(f, dir), 'utf8'))), [], `lessons/${f} names a mechanism in fixed text`);
+  const lessons = readdirSync(dir).filter((f) => f.endsWith('.md'));
+  assert.ok(lessons.length >= 8, `${lessons.length} lessons`);
+  for (const file of lessons) {
+    const md = readFileSync(new URL(file, dir), 'utf8');
+    // Each <ik-demo> figure's model (the element's defaults where an attribute is absent).
+    const figures = [...md.matchAll(/<ik-demo\b([^>]*)>/g)].map((m) => ({
+      task: m[1].match(/\btask="([^"]+)"/)?.[1] ?? 'p-jl-4d-arm',
+      origin: m[1].match(/\bmodel="([^"]+)"/)?.[1] ?? 'ours',
+      compare: m[1].match(/\bcompare="([^"]+)"/)?.[1],
+    }));
+    const shown = figures.flatMap((g) => [[g.task, g.origin], ...(g.compare && g.compare !== 'none' ? [[g.task, g.compare]] : [])]);
+    const allowed = new Set(shown.flatMap(([t, o]) => MECHANISMS.filter((m) => m.uses(factsFor(core, t, o).f)).map((m) => m.name)));
+    const extra = named(text(md)).filter((n) => !allowed.has(n));
+    assert.deepEqual(extra, [], `lessons/${file} names in fixed text what none of its figures' models (${shown.map((x) => x.join('/')).join(', ') || 'none'}) uses`);
+  }
 });

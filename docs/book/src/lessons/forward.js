@@ -1,0 +1,87 @@
+// <ik-forward>: lesson 1's figure. Three sliders set the joint angles; the core (wasm
+// `solver.pose`) turns them into the joint points and the hand, which the canvas draws and the
+// text reads out. Nothing of the arm's geometry is computed here: every point comes from wasm.
+// It loads the element's wasm and a model file only for the arm's link lengths and `pose`.
+import { loadModel } from '../ldl-ik/ik/models.js';
+import { VIEW } from '../ldl-ik/ik/names.js';
+
+const MODEL = new URL('../ldl-ik/models/ours/p.safetensors', import.meta.url).href;
+const NONE = new Float32Array();
+
+const make = (tag, props = {}, ...children) => {
+  const e = Object.assign(document.createElement(tag), props);
+  e.append(...children);
+  return e;
+};
+
+class IkForward extends (globalThis.HTMLElement ?? class {}) {
+  connectedCallback() {
+    if (this.solver !== undefined) return;
+    this.solver = null;
+    this.dataset.state = 'loading';
+    this.canvas = make('canvas', { width: 600, height: 600 });
+    this.canvas.setAttribute('role', 'img');
+    this.canvas.setAttribute('aria-label', 'The arm at the angles set below; the hand is the orange dot');
+    Object.assign(this.canvas.style, { width: '100%', maxWidth: '420px', aspectRatio: '1 / 1', display: 'block' });
+    this.sliders = [1, 2, 3].map((j) => {
+      const input = make('input', { type: 'range', min: '-3.14', max: '3.14', step: '0.01', value: ['0.6', '0.8', '-0.9'][j - 1], name: `theta${j}` });
+      const out = make('output');
+      input.addEventListener('input', () => this.draw());
+      return { input, out, label: make('label', {}, `θ${j} `, input, ' ', out) };
+    });
+    this.text = make('p', { className: 'hand' });
+    this.text.setAttribute('aria-live', 'polite');
+    this.append(this.canvas, ...this.sliders.map((s) => make('div', {}, s.label)), this.text);
+    loadModel(MODEL, undefined, { packed: true })
+      .then(({ solver }) => {
+        this.solver = solver;
+        this.draw();
+        this.dataset.state = 'ready';
+      })
+      .catch((err) => {
+        this.dataset.state = 'error';
+        this.text.textContent = `The figure could not load: ${err?.message ?? err}`;
+      });
+  }
+
+  /** The angles of the sliders (radians, each relative to the link before). */
+  theta() {
+    return new Float32Array(this.sliders.map((s) => Number(s.input.value)));
+  }
+
+  draw() {
+    if (!this.solver) return;
+    const theta = this.theta();
+    const s = this.solver.pose(0, 0, NONE, theta);
+    const pts = [0, 0, ...s.points]; // the base, p1, p2 and the hand, from the core
+    s.free();
+    this.sliders.forEach((sl, i) => (sl.out.textContent = `${theta[i].toFixed(2)} rad`));
+    const [hx, hy] = pts.slice(-2);
+    this.dataset.hand = `${hx.toFixed(4)},${hy.toFixed(4)}`;
+    this.text.textContent = `The hand is at x = ${hx.toFixed(2)} m, y = ${hy.toFixed(2)} m, ${Math.hypot(hx, hy).toFixed(2)} m from the base (the arm reaches ${this.solver.reach.toFixed(1)} m).`;
+    const c = this.canvas.getContext('2d');
+    const k = c.canvas.width / (2 * VIEW);
+    const X = (x) => c.canvas.width / 2 + x * k;
+    const Y = (y) => c.canvas.height / 2 - y * k;
+    c.fillStyle = '#f8fafc';
+    c.fillRect(0, 0, c.canvas.width, c.canvas.height);
+    c.setLineDash([6, 6]);
+    c.strokeStyle = '#64748b';
+    c.beginPath();
+    c.arc(X(0), Y(0), this.solver.reach * k, 0, 2 * Math.PI);
+    c.stroke();
+    c.setLineDash([]);
+    c.lineWidth = 8;
+    c.lineCap = 'round';
+    c.strokeStyle = '#1e293b';
+    c.beginPath();
+    for (let i = 0; i < pts.length; i += 2) (i ? c.lineTo : c.moveTo).call(c, X(pts[i]), Y(pts[i + 1]));
+    c.stroke();
+    c.fillStyle = '#ea580c';
+    c.beginPath();
+    c.arc(X(hx), Y(hy), 10, 0, 2 * Math.PI);
+    c.fill();
+  }
+}
+
+if (globalThis.customElements && !customElements.get('ik-forward')) customElements.define('ik-forward', IkForward);
