@@ -1,0 +1,185 @@
+// The book's lessons (docs/book/src/lessons/, built into target/book/lessons/ by
+// scripts/check.d/38-book.sh) in Chromium, each at 390 px wide (a phone): every figure ready
+// within 2 s of navigation, the page no wider than the window, every model-dependent sentence
+// filled from the model its figure shows, axe-core 0 violations in the lesson's content, no
+// console error; then the lesson's "try this", driven as a reader would, and its outcome checked.
+// Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
+// names that model's recipe and collision check and no other mechanism.
+//
+//   node tests/browser/lessons.test.mjs target/book
+import { existsSync, readdirSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import path from 'node:path';
+import { coreTasks, factsFor, named, offeredPairs, used } from '../js/explain-mechanisms.mjs';
+import { checker, finish, launch, serve, watch } from './common.mjs';
+import { serveDir } from './hosts.mjs';
+
+const { check, failures } = checker();
+const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+const READY_MS = 2000;
+const FIGURES = 'ik-demo, ik-forward';
+
+const data = (page, sel) => page.evaluate((s) => ({ ...document.querySelector(s).dataset }), sel);
+const dist = (x, y, gx, gy) => Math.hypot(Number(x) - Number(gx), Number(y) - Number(gy));
+
+// Each lesson's "try this", as a reader does it, and the outcome the lesson promises.
+const TRY = {
+  async 'kinematics.html'(page) {
+    const before = (await data(page, 'ik-forward')).hand.split(',').map(Number);
+    await page.locator('input[name=theta1]').focus();
+    for (let k = 0; k < 40; k++) await page.keyboard.press('ArrowRight');
+    const after = (await data(page, 'ik-forward')).hand.split(',').map(Number);
+    const moved = Math.hypot(after[0] - before[0], after[1] - before[1]);
+    const r = [Math.hypot(...before), Math.hypot(...after)];
+    check(moved > 0.1 && Math.abs(r[0] - r[1]) < 1e-3, `kinematics: θ1 +0.4 rad moves the hand ${moved.toFixed(3)} m and keeps its distance from the base (${r[0].toFixed(4)} → ${r[1].toFixed(4)} m)`);
+  },
+  async 'many-poses.html'(page) {
+    await page.locator('ik-demo input[name=hypotheses]').check();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.hypotheses !== undefined, null, { timeout: 5000 });
+    const d = await data(page, 'ik-demo');
+    check(Number(d.hypotheses) >= 2, `many poses: “every hypothesis” draws ${d.hypotheses} arms (heads ${d.heads})`);
+  },
+  async 'distal-loss.html'(page) {
+    for (const to of [null, [1.0, -1.5], [-2.2, -0.9]]) {
+      if (to) await dragGoal(page, 'ik-demo', to);
+      const d = await data(page, 'ik-demo');
+      const ours = Number(d.error);
+      const other = dist(d.compareEeX, d.compareEeY, d.goalX, d.goalY);
+      check(ours < 0.005 && other > 3 * ours, `distal loss: the large network misses by ${(ours * 1000).toFixed(1)} mm, the compared small one by ${(other * 1000).toFixed(1)} mm (at least 3× as much) at (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)})`);
+    }
+  },
+  async 'penalties.html'(page) {
+    await dragGoal(page, 'ik-demo', [0.25, 0.15]);
+    const d = await data(page, 'ik-demo');
+    const said = await page.locator('ik-demo dd[data-r=violations]').textContent();
+    check(d.feasible === 'true' && said === 'all satisfied' && Number(d.error) < 0.01, `penalties: with the target dragged to (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)}) the arm folds within its limits: “${said}”, error ${(Number(d.error) * 1000).toFixed(1)} mm`);
+  },
+  async 'multipliers.html'(page) {
+    await page.locator('ik-demo summary', { hasText: 'Multipliers λ of this model' }).click();
+    const bars = await page.locator('ik-demo .mult .bar').evaluateAll((els) => els.map((e) => e.getBoundingClientRect().width));
+    const labels = await page.locator('ik-demo .mult > span:not(.bar)').allTextContents();
+    check(bars.length >= 4 && bars.every((w) => w > 0) && labels.includes('joint 1 limit'), `multipliers: ${bars.length} bars shown once opened, labelled (${labels.filter((_, i) => i % 2 === 0).slice(0, 3).join(', ')}, …)`);
+  },
+  async 'whole-arm.html'(page) {
+    const p = await data(page, '#points');
+    const a = await data(page, '#arm');
+    const said = await page.locator('#points dd[data-r=violations]').textContent();
+    check(p.feasible === 'true' && p.wholeArmFree === 'false' && /crosses obstacle/.test(said) && Number(p.error) < 0.01,
+      `whole arm: the joints-only model keeps every rule it was trained on (feasible) while a link crosses: “${said}”`);
+    check(a.feasible === 'true' && a.wholeArmFree === 'true' && Number(a.error) < 0.01, `whole arm: the whole-arm model reaches the same target (${(Number(a.error) * 1000).toFixed(1)} mm) with every link clear`);
+  },
+  async 'refinement.html'(page) {
+    await page.locator('ik-demo input[name=steps]').check();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refineSteps !== undefined, null, { timeout: 5000 });
+    const last = await data(page, 'ik-demo');
+    const range = page.locator('ik-demo input[name=step]');
+    await range.focus();
+    await page.keyboard.press('Home');
+    await page.waitForFunction((e) => document.querySelector('ik-demo').dataset.stepError !== e, last.stepError, { timeout: 5000 });
+    const first = await data(page, 'ik-demo');
+    const text = await page.locator('ik-demo .step-text').textContent();
+    check(Number(last.refineSteps) >= 2 && Number(first.stepError) > Number(last.stepError) && Number(last.stepError) < 0.001,
+      `refinement: ${last.refineSteps} iterates; the first misses by ${(Number(first.stepError) * 1000).toFixed(1)} mm, the last by ${(Number(last.stepError) * 1000).toFixed(3)} mm (“${text.slice(0, 70)}…”)`);
+  },
+  async 'paths.html'(page) {
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.pathJumps !== undefined, null, { timeout: 10000 });
+    const at = (await data(page, 'ik-demo')).pathAt;
+    await page.locator('ik-demo button[name=play]').click();
+    await page.waitForFunction((a) => document.querySelector('ik-demo').dataset.pathAt !== a, at, { timeout: 5000 });
+    const d = await data(page, 'ik-demo');
+    const summary = await page.locator('ik-demo').evaluate((e) => e.shadowRoot.textContent.match(/\d+ jumps?[^.·]*/)?.[0] ?? '');
+    check(d.pathPlaying === 'true' && d.pathJumps === '0' && d.pathViolated === '0', `paths: Play moves the target (waypoint ${at} → ${d.pathAt}); ${d.pathJumps} jumps, ${d.pathViolated} waypoints violated (“${summary}”)`);
+  },
+};
+
+/** Drags an element's target to the workspace point `to` (metres) with the mouse. */
+async function dragGoal(page, sel, to) {
+  const d = await data(page, sel);
+  const [from, dest] = await page.evaluate(([s, g, t]) => {
+    const e = document.querySelector(s);
+    return [e.toClient(g[0], g[1]), e.toClient(t[0], t[1])];
+  }, [sel, [Number(d.goalX), Number(d.goalY)], to]);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(dest.x, dest.y, { steps: 15 });
+  await page.mouse.up();
+  await page.waitForTimeout(400);
+}
+
+async function lessons(browser, dir) {
+  // In reading order (the book's), as a reader meets them: the first one loads the wasm cold.
+  const built = readdirSync(path.join(dir, 'lessons')).filter((f) => f.endsWith('.html')).sort();
+  const files = Object.keys(TRY);
+  check(built.length >= 8 && JSON.stringify(built) === JSON.stringify([...files].sort()), `${built.length} lessons, each with its try-this driven here (${files.join(', ')})`);
+  const { origin, close } = await serveDir(dir);
+  const context = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
+  try {
+    for (const f of files) {
+      const page = await context.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${origin}/lessons/${f}`);
+      await page.waitForFunction((sel) => [...document.querySelectorAll(sel)].every((e) => ['ready', 'error'].includes(e.dataset.state)) && document.querySelector(sel), FIGURES, { timeout: 30000, polling: 20 });
+      const ms = await page.evaluate(() => performance.now());
+      const states = await page.evaluate((sel) => [...document.querySelectorAll(sel)].map((e) => `${e.localName} ${e.dataset.state}${e.dataset.model ? ` ${e.dataset.model}` : ''}`), FIGURES);
+      check(states.every((s) => / ready/.test(s)) && ms <= READY_MS, `${f}: ${states.join(', ')} within ${ms.toFixed(0)} ms of navigation (at most ${READY_MS})`);
+      const width = await page.evaluate(() => [document.documentElement.scrollWidth, innerWidth]);
+      check(width[0] <= width[1], `${f}: at 390 px the page is ${width[0]} px wide (no sideways scrolling)`);
+      // Each slot holds its figure's sentence, written for the model that figure shows.
+      const slots = await page.evaluate(() => [...document.querySelectorAll('[data-explain]')].map((s) => {
+        const el = s.dataset.for ? document.getElementById(s.dataset.for) : document.querySelector('ik-demo');
+        return { key: s.dataset.explain, text: s.textContent.trim(), explained: el.dataset.explained, model: el.dataset.model };
+      }));
+      check(slots.every((s) => s.text && s.explained === s.model?.split('/').reverse().join(' ')), `${f}: ${slots.length} model-dependent sentence(s) filled from the figure's model (${slots.map((s) => `${s.key}: ${s.model}`).join(', ') || 'none'})`);
+      await TRY[f](page);
+      await page.addScriptTag({ path: AXE });
+      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
+      check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
+      await page.close();
+    }
+  } finally {
+    await context.close();
+    close();
+  }
+}
+
+/** The demo page: for each task × origin it offers, the explanation shown names only that model's mechanisms. */
+async function demoPage(browser) {
+  const { child, url } = await serve();
+  const core = coreTasks();
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  try {
+    await page.goto(`${url}/index.html`);
+    for (const { task, origin } of offeredPairs()) {
+      await page.evaluate(([t, o]) => {
+        const el = document.querySelector('ik-demo');
+        el.setAttribute('task', t);
+        el.setAttribute('model', o);
+      }, [task, origin]);
+      await page.waitForFunction((want) => document.querySelector('ik-demo').dataset.explained === want, `${task} ${origin}`, { timeout: 30000 });
+      const text = await page.locator('.explain').textContent();
+      const want = used(factsFor(core, task, origin).f);
+      const got = named(text);
+      check(JSON.stringify(got) === JSON.stringify(want), `index.html, ${origin}/${task}: the explanation names ${got.join(', ') || 'no mechanism'}${JSON.stringify(got) === JSON.stringify(want) ? '' : ` (the model uses ${want.join(', ')})`}`);
+    }
+  } finally {
+    await page.close();
+    child.kill();
+  }
+}
+
+async function main() {
+  const dir = path.resolve(process.argv[2] ?? 'target/book');
+  if (!existsSync(path.join(dir, 'lessons'))) throw new Error(`${dir}/lessons is missing: build the book (bash scripts/check.d/38-book.sh)`);
+  const browser = await launch();
+  try {
+    await lessons(browser, dir);
+    await demoPage(browser);
+  } finally {
+    await browser.close();
+  }
+}
+
+finish('lessons test', main(), failures);
