@@ -2,16 +2,17 @@
 // scripts/check.d/38-book.sh) in Chromium, each at 390 px wide (a phone): every figure ready
 // within 2 s of navigation, the page no wider than the window, every model-dependent sentence
 // filled from the model its figure shows, axe-core 0 violations in the lesson's content, no
-// console error; then the lesson's "try this", driven as a reader would, and its outcome checked.
+// console error, Tab reaches the figure; then the lesson's "try this", driven as a reader would,
+// and its outcome checked (a picture of each: target/browser/lesson-<name>.png).
 // Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
 // names that model's recipe and collision check and no other mechanism.
 //
 //   node tests/browser/lessons.test.mjs target/book
-import { existsSync, readdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { coreTasks, factsFor, named, offeredPairs, used } from '../js/explain-mechanisms.mjs';
-import { checker, finish, launch, serve, watch } from './common.mjs';
+import { OUT, checker, finish, launch, serve, watch } from './common.mjs';
 import { serveDir } from './hosts.mjs';
 
 const { check, failures } = checker();
@@ -64,9 +65,10 @@ const TRY = {
     const p = await data(page, '#points');
     const a = await data(page, '#arm');
     const said = await page.locator('#points dd[data-r=violations]').textContent();
-    check(p.feasible === 'true' && p.wholeArmFree === 'false' && /crosses obstacle/.test(said) && Number(p.error) < 0.01,
+    check(p.feasible === 'true' && p.wholeArmFree === 'false' && p.collision.split(',').every((c) => c === '0') && /^link 2 crosses obstacle/.test(said) && Number(p.error) < 0.01,
       `whole arm: the joints-only model keeps every rule it was trained on (feasible) while a link crosses: “${said}”`);
-    check(a.feasible === 'true' && a.wholeArmFree === 'true' && Number(a.error) < 0.01, `whole arm: the whole-arm model reaches the same target (${(Number(a.error) * 1000).toFixed(1)} mm) with every link clear`);
+    const clear = await page.locator('#arm dd[data-r=violations]').textContent();
+    check(a.feasible === 'true' && a.wholeArmFree === 'true' && clear === 'all satisfied' && Number(a.error) < 0.01, `whole arm: the whole-arm model reaches the same target (${(Number(a.error) * 1000).toFixed(1)} mm) with every link clear: “${clear}”`);
   },
   async 'refinement.html'(page) {
     await page.locator('ik-demo input[name=steps]').check();
@@ -111,6 +113,7 @@ async function lessons(browser, dir) {
   const built = readdirSync(path.join(dir, 'lessons')).filter((f) => f.endsWith('.html')).sort();
   const files = Object.keys(TRY);
   check(built.length >= 8 && JSON.stringify(built) === JSON.stringify([...files].sort()), `${built.length} lessons, each with its try-this driven here (${files.join(', ')})`);
+  mkdirSync(OUT, { recursive: true });
   const { origin, close } = await serveDir(dir);
   const context = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
   try {
@@ -131,7 +134,15 @@ async function lessons(browser, dir) {
         return { key: s.dataset.explain, text: s.textContent.trim(), explained: el.dataset.explained, model: el.dataset.model };
       }));
       check(slots.every((s) => s.text && s.explained === s.model?.split('/').reverse().join(' ')), `${f}: ${slots.length} model-dependent sentence(s) filled from the figure's model (${slots.map((s) => `${s.key}: ${s.model}`).join(', ') || 'none'})`);
+      // Keyboard: Tab from the top of the page reaches the figure (its canvas or its first control).
+      let tabs = 0;
+      for (; tabs < 80; tabs++) {
+        await page.keyboard.press('Tab');
+        if (await page.evaluate((sel) => !!document.activeElement?.closest(sel), FIGURES)) break;
+      }
+      check(tabs < 80, `${f}: Tab reaches the figure (${tabs + 1} presses)`);
       await TRY[f](page);
+      await page.screenshot({ path: path.join(OUT, `lesson-${f.replace('.html', '')}.png`), fullPage: true });
       await page.addScriptTag({ path: AXE });
       const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
       check(v.length === 0, `${f}: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);

@@ -46,7 +46,7 @@ const COLLISION = {
     `This model (${f.taskLabel}) was trained on the paper's check: only the joints and the hand are kept out of the obstacles, ` +
     'so a link may cross an obstacle while every rule it was trained on holds. The panel still names such a crossing, and draws the link in red.',
   arm: (f) =>
-    `This model (${f.taskLabel}) was trained to keep every link out of the obstacles (each link a capsule ${cm(f.linkRadius)} in radius), ` +
+    `This model (${f.taskLabel}) was trained to keep every link out of the obstacles (${f.linkRadius > 0 ? `each link a capsule ${cm(f.linkRadius)} in radius` : 'each link the segment between its joints'}), ` +
     'so no part of the arm may cross one.',
 };
 

@@ -26,8 +26,12 @@ class IkForward extends (globalThis.HTMLElement ?? class {}) {
     this.sliders = [1, 2, 3].map((j) => {
       const input = make('input', { type: 'range', min: '-3.14', max: '3.14', step: '0.01', value: ['0.6', '0.8', '-0.9'][j - 1], name: `theta${j}` });
       const out = make('output');
+      out.style.minWidth = '5em';
       input.addEventListener('input', () => this.draw());
-      return { input, out, label: make('label', {}, `θ${j} `, input, ' ', out) };
+      Object.assign(input.style, { flex: '1', minHeight: '44px', margin: '0 0.5em' }); // a finger's target at 390 px
+      const label = make('label', {}, `θ${j}`, input, out);
+      Object.assign(label.style, { display: 'flex', alignItems: 'center', maxWidth: '420px' });
+      return { input, out, label };
     });
     this.text = make('p', { className: 'hand' });
     this.text.setAttribute('aria-live', 'polite');
