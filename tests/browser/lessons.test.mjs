@@ -5,15 +5,18 @@
 // console error, Tab reaches the figure; then the lesson's "try this", driven as a reader would,
 // and its outcome checked (a picture of each: target/browser/lesson-<name>.png).
 // Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
-// names that model's recipe and collision check and no other mechanism.
+// names that model's recipe and collision check and no other mechanism. Engines named after the
+// folder (firefox, webkit: through WebDriver, tests/browser/webdriver.mjs) load each lesson too:
+// every figure ready within 2 s of navigation there as well.
 //
-//   node tests/browser/lessons.test.mjs target/book
+//   node tests/browser/lessons.test.mjs target/book [firefox webkit]
 import { existsSync, mkdirSync, readdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { coreTasks, factsFor, named, offeredPairs, used } from '../js/explain-mechanisms.mjs';
 import { OUT, checker, finish, launch, serve, watch } from './common.mjs';
 import { serveDir } from './hosts.mjs';
+import { ENGINES, Session, waitFor } from './webdriver.mjs';
 
 const { check, failures } = checker();
 const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
@@ -181,8 +184,30 @@ async function demoPage(browser) {
   }
 }
 
+/** In another engine: each lesson's figures ready (and answering) within READY_MS of navigation. */
+async function otherEngine(name, dir) {
+  const { origin, close } = await serveDir(dir);
+  const s = await Session.start(ENGINES[name]);
+  try {
+    await s.call('POST', '/window/rect', { width: 390, height: 844 }).catch(() => {});
+    for (const f of Object.keys(TRY)) {
+      await s.navigate(`${origin}/lessons/${f}`);
+      const r = await waitFor(s, `const all = [...document.querySelectorAll('${FIGURES}')];
+        const done = all.length > 0 && all.every((e) => e.dataset.state === 'error' || (e.dataset.state === 'ready' && (e.dataset.eeX !== undefined || e.dataset.hand !== undefined)));
+        return done && { states: all.map((e) => e.localName + ' ' + e.dataset.state), ms: performance.now() };`, 30000, `the figures of ${f}`);
+      const { states, ms } = r.value;
+      check(states.every((x) => x.endsWith(' ready')) && ms <= READY_MS, `[${name} ${s.capabilities.browserVersion}] ${f}: ${states.join(', ')} within ${ms.toFixed(0)} ms of navigation (at most ${READY_MS}; polled every 100 ms)`);
+    }
+  } finally {
+    await s.close();
+    close();
+  }
+}
+
 async function main() {
-  const dir = path.resolve(process.argv[2] ?? 'target/book');
+  const [dirArg, ...engines] = process.argv.slice(2);
+  const dir = path.resolve(dirArg ?? 'target/book');
+  for (const e of engines) if (!ENGINES[e]) throw new Error(`unknown engine ${e}; known: ${Object.keys(ENGINES).join(', ')}`);
   if (!existsSync(path.join(dir, 'lessons'))) throw new Error(`${dir}/lessons is missing: build the book (bash scripts/check.d/38-book.sh)`);
   const browser = await launch();
   try {
@@ -191,6 +216,7 @@ async function main() {
   } finally {
     await browser.close();
   }
+  for (const e of engines) await otherEngine(e, dir);
 }
 
 finish('lessons test', main(), failures);
