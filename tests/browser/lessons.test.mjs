@@ -5,7 +5,8 @@
 // console error, Tab reaches the figure; then the lesson's "try this", driven as a reader would,
 // and its outcome checked (a picture of each: target/browser/lesson-<name>.png).
 // Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
-// names that model's recipe and collision check and no other mechanism. Engines named after the
+// names that model's recipe and collision check and no other mechanism, and so it does for a
+// network the page's Train panel is training with the paper's recipe. Engines named after the
 // folder (firefox, webkit: through WebDriver, tests/browser/webdriver.mjs) load each lesson too:
 // every figure ready within 2 s of navigation there as well.
 //
@@ -178,6 +179,22 @@ async function demoPage(browser) {
       const got = named(text);
       check(JSON.stringify(got) === JSON.stringify(want), `index.html, ${origin}/${task}: the explanation names ${got.join(', ') || 'no mechanism'}${JSON.stringify(got) === JSON.stringify(want) ? '' : ` (the model uses ${want.join(', ')})`}`);
     }
+    // A network trained in the page with the paper's recipe: the explanation follows it (its file's settings).
+    const train = (f) => page.evaluate(f);
+    await train(() => {
+      const fields = document.querySelector('ik-train').shadowRoot.querySelectorAll('select, input');
+      for (const [i, v] of [[0, 'p-jl-1s'], [1, 'paper']]) {
+        fields[i].value = v;
+        fields[i].dispatchEvent(new Event('change'));
+      }
+      [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Start').click();
+    });
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.explained === 'p-jl-1s trained', null, { timeout: 60000 });
+    const [text, bytes] = await train(() => [document.querySelector('.explain').textContent, Array.from(document.querySelector('ik-demo').primary.bytes)]);
+    await train(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Pause').click());
+    const want = used(factsFor(core, 'p-jl-1s', 'trained', Uint8Array.from(bytes)).f);
+    const got = named(text);
+    check(JSON.stringify(got) === JSON.stringify(want) && want.includes('signed dual ascent'), `index.html, a p-jl-1s network training now with the paper's recipe: the explanation names ${got.join(', ')}`);
   } finally {
     await page.close();
     child.kill();
