@@ -1,7 +1,8 @@
 // The book's lessons (docs/book/src/lessons/, built into target/book/lessons/ by
 // scripts/check.d/38-book.sh) in Chromium, each at 390 px wide (a phone): every figure ready
 // within 2 s of navigation, the page no wider than the window, every model-dependent sentence
-// filled from the model its figure shows, axe-core 0 violations in the lesson's content, no
+// filled from the model its figure shows, axe-core 0 violations in the lesson's content (light and
+// navy themes), no
 // console error, Tab reaches the figure; then the lesson's "try this", driven as a reader would,
 // and its outcome checked (a picture of each: target/browser/lesson-<name>.png).
 // Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
@@ -154,6 +155,19 @@ async function lessons(browser, dir) {
       check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
       await page.close();
     }
+    // The navy (dark) theme: the lessons' text and figures keep their contrast there too.
+    const navy = await browser.newContext({ viewport: { width: 390, height: 844 } });
+    await navy.addInitScript(() => localStorage.setItem('mdbook-theme', 'navy'));
+    for (const f of files) {
+      const page = await navy.newPage();
+      await page.goto(`${origin}/lessons/${f}`);
+      await page.waitForFunction((sel) => [...document.querySelectorAll(sel)].every((e) => ['ready', 'error'].includes(e.dataset.state)) && document.querySelector(sel), FIGURES, { timeout: 30000 });
+      await page.addScriptTag({ path: AXE });
+      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}, navy theme: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      await page.close();
+    }
+    await navy.close();
   } finally {
     await context.close();
     close();
