@@ -20,6 +20,6 @@ if [ ! -d tests/browser/node_modules/playwright-core ] || [ ! -d tests/browser/n
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 node tests/browser/book.test.mjs target/book
-node tests/browser/lessons.test.mjs target/book firefox webkit  # each lesson ready in ≤ 2 s (3 engines), at 390 px: its try-this, axe; the demo page's explanation per model
+node tests/browser/lessons.test.mjs target/book firefox webkit  # each lesson ready (timed against 2 s) in 3 engines; at 390 px its try-this, axe; the demo page's explanation per model
 # Every live element of the book ready in Chromium, Firefox ESR and WebKitGTK through WebDriver.
 node tests/browser/book-engines.test.mjs target/book chromium firefox webkit
