@@ -29,6 +29,15 @@ test('every offered model: its sentences name its own recipe and collision check
   assert.deepEqual([...seen].sort(), MECHANISMS.map((m) => m.name).sort());
 });
 
+test("a hinge's margins are those of the task's rules", () => {
+  const core = coreTasks();
+  const jl = explanation(factsFor(core, 'p-jl', 'ours').facts).penalty;
+  const obst = explanation(factsFor(core, 'p-jl-4d', 'ours').facts).penalty;
+  assert.match(jl, /rad for a joint limit\)/);
+  assert.doesNotMatch(jl, /obstacle/);
+  assert.match(obst, /rad for a joint limit, [\d.]+ cm for an obstacle\)/);
+});
+
 test('a file without recorded settings gets no recipe sentence, only that it is not recorded', () => {
   assert.equal(recipeOf(new Uint8Array([1, 2, 3])), null);
   const facts = { task: 'p-jl-4d', taskLabel: 'P + JL + 4D', collision: 'joints', linkRadius: 0, obstacles: true, jointLimit: 2.09, recipe: null };

@@ -56,9 +56,10 @@ const LOSS = {
 };
 
 const PENALTY = {
-  hinge: (r) =>
-    `This model's penalties are hinges: zero while a rule is kept with a margin to spare (${rad(r.marginJoint)} for a joint limit, ${cm(r.marginObstacle)} for an obstacle), ` +
-    'rising as it is broken; keeping further clear earns nothing.',
+  hinge: (r, f) => {
+    const margins = [f.jointLimit !== null && `${rad(r.marginJoint)} for a joint limit`, f.obstacles && `${cm(r.marginObstacle)} for an obstacle`].filter(Boolean).join(', ');
+    return `This model's penalties are hinges: zero while a rule is kept with a margin to spare (${margins}), rising as it is broken; keeping further clear earns nothing.`;
+  },
   paper: () =>
     "This model's penalties are the paper's bent line: steep where a rule is broken, and a gentle slope on the safe side, a small reward for keeping clear.",
 };
@@ -81,7 +82,7 @@ export function explanation(f, origins = []) {
     ? `This task (${f.taskLabel}) has no obstacles${f.jointLimit === null ? ' and no joint limits: only reaching the target counts' : ': only the joint limits are rules to keep'}.`
     : (COLLISION[f.collision]?.(f) ?? `This model's collision check (${f.collision}) is not one this page describes.`);
   const loss = r ? (LOSS[r.positionLoss] ?? UNRECORDED) : UNRECORDED;
-  const penalty = !rules ? `This task (${f.taskLabel}) has no rule besides reaching the target, so there is no penalty.` : r ? (PENALTY[r.penalty]?.(r) ?? UNRECORDED) : UNRECORDED;
+  const penalty = !rules ? `This task (${f.taskLabel}) has no rule besides reaching the target, so there is no penalty.` : r ? (PENALTY[r.penalty]?.(r, f) ?? UNRECORDED) : UNRECORDED;
   const multipliers = !rules ? 'With no rule to keep there is no multiplier to learn besides the target’s.' : r ? (DUAL[r.dual] ?? UNRECORDED) : UNRECORDED;
   const paper = offers(f.task, 'paper-recipe') && origins.includes('paper-recipe');
   const compare = paper
