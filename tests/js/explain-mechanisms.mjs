@@ -18,7 +18,7 @@ export const MECHANISMS = [
   { name: 'the distance position loss', words: /distance from the hand to the target itself/i, uses: (f) => f.s.position_loss === 'distance' },
   { name: "the paper's joints-and-hand check", words: /only the joints and the hand|joints and (the )?hand only/i, uses: (f) => f.obstacles && f.collision === 'joints' },
   { name: 'the whole-arm check', words: /every link|capsule|whole arm|no part of the arm/i, uses: (f) => f.obstacles && f.collision === 'arm' },
-  { name: "a paper's-recipe model to compare with", words: /paper's recipe for the same task/i, uses: (f) => offers(f.task, 'paper-recipe') },
+  { name: "a paper's-recipe model to compare with", words: /paper's recipe for the same task/i, uses: (f) => offers(f.task, 'paper-recipe') && f.origin !== 'paper-recipe' },
 ];
 
 /** The mechanisms a text names. */
@@ -49,6 +49,7 @@ export function factsFor(core, task, origin, bytes = modelBytes(task, origin)) {
   const t = core.get(task);
   const facts = {
     task,
+    origin: meta.origin,
     taskLabel: t.label,
     collision: meta.collision ?? 'joints', // the core's default when a file names none
     linkRadius: meta.link_radius ?? 0,

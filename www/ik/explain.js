@@ -29,6 +29,7 @@ export function recipeOf(bytes) {
 export function factsOf(solver, bytes) {
   return {
     task: solver.task,
+    origin: solver.origin,
     taskLabel: solver.taskLabel,
     collision: solver.collisionModel,
     linkRadius: solver.linkRadius,
@@ -52,7 +53,7 @@ const COLLISION = {
 
 const LOSS = {
   distance: 'This model lowered the distance from the hand to the target itself, whose pull stays as strong close to the target.',
-  squared: "This model lowered half the square of that distance (the paper's loss), whose pull fades near the target.",
+  squared: "This model lowered half the square of the hand's distance to the target (the paper's loss), whose pull fades near the target.",
 };
 
 const PENALTY = {
@@ -83,9 +84,11 @@ export function explanation(f, origins = []) {
     : (COLLISION[f.collision]?.(f) ?? `This model's collision check (${f.collision}) is not one this page describes.`);
   const loss = r ? (LOSS[r.positionLoss] ?? UNRECORDED) : UNRECORDED;
   const penalty = !rules ? `This task (${f.taskLabel}) has no rule besides reaching the target, so there is no penalty.` : r ? (PENALTY[r.penalty]?.(r, f) ?? UNRECORDED) : UNRECORDED;
-  const multipliers = !rules ? 'With no rule to keep there is no multiplier to learn besides the target’s.' : r ? (DUAL[r.dual] ?? UNRECORDED) : UNRECORDED;
+  const multipliers = !rules ? 'With no rule to keep, there is no rule’s multiplier to learn.' : r ? (DUAL[r.dual] ?? UNRECORDED) : UNRECORDED;
   const paper = offers(f.task, 'paper-recipe') && origins.includes('paper-recipe');
-  const compare = paper
+  const compare = f.origin === 'paper-recipe'
+    ? 'Compare this model with ours for the same task (“Compare with”): the purple dashed arm is the other network.'
+    : paper
     ? "Compare this model with the paper's recipe for the same task (“Compare with”): the purple dashed arm is the other network."
     : "The models offered here for this task are our recipes only (no paper's recipe to compare with); “Compare with” draws another of them as the purple dashed arm.";
   return { collision, loss, penalty, multipliers, compare };
