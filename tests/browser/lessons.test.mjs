@@ -164,9 +164,9 @@ async function lessons(browser, dir) {
       // Each slot holds its figure's sentence, written for the model that figure shows.
       const slots = await page.evaluate(() => [...document.querySelectorAll('[data-explain]')].map((s) => {
         const el = s.dataset.for ? document.getElementById(s.dataset.for) : document.querySelector('ik-demo');
-        return { key: s.dataset.explain, text: s.textContent.trim(), explained: el.dataset.explained, model: el.dataset.model };
+        return { key: s.dataset.explain, text: s.textContent.trim(), shown: s.dataset.shown, model: el.dataset.model };
       }));
-      check(slots.every((s) => s.text && s.explained === s.model?.split('/').reverse().join(' ')), `${f}: ${slots.length} model-dependent sentence(s) filled from the figure's model (${slots.map((s) => `${s.key}: ${s.model}`).join(', ') || 'none'})`);
+      check(slots.every((s) => s.text && s.shown === s.model), `${f}: ${slots.length} model-dependent sentence(s) filled from the figure's model (${slots.map((s) => `${s.key}: ${s.model}`).join(', ') || 'none'})`);
       // Keyboard: Tab from the top of the page reaches the figure (its canvas or its first control).
       let tabs = 0;
       for (; tabs < 80; tabs++) {
@@ -215,7 +215,7 @@ async function demoPage(browser) {
         el.setAttribute('task', t);
         el.setAttribute('model', o);
       }, [task, origin]);
-      await page.waitForFunction((want) => document.querySelector('ik-demo').dataset.explained === want, `${task} ${origin}`, { timeout: 30000 });
+      await page.waitForFunction((want) => [...document.querySelectorAll('[data-explain]')].every((s) => s.dataset.shown === want), `${origin}/${task}`, { timeout: 30000 });
       const text = await page.locator('.explain').textContent();
       const want = used(factsFor(core, task, origin).f);
       const got = named(text);
@@ -231,7 +231,7 @@ async function demoPage(browser) {
       }
       [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Start').click();
     });
-    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.explained === 'p-jl-1s trained', null, { timeout: 60000 });
+    await page.waitForFunction(() => [...document.querySelectorAll('[data-explain]')].every((s) => s.dataset.shown === 'trained/p-jl-1s'), null, { timeout: 60000 });
     const [text, bytes] = await train(() => [document.querySelector('.explain').textContent, Array.from(document.querySelector('ik-demo').primary.bytes)]);
     await train(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Pause').click());
     const want = used(factsFor(core, 'p-jl-1s', 'trained', Uint8Array.from(bytes)).f);

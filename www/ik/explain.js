@@ -100,11 +100,14 @@ export function explainAll(root = document) {
   const elements = new Set(slots.map((s) => figureOf(root, s)).filter(Boolean));
   for (const el of elements) {
     const fill = () => {
-      const p = el.primary; // { solver, bytes }: the model the element shows now
+      const p = el.primary; // { solver, bytes, name }: the model the element shows now (name: its data-model)
       if (!p?.solver) return;
       const text = explanation(factsOf(p.solver, p.bytes), el.origins ?? []);
-      for (const s of slots) if (figureOf(root, s) === el && text[s.dataset.explain]) s.textContent = text[s.dataset.explain];
-      el.dataset.explained = `${p.solver.task} ${p.origin ?? ''}`.trim();
+      for (const s of slots) {
+        if (figureOf(root, s) !== el || !text[s.dataset.explain]) continue;
+        s.textContent = text[s.dataset.explain];
+        s.dataset.shown = p.name; // which model the sentence is of (a test hook)
+      }
     };
     el.addEventListener('ik-ready', fill);
     if (el.state === 'ready') fill();
