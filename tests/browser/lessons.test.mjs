@@ -1,23 +1,25 @@
 // The book's lessons (docs/book/src/lessons/, built into target/book/lessons/ by
-// scripts/check.d/38-book.sh) in Chromium, each at 390 px wide (a phone): every figure ready
-// (its time from navigation printed against the 2 s target), the page no wider than the window, every model-dependent sentence
-// filled from the model its figure shows, axe-core 0 violations in the lesson's content (light and
-// navy themes), no
-// console error, Tab reaches the figure; then the lesson's "try this", driven as a reader would,
-// and its outcome checked (a picture of each: target/browser/lesson-<name>.png).
-// Then the demo page (www/index.html): for every task × origin it offers, the explanation shown
-// names that model's recipe and collision check and no other mechanism, and so it does for a
-// network the page's Train panel is training with the paper's recipe. Engines named after the
-// folder (firefox, webkit: through WebDriver, tests/browser/webdriver.mjs) load each lesson too:
-// every figure ready there as well, timed the same way.
+// scripts/check.d/38-book.sh). First each lesson's facts (scripts/doc-facts.mjs checkText, which
+// the doc-facts step runs on the book's top folder only). Then in Chromium, each lesson at 390 px
+// wide (a phone): every figure ready (its time from navigation printed against the 2 s target),
+// the page no wider than the window, every model-dependent sentence filled from the model its
+// figure shows, axe-core 0 violations in the lesson's content (light and navy themes), no console
+// error, Tab reaches the figure; then the lesson's "try this", driven as a reader would, and its
+// outcome checked (a picture of each: target/browser/lesson-<name>.png). Then the demo page
+// (www/index.html): for every task × origin it offers, the explanation shown names that model's
+// recipe and collision check and no other mechanism, and so it does for a network the page's
+// Train panel is training with the paper's recipe. Engines named after the folder (firefox,
+// webkit: through WebDriver, tests/browser/webdriver.mjs) load each lesson too: every figure
+// ready there as well, timed the same way.
 //
 //   node tests/browser/lessons.test.mjs target/book [firefox webkit]
-import { existsSync, mkdirSync, readdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync } from 'node:fs';
 import os, { loadavg } from 'node:os';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { coreTasks, factsFor, named, offeredPairs, used } from '../js/explain-mechanisms.mjs';
 import { OUT, checker, finish, launch, serve, watch } from './common.mjs';
+import { checkText, context } from '../../scripts/doc-facts.mjs';
 import { serveDir } from './hosts.mjs';
 import { ENGINES, Session, waitFor } from './webdriver.mjs';
 
@@ -268,6 +270,14 @@ async function main() {
   const dir = path.resolve(dirArg ?? 'target/book');
   for (const e of engines) if (!ENGINES[e]) throw new Error(`unknown engine ${e}; known: ${Object.keys(ENGINES).join(', ')}`);
   if (!existsSync(path.join(dir, 'lessons'))) throw new Error(`${dir}/lessons is missing: build the book (bash scripts/check.d/38-book.sh)`);
+  // The lessons' facts (paths, attributes, task names, hooks), as scripts/doc-facts.mjs checks
+  // the book's top folder.
+  const ctx = context();
+  const src = 'docs/book/src/lessons';
+  for (const f of readdirSync(path.join(ctx.root, src)).filter((x) => x.endsWith('.md')).sort()) {
+    const problems = checkText(`${src}/${f}`, readFileSync(path.join(ctx.root, src, f), 'utf8'), ctx);
+    check(problems.length === 0, `${src}/${f}: doc-facts finds ${problems.length} problem(s)${problems.length ? ': ' + problems.join('; ') : ''}`);
+  }
   const browser = await launch();
   try {
     await lessons(browser, dir);
