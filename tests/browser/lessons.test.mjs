@@ -1,0 +1,292 @@
+// The book's lessons (docs/book/src/lessons/, built into target/book/lessons/ by
+// scripts/check.d/38-book.sh). First each lesson's facts (scripts/doc-facts.mjs checkText, which
+// the doc-facts step runs on the book's top folder only). Then in Chromium, each lesson at 390 px
+// wide (a phone): every figure ready (its time from navigation printed against the 2 s target),
+// the page no wider than the window, every model-dependent sentence filled from the model its
+// figure shows, axe-core 0 violations in the lesson's content (light and navy themes), no console
+// error, Tab reaches the figure; then the lesson's "try this", driven as a reader would, and its
+// outcome checked (a picture of each: target/browser/lesson-<name>.png). Then the demo page
+// (www/index.html): for every task × origin it offers, the explanation shown names that model's
+// recipe and collision check and no other mechanism, and so it does for a network the page's
+// Train panel is training with the paper's recipe. Engines named after the folder (firefox,
+// webkit: through WebDriver, tests/browser/webdriver.mjs) load each lesson too: every figure
+// ready there as well, timed the same way.
+//
+//   node tests/browser/lessons.test.mjs target/book [firefox webkit]
+import { existsSync, mkdirSync, readFileSync, readdirSync } from 'node:fs';
+import os, { loadavg } from 'node:os';
+import { createRequire } from 'node:module';
+import path from 'node:path';
+import { coreTasks, factsFor, named, offeredPairs, used } from '../js/explain-mechanisms.mjs';
+import { OUT, checker, finish, launch, serve, watch } from './common.mjs';
+import { checkText, context } from '../../scripts/doc-facts.mjs';
+import { serveDir } from './hosts.mjs';
+import { ENGINES, Session, waitFor } from './webdriver.mjs';
+
+const { check, failures } = checker();
+const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+// The target (the issue's): each lesson ready within 2 s of navigation. Times are printed and
+// summed up against it, as the project reports speed (not asserted: a loaded 2-core machine
+// doubles them); the check is that each figure is ready at all, within READY_CEILING_MS.
+const READY_MS = 2000;
+const READY_CEILING_MS = 10000;
+const times = []; // [engine, lesson, ms]
+
+/** Records a lesson's time to ready; checks it against the ceiling and says how it compares with the target. */
+function readyCheck(engine, f, states, ms) {
+  times.push([engine, f, ms]);
+  check(states.every((x) => / ready( |$)/.test(x)) && ms <= READY_CEILING_MS,
+    `[${engine}] ${f}: ${states.join(', ')} after ${ms.toFixed(0)} ms from navigation (${ms <= READY_MS ? 'within' : 'OVER'} the ${READY_MS} ms target)`);
+}
+
+/** One line per engine: how many lessons met the target, the slowest, and the machine's load. */
+function readySummary() {
+  for (const e of [...new Set(times.map((t) => t[0]))]) {
+    const ts = times.filter((t) => t[0] === e);
+    const slow = ts.reduce((a, b) => (b[2] > a[2] ? b : a));
+    console.log(`ready: [${e}] ${ts.filter((t) => t[2] <= READY_MS).length} of ${ts.length} lessons within ${READY_MS} ms; slowest ${slow[1]} ${slow[2].toFixed(0)} ms; load average ${loadavg()[0].toFixed(1)} on ${os.availableParallelism()} cores`);
+  }
+}
+const FIGURES = 'ik-demo, ik-forward';
+
+const data = (page, sel) => page.evaluate((s) => ({ ...document.querySelector(s).dataset }), sel);
+const dist = (x, y, gx, gy) => Math.hypot(Number(x) - Number(gx), Number(y) - Number(gy));
+
+// Each lesson's "try this", as a reader does it, and the outcome the lesson promises.
+const TRY = {
+  async 'kinematics.html'(page) {
+    const before = (await data(page, 'ik-forward')).hand.split(',').map(Number);
+    await page.locator('input[name=theta1]').focus();
+    for (let k = 0; k < 40; k++) await page.keyboard.press('ArrowRight');
+    const after = (await data(page, 'ik-forward')).hand.split(',').map(Number);
+    const moved = Math.hypot(after[0] - before[0], after[1] - before[1]);
+    const r = [Math.hypot(...before), Math.hypot(...after)];
+    check(moved > 0.1 && Math.abs(r[0] - r[1]) < 1e-3, `kinematics: θ1 +0.4 rad moves the hand ${moved.toFixed(3)} m and keeps its distance from the base (${r[0].toFixed(4)} → ${r[1].toFixed(4)} m)`);
+  },
+  async 'many-poses.html'(page) {
+    await page.locator('ik-demo input[name=hypotheses]').check();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.hypotheses !== undefined, null, { timeout: 5000 });
+    const d = await data(page, 'ik-demo');
+    // The drawn hypotheses' joint points, from the shown model (wasm), at the lesson's target.
+    const h = await page.evaluate(([x, y]) => Array.from(document.querySelector('ik-demo').primary.solver.hypothesisPoints(x, y, new Float32Array())), [Number(d.goalX), Number(d.goalY)]);
+    const arms = [];
+    for (let i = 0; i < h.length; i += 6) arms.push({ p1: [h[i], h[i + 1]], miss: Math.hypot(h[i + 4] - d.goalX, h[i + 5] - d.goalY) });
+    const apart = Math.max(...arms.flatMap((a) => arms.map((b) => Math.hypot(a.p1[0] - b.p1[0], a.p1[1] - b.p1[1]))));
+    check(Number(d.hypotheses) === arms.length && arms.length >= 2 && arms.every((a) => a.miss < 0.01) && apart > 0.5,
+      `many poses: “every hypothesis” draws ${d.hypotheses} arms, each within ${(Math.max(...arms.map((a) => a.miss)) * 1000).toFixed(1)} mm of the target, their first joints up to ${apart.toFixed(2)} m apart (elbow up and down)`);
+  },
+  async 'distal-loss.html'(page) {
+    for (const to of [null, [1.0, -1.5], [-2.2, -0.9]]) {
+      if (to) await dragGoal(page, 'ik-demo', to);
+      const d = await data(page, 'ik-demo');
+      const ours = Number(d.error);
+      const other = dist(d.compareEeX, d.compareEeY, d.goalX, d.goalY);
+      check(ours < 0.005 && other > 3 * ours, `distal loss: the large network misses by ${(ours * 1000).toFixed(1)} mm, the compared small one by ${(other * 1000).toFixed(1)} mm (at least 3× as much) at (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)})`);
+    }
+  },
+  async 'penalties.html'(page) {
+    await dragGoal(page, 'ik-demo', [0.25, 0.15]);
+    const d = await data(page, 'ik-demo');
+    const said = await page.locator('ik-demo dd[data-r=violations]').textContent();
+    check(d.feasible === 'true' && said === 'all satisfied' && Number(d.error) < 0.01, `penalties: with the target dragged to (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)}) the arm folds within its limits: “${said}”, error ${(Number(d.error) * 1000).toFixed(1)} mm`);
+  },
+  async 'multipliers.html'(page) {
+    await page.locator('ik-demo summary', { hasText: 'Multipliers λ of this model' }).click();
+    const bars = await page.locator('ik-demo .mult .bar').evaluateAll((els) => els.map((e) => e.getBoundingClientRect().width));
+    const labels = await page.locator('ik-demo .mult > span:not(.bar)').allTextContents();
+    check(bars.length >= 4 && bars.every((w) => w > 0) && labels.includes('joint 1 limit'), `multipliers: ${bars.length} bars shown once opened, labelled (${labels.filter((_, i) => i % 2 === 0).slice(0, 3).join(', ')}, …)`);
+  },
+  async 'whole-arm.html'(page) {
+    const p = await data(page, '#points');
+    const a = await data(page, '#arm');
+    const said = await page.locator('#points dd[data-r=violations]').textContent();
+    check(p.feasible === 'true' && p.wholeArmFree === 'false' && p.collision.split(',').every((c) => c === '0') && /^link 2 crosses obstacle/.test(said) && Number(p.error) < 0.01,
+      `whole arm: the joints-only model keeps every rule it was trained on (feasible) while a link crosses: “${said}”`);
+    const clear = await page.locator('#arm dd[data-r=violations]').textContent();
+    check(a.feasible === 'true' && a.wholeArmFree === 'true' && clear === 'all satisfied' && Number(a.error) < 0.01, `whole arm: the whole-arm model reaches the same target (${(Number(a.error) * 1000).toFixed(1)} mm) with every link clear: “${clear}”`);
+  },
+  async 'refinement.html'(page) {
+    await page.locator('ik-demo input[name=steps]').check();
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.refineSteps !== undefined, null, { timeout: 5000 });
+    const last = await data(page, 'ik-demo');
+    const range = page.locator('ik-demo input[name=step]');
+    await range.focus();
+    await page.keyboard.press('Home');
+    await page.waitForFunction((e) => document.querySelector('ik-demo').dataset.stepError !== e, last.stepError, { timeout: 5000 });
+    const first = await data(page, 'ik-demo');
+    const text = await page.locator('ik-demo .step-text').textContent();
+    check(Number(last.refineSteps) >= 2 && Number(first.stepError) > Number(last.stepError) && Number(last.stepError) < 0.001,
+      `refinement: ${last.refineSteps} iterates; the first misses by ${(Number(first.stepError) * 1000).toFixed(1)} mm, the last by ${(Number(last.stepError) * 1000).toFixed(3)} mm (“${text.slice(0, 70)}…”)`);
+  },
+  async 'paths.html'(page) {
+    await page.waitForFunction(() => document.querySelector('ik-demo').dataset.pathJumps !== undefined, null, { timeout: 10000 });
+    const at = (await data(page, 'ik-demo')).pathAt;
+    await page.locator('ik-demo button[name=play]').click();
+    await page.waitForFunction((a) => document.querySelector('ik-demo').dataset.pathAt !== a, at, { timeout: 5000 });
+    const d = await data(page, 'ik-demo');
+    const summary = await page.locator('ik-demo').evaluate((e) => e.shadowRoot.textContent.match(/\d+ jumps?[^.·]*/)?.[0] ?? '');
+    check(d.pathPlaying === 'true' && d.pathJumps === '0' && d.pathViolated === '0', `paths: Play moves the target (waypoint ${at} → ${d.pathAt}); ${d.pathJumps} jumps, ${d.pathViolated} waypoints violated (“${summary}”)`);
+  },
+};
+
+/** Drags an element's target to the workspace point `to` (metres) with the mouse. */
+async function dragGoal(page, sel, to) {
+  const d = await data(page, sel);
+  const [from, dest] = await page.evaluate(([s, g, t]) => {
+    const e = document.querySelector(s);
+    return [e.toClient(g[0], g[1]), e.toClient(t[0], t[1])];
+  }, [sel, [Number(d.goalX), Number(d.goalY)], to]);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(dest.x, dest.y, { steps: 15 });
+  await page.mouse.up();
+  await page.waitForTimeout(400);
+}
+
+async function lessons(browser, dir) {
+  // In reading order (the book's), as a reader meets them: the first one loads the wasm cold.
+  const built = readdirSync(path.join(dir, 'lessons')).filter((f) => f.endsWith('.html')).sort();
+  const files = Object.keys(TRY);
+  check(built.length >= 8 && JSON.stringify(built) === JSON.stringify([...files].sort()), `${built.length} lessons, each with its try-this driven here (${files.join(', ')})`);
+  mkdirSync(OUT, { recursive: true });
+  const { origin, close } = await serveDir(dir);
+  const context = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
+  try {
+    for (const f of files) {
+      const page = await context.newPage();
+      const problems = [];
+      watch(page, problems);
+      await page.goto(`${origin}/lessons/${f}`);
+      await page.waitForFunction((sel) => [...document.querySelectorAll(sel)].every((e) => ['ready', 'error'].includes(e.dataset.state)) && document.querySelector(sel), FIGURES, { timeout: 30000, polling: 20 });
+      const ms = await page.evaluate(() => performance.now());
+      const states = await page.evaluate((sel) => [...document.querySelectorAll(sel)].map((e) => `${e.localName} ${e.dataset.state}${e.dataset.model ? ` ${e.dataset.model}` : ''}`), FIGURES);
+      readyCheck('chromium', f, states, ms);
+      const width = await page.evaluate(() => [document.documentElement.scrollWidth, innerWidth]);
+      check(width[0] <= width[1], `${f}: at 390 px the page is ${width[0]} px wide (no sideways scrolling)`);
+      // Each slot holds its figure's sentence, written for the model that figure shows.
+      const slots = await page.evaluate(() => [...document.querySelectorAll('[data-explain]')].map((s) => {
+        const el = s.dataset.for ? document.getElementById(s.dataset.for) : document.querySelector('ik-demo');
+        return { key: s.dataset.explain, text: s.textContent.trim(), shown: s.dataset.shown, model: el.dataset.model };
+      }));
+      check(slots.every((s) => s.text && s.shown === s.model), `${f}: ${slots.length} model-dependent sentence(s) filled from the figure's model (${slots.map((s) => `${s.key}: ${s.model}`).join(', ') || 'none'})`);
+      // Keyboard: Tab from the top of the page reaches the figure (its canvas or its first control).
+      let tabs = 0;
+      for (; tabs < 80; tabs++) {
+        await page.keyboard.press('Tab');
+        if (await page.evaluate((sel) => !!document.activeElement?.closest(sel), FIGURES)) break;
+      }
+      check(tabs < 80, `${f}: Tab reaches the figure (${tabs + 1} presses)`);
+      await TRY[f](page);
+      await page.screenshot({ path: path.join(OUT, `lesson-${f.replace('.html', '')}.png`), fullPage: true });
+      await page.addScriptTag({ path: AXE });
+      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
+      check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
+      await page.close();
+    }
+    // The navy (dark) theme: the lessons' text and figures keep their contrast there too.
+    const navy = await browser.newContext({ viewport: { width: 390, height: 844 } });
+    await navy.addInitScript(() => localStorage.setItem('mdbook-theme', 'navy'));
+    for (const f of files) {
+      const page = await navy.newPage();
+      await page.goto(`${origin}/lessons/${f}`);
+      await page.waitForFunction((sel) => [...document.querySelectorAll(sel)].every((e) => ['ready', 'error'].includes(e.dataset.state)) && document.querySelector(sel), FIGURES, { timeout: 30000 });
+      await page.addScriptTag({ path: AXE });
+      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}, navy theme: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      await page.close();
+    }
+    await navy.close();
+  } finally {
+    await context.close();
+    close();
+  }
+}
+
+/** The demo page: for each task × origin it offers, the explanation shown names only that model's mechanisms. */
+async function demoPage(browser) {
+  const { child, url } = await serve();
+  const core = coreTasks();
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  try {
+    await page.goto(`${url}/index.html`);
+    for (const { task, origin } of offeredPairs()) {
+      await page.evaluate(([t, o]) => {
+        const el = document.querySelector('ik-demo');
+        el.setAttribute('task', t);
+        el.setAttribute('model', o);
+      }, [task, origin]);
+      await page.waitForFunction((want) => [...document.querySelectorAll('[data-explain]')].every((s) => s.dataset.shown === want), `${origin}/${task}`, { timeout: 30000 });
+      const text = await page.locator('.explain').textContent();
+      const want = used(factsFor(core, task, origin).f);
+      const got = named(text);
+      check(JSON.stringify(got) === JSON.stringify(want), `index.html, ${origin}/${task}: the explanation names ${got.join(', ') || 'no mechanism'}${JSON.stringify(got) === JSON.stringify(want) ? '' : ` (the model uses ${want.join(', ')})`}`);
+    }
+    // A network trained in the page with the paper's recipe: the explanation follows it (its file's settings).
+    const train = (f) => page.evaluate(f);
+    await train(() => {
+      const fields = document.querySelector('ik-train').shadowRoot.querySelectorAll('select, input');
+      for (const [i, v] of [[0, 'p-jl-1s'], [1, 'paper']]) {
+        fields[i].value = v;
+        fields[i].dispatchEvent(new Event('change'));
+      }
+      [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Start').click();
+    });
+    await page.waitForFunction(() => [...document.querySelectorAll('[data-explain]')].every((s) => s.dataset.shown === 'trained/p-jl-1s'), null, { timeout: 60000 });
+    const [text, bytes] = await train(() => [document.querySelector('.explain').textContent, Array.from(document.querySelector('ik-demo').primary.bytes)]);
+    await train(() => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === 'Pause').click());
+    const want = used(factsFor(core, 'p-jl-1s', 'trained', Uint8Array.from(bytes)).f);
+    const got = named(text);
+    check(JSON.stringify(got) === JSON.stringify(want) && want.includes('signed dual ascent'), `index.html, a p-jl-1s network training now with the paper's recipe: the explanation names ${got.join(', ')}`);
+  } finally {
+    await page.close();
+    child.kill();
+  }
+}
+
+/** In another engine: each lesson's figures ready (and answering), timed from navigation. */
+async function otherEngine(name, dir) {
+  const { origin, close } = await serveDir(dir);
+  const s = await Session.start(ENGINES[name]);
+  try {
+    await s.call('POST', '/window/rect', { width: 390, height: 844 }).catch(() => {});
+    for (const f of Object.keys(TRY)) {
+      await s.navigate(`${origin}/lessons/${f}`);
+      const r = await waitFor(s, `const all = [...document.querySelectorAll('${FIGURES}')];
+        const done = all.length > 0 && all.every((e) => e.dataset.state === 'error' || (e.dataset.state === 'ready' && (e.dataset.eeX !== undefined || e.dataset.hand !== undefined)));
+        return done && { states: all.map((e) => e.localName + ' ' + e.dataset.state), ms: performance.now() };`, 30000, `the figures of ${f}`);
+      const { states, ms } = r.value;
+      readyCheck(`${name} ${s.capabilities.browserVersion}, polled every 100 ms`, f, states, ms);
+    }
+  } finally {
+    await s.close();
+    close();
+  }
+}
+
+async function main() {
+  const [dirArg, ...engines] = process.argv.slice(2);
+  const dir = path.resolve(dirArg ?? 'target/book');
+  for (const e of engines) if (!ENGINES[e]) throw new Error(`unknown engine ${e}; known: ${Object.keys(ENGINES).join(', ')}`);
+  if (!existsSync(path.join(dir, 'lessons'))) throw new Error(`${dir}/lessons is missing: build the book (bash scripts/check.d/38-book.sh)`);
+  // The lessons' facts (paths, attributes, task names, hooks), as scripts/doc-facts.mjs checks
+  // the book's top folder.
+  const ctx = context();
+  const src = 'docs/book/src/lessons';
+  for (const f of readdirSync(path.join(ctx.root, src)).filter((x) => x.endsWith('.md')).sort()) {
+    const problems = checkText(`${src}/${f}`, readFileSync(path.join(ctx.root, src, f), 'utf8'), ctx);
+    check(problems.length === 0, `${src}/${f}: doc-facts finds ${problems.length} problem(s)${problems.length ? ': ' + problems.join('; ') : ''}`);
+  }
+  const browser = await launch();
+  try {
+    await lessons(browser, dir);
+    await demoPage(browser);
+  } finally {
+    await browser.close();
+  }
+  for (const e of engines) await otherEngine(e, dir);
+  readySummary();
+}
+
+finish('lessons test', main(), failures);
