@@ -288,6 +288,22 @@ fn constraint_names_label_every_multiplier() {
 }
 
 #[test]
+fn training_settings_are_the_files_own() {
+    for task in TaskId::ALL {
+        let s = solver(task);
+        let text = s
+            .training_settings()
+            .expect("our files record their settings");
+        let settings: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let meta = ldl_ik::Model::from_bytes(case_of(task).1, None)
+            .unwrap()
+            .meta;
+        assert_eq!(settings, meta.training["settings"], "{task}");
+        assert!(settings["penalty"].is_string(), "{task}: {text}");
+    }
+}
+
+#[test]
 fn solutions_say_the_hypothesis_and_the_refinement_start_apart() {
     let (mut aimed, mut limited, mut witnessed, mut swung) = (0, 0, 0, 0);
     for task in TaskId::ALL {

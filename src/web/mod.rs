@@ -542,6 +542,15 @@ impl Solver {
     pub fn origin(&self) -> String {
         self.inner.model().meta.origin.clone()
     }
+
+    /// The training settings the model file records (its recipe: penalty, multiplier rule,
+    /// position loss, margins, …, under the trainer's names), as JSON text; `undefined` where
+    /// the file records none (a paper checkpoint).
+    #[wasm_bindgen(getter, js_name = trainingSettings)]
+    pub fn training_settings(&self) -> Option<String> {
+        let settings = self.inner.model().meta.training.get("settings")?;
+        settings.is_object().then(|| settings.to_string())
+    }
 }
 
 impl Solver {

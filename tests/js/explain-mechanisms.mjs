@@ -53,11 +53,12 @@ export function factsFor(core, task, origin, bytes = modelBytes(task, origin)) {
     taskLabel: t.label,
     collision: meta.collision ?? 'joints', // the core's default when a file names none
     linkRadius: meta.link_radius ?? 0,
-    obstacles: t.static_obstacles + t.dynamic_obstacles + t.scene_circles > 0,
-    jointLimit: t.joint_limit,
-    recipe: recipeOf(bytes),
+    obstacles: t.static_obstacles.length + (t.dynamic_obstacles?.count ?? 0) + t.scene.length > 0,
+    jointLimit: t.limits_enforced ? t.chain.upper[0] : null,
+    // As the wasm Solver's trainingSettings gives it: the recorded settings as JSON text.
+    recipe: recipeOf(s === undefined ? undefined : JSON.stringify(s)),
   };
-  return { facts, s, f: { ...facts, s, rules: t.joint_limit !== null || facts.obstacles } };
+  return { facts, s, f: { ...facts, s, rules: t.limits_enforced || facts.obstacles } };
 }
 
 /** Every task × origin the page offers (the optional origins are not shipped in www/models). */

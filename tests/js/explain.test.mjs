@@ -39,7 +39,7 @@ test("a hinge's margins are those of the task's rules", () => {
 });
 
 test('a file without recorded settings gets no recipe sentence, only that it is not recorded', () => {
-  assert.equal(recipeOf(new Uint8Array([1, 2, 3])), null);
+  for (const none of [undefined, null, '', 'null', '{', '3']) assert.equal(recipeOf(none), null, `recipeOf(${JSON.stringify(none)})`);
   const facts = { task: 'p-jl-4d', origin: 'paper-checkpoint', taskLabel: 'P + JL + 4D', collision: 'joints', linkRadius: 0, obstacles: true, jointLimit: 2.09, recipe: null };
   const e = explanation(facts, ['ours']);
   for (const k of ['loss', 'penalty', 'multipliers']) assert.match(e[k], /does not record/);

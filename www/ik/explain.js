@@ -7,17 +7,14 @@
 import { offers } from './names.js';
 
 /**
- * The training settings a model file records (`training.settings` in its safetensors header's
- * `ldl_ik` metadata), or null when the file records none (a file not in our format, such as a
- * paper checkpoint): `{ penalty, dual, positionLoss, marginJoint, marginObstacle }`.
+ * The recipe in the training settings a model file records (`settings`: the JSON text the wasm
+ * Solver's `trainingSettings` gives), or null where the file records none (a paper checkpoint):
+ * `{ penalty, dual, positionLoss, marginJoint, marginObstacle }`.
  */
-export function recipeOf(bytes) {
+export function recipeOf(settings) {
   try {
-    if (!bytes || bytes.length < 8) return null;
-    const n = Number(new DataView(bytes.buffer, bytes.byteOffset, 8).getBigUint64(0, true));
-    if (n <= 0 || n > bytes.length - 8) return null;
-    const header = JSON.parse(new TextDecoder().decode(bytes.subarray(8, 8 + n)));
-    const s = JSON.parse(header.__metadata__?.ldl_ik ?? 'null')?.training?.settings;
+    if (typeof settings !== 'string') return null;
+    const s = JSON.parse(settings);
     if (!s || typeof s !== 'object') return null;
     return { penalty: s.penalty ?? null, dual: s.dual ?? null, positionLoss: s.position_loss ?? null, marginJoint: s.margin_joint ?? null, marginObstacle: s.margin_obstacle ?? null };
   } catch {
@@ -25,8 +22,8 @@ export function recipeOf(bytes) {
   }
 }
 
-/** The facts the sentences are built from, of a loaded model (`solver` from wasm, its file's `bytes`). */
-export function factsOf(solver, bytes) {
+/** The facts the sentences are built from, of a loaded model (`solver` from wasm). */
+export function factsOf(solver) {
   return {
     task: solver.task,
     origin: solver.origin,
@@ -35,7 +32,7 @@ export function factsOf(solver, bytes) {
     linkRadius: solver.linkRadius,
     obstacles: solver.staticObstacles.length + solver.maxDynamicObstacles + solver.scene.length > 0,
     jointLimit: solver.jointLimit ?? null,
-    recipe: recipeOf(bytes),
+    recipe: recipeOf(solver.trainingSettings),
   };
 }
 
@@ -100,9 +97,9 @@ export function explainAll(root = document) {
   const elements = new Set(slots.map((s) => figureOf(root, s)).filter(Boolean));
   for (const el of elements) {
     const fill = () => {
-      const p = el.primary; // { solver, bytes, name }: the model the element shows now (name: its data-model)
+      const p = el.primary; // { solver, name }: the model the element shows now (name: its data-model)
       if (!p?.solver) return;
-      const text = explanation(factsOf(p.solver, p.bytes), el.origins ?? []);
+      const text = explanation(factsOf(p.solver), el.origins ?? []);
       for (const s of slots) {
         if (figureOf(root, s) !== el || !text[s.dataset.explain]) continue;
         s.textContent = text[s.dataset.explain];
