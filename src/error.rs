@@ -112,6 +112,11 @@ pub enum Error {
     #[error("training diverged: the loss became {loss} at step {step}")]
     Diverged { step: usize, loss: f64 },
 
+    /// A robot description (URDF) that cannot be read as a chain: `element` names the part at
+    /// fault (`joint "panda_joint4"`, `link "panda_hand" collision 2`, ...), `reason` says why.
+    #[error("URDF {element}: {reason}")]
+    Urdf { element: String, reason: String },
+
     /// An error from candle.
     #[error(transparent)]
     Candle(#[from] candle_core::Error),

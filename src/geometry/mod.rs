@@ -1,9 +1,11 @@
 //! Geometry: the arm and its forward kinematics, circles, and distances between links and
-//! circles. Nothing here knows of tasks, networks or solvers.
+//! circles; robots in 3-D from URDF files ([`spatial`]). Nothing here knows of tasks, networks
+//! or solvers.
 
 mod arm;
 mod collision;
 mod obstacle;
+pub mod spatial;
 
 pub use arm::{at_limits, joint_change, Arm, Fold, DOF, LIMIT_BAND_RAD};
 pub(crate) use arm::{nearer, wrap_angle};
