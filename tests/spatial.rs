@@ -138,29 +138,43 @@ fn the_panda_chain_has_its_seven_revolute_joints_with_the_urdf_limits() {
     assert!(chain.links()[8..].iter().all(|l| l.segment == 7));
 }
 
-#[test]
-fn fk_matches_the_published_modified_dh_table_to_1e_9_on_random_poses() {
-    let chain = SpatialChain::panda();
+/// The largest position (m) and rotation-entry differences between `chain`'s links from
+/// panda_link1 on and the DH frames, over 500 random poses.
+fn dh_disagreement(chain: &SpatialChain) -> (f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(38);
     let (mut max_dp, mut max_dr) = (0.0f64, 0.0f64);
     for _ in 0..500 {
-        let theta = random_pose(&chain, &mut rng);
-        let ours = chain_frames(&chain, &theta);
+        let theta = random_pose(chain, &mut rng);
+        let ours = chain_frames(chain, &theta);
         let dh = dh_frames(&theta);
         // Our links from panda_link1 on are DH frames 1..=7, the flange, the hand, the tcp.
         assert_eq!(ours.len(), dh.len() + 1);
-        for ((name, pose), m) in ours[1..].iter().zip(&dh) {
+        for ((_, pose), m) in ours[1..].iter().zip(&dh) {
             let rotation = [0, 1, 2].map(|i| [m[i][0], m[i][1], m[i][2]]);
             let (dp, dr) = pose_error(pose, [m[0][3], m[1][3], m[2][3]], rotation);
-            assert!(
-                dp <= FK_TOL && dr <= FK_TOL,
-                "{name} at {theta:?}: {dp} m, {dr}"
-            );
             (max_dp, max_dr) = (max_dp.max(dp), max_dr.max(dr));
         }
         assert_eq!(chain.fk(&theta).unwrap(), ours[ours.len() - 1].1);
     }
-    println!("modified DH, 500 poses x 10 frames: max |dp| {max_dp:.3e} m, max |dR| {max_dr:.3e}");
+    (max_dp, max_dr)
+}
+
+#[test]
+fn fk_matches_the_published_modified_dh_table_to_1e_9_on_random_poses() {
+    let (dp, dr) = dh_disagreement(&SpatialChain::panda());
+    println!("modified DH, 500 poses x 10 frames: max |dp| {dp:.3e} m, max |dR| {dr:.3e}");
+    assert!(dp <= FK_TOL && dr <= FK_TOL, "{dp} m, {dr}");
+}
+
+#[test]
+fn the_dh_comparison_sees_a_10_nm_change_to_one_joint_origin() {
+    // A negative control: joint 5's offset along y lengthened by 1e-8 m.
+    let (from, to) = (r#"xyz="-0.0825 0.384 0""#, r#"xyz="-0.0825 0.38400001 0""#);
+    assert!(PANDA_COLLISION_URDF.contains(from));
+    let text = PANDA_COLLISION_URDF.replacen(from, to, 1);
+    let chain = SpatialChain::from_urdf(&text, "panda_link0", "panda_hand_tcp").unwrap();
+    let (dp, _) = dh_disagreement(&chain);
+    assert!(dp > FK_TOL && dp < 2e-8, "{dp}");
 }
 
 #[derive(Deserialize)]
