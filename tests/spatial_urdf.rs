@@ -7,7 +7,8 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use ldl_ik::geometry::spatial::{
-    SpatialChain, MAX_URDF_BYTES, PANDA_BASE, PANDA_COLLISION_URDF, PANDA_TIP, PANDA_URDF,
+    SpatialChain, MAX_URDF_BYTES, MAX_URDF_DEPTH, PANDA_BASE, PANDA_COLLISION_URDF, PANDA_TIP,
+    PANDA_URDF,
 };
 use ldl_ik::Error;
 
@@ -277,4 +278,26 @@ fn an_oversized_file_is_refused_before_it_is_parsed() {
         }
         other => panic!("expected TooLarge, got {other:?}"),
     }
+}
+
+#[test]
+fn deeply_nested_xml_is_refused_before_it_is_parsed() {
+    // Links inside links: urdf-rs's recursion overflowed the stack at 150,000 levels.
+    for depth in [MAX_URDF_DEPTH, 150_000] {
+        let text = format!(
+            "<robot name=\"deep\">{}{}</robot>",
+            "<link name=\"a\">".repeat(depth),
+            "</link>".repeat(depth)
+        );
+        assert!(text.len() < MAX_URDF_BYTES);
+        match SpatialChain::from_urdf(&text, PANDA_BASE, PANDA_TIP) {
+            Err(Error::TooLarge { limit, found, .. }) => {
+                assert_eq!((limit, found), (MAX_URDF_DEPTH, depth + 1))
+            }
+            other => panic!("expected TooLarge, got {other:?}"),
+        }
+    }
+    // Below the cap the parser reads it, and finds no Panda in it.
+    let shallow = r#"<robot name="x"><link name="a"></link></robot>"#;
+    assert_eq!(panda_fault(shallow).0, "link \"panda_link0\"");
 }

@@ -7,6 +7,7 @@
 
 mod chain;
 mod describe;
+mod nesting;
 mod panda;
 mod sample;
 mod shape;
@@ -20,4 +21,4 @@ pub use shape::{
     capsule_sphere_clearance, point_segment_distance, sphere_clearance, Capsule, LinkShape, Shape,
     Sphere,
 };
-pub use urdf::MAX_URDF_BYTES;
+pub use urdf::{MAX_URDF_BYTES, MAX_URDF_DEPTH};

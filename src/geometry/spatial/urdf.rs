@@ -5,7 +5,8 @@
 //! or dangling names, a link with two parents or a loop, a base or tip that is missing or not
 //! above/below the other, a chain joint that is neither revolute nor fixed, non-finite numbers,
 //! limits with `lower >= upper`, a zero axis, and collision shapes other than spheres, cylinders
-//! and capsules. Nothing in it panics on any input.
+//! and capsules. Texts over [`MAX_URDF_BYTES`] or nesting deeper than [`MAX_URDF_DEPTH`] are
+//! refused before parsing. Nothing in it panics on any input.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
@@ -13,11 +14,16 @@ use glam::{DAffine3, DQuat, DVec3};
 use urdf_rs::{Geometry, Joint, JointType, Link, Pose};
 
 use super::chain::{LinkFrame, SpatialChain, SpatialJoint};
+use super::nesting::max_depth;
 use super::shape::{Capsule, LinkShape, Shape, Sphere};
 use crate::error::{Error, Result};
 
 /// The largest URDF text read (bytes); a larger one is refused before it is parsed.
 pub const MAX_URDF_BYTES: usize = 4 << 20;
+
+/// The deepest element nesting read (a URDF needs 5: robot, link, collision, geometry, shape);
+/// a deeper text is refused before it is parsed.
+pub const MAX_URDF_DEPTH: usize = 32;
 
 impl SpatialChain {
     /// The chain from link `base` to link `tip` of the URDF `text`, with the collision
@@ -64,6 +70,14 @@ fn read(text: &str, base: &str, tip: &str, collision: bool) -> Result<SpatialCha
             what: "URDF text (bytes)",
             limit: MAX_URDF_BYTES,
             found: text.len(),
+        });
+    }
+    let depth = max_depth(text);
+    if depth > MAX_URDF_DEPTH {
+        return Err(Error::TooLarge {
+            what: "URDF element nesting depth",
+            limit: MAX_URDF_DEPTH,
+            found: depth,
         });
     }
     let robot = urdf_rs::read_from_string(text)
