@@ -4,12 +4,17 @@
 
 mod adam;
 mod data;
+mod fast;
+#[cfg(test)]
+mod fast_tests;
+mod lagrangian;
 mod objective;
 mod run;
 mod settings;
 
 pub use adam::{Adam, BETA1, BETA2, EPS};
 pub use data::{epoch_order, train_instances, train_seed, Batch, Data};
+pub use fast::KernelStep;
 pub use objective::{Objective, Validation};
 pub use run::{initial_weights, Training};
 #[cfg(feature = "cli")]
