@@ -151,6 +151,9 @@ fn gradients_match_candle_on_every_task_and_recipe() {
     );
 }
 
+/// One tensor's weights, gradient and Adam moments, flat.
+type Moments = (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>);
+
 #[test]
 fn adam_matches_candles_adam_bit_for_bit() {
     let task = TaskId::PJl4d;
@@ -159,7 +162,7 @@ fn adam_matches_candles_adam_bit_for_bit() {
     let batch = data.all().unwrap();
     let loss = run.objective().loss(run.mlp(), &batch, &lambda).unwrap();
     let grads = loss.backward().unwrap();
-    let mut mine: Vec<(Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>)> = run
+    let mut mine: Vec<Moments> = run
         .vars
         .values()
         .map(|var| {

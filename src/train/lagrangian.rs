@@ -169,9 +169,9 @@ impl Lagrangian {
             }
         };
         if let Some(max) = self.task.joint_limit() {
-            for j in 0..DOF {
-                let d = penalty(c, theta[j].abs() - max, self.task.joint_slopes);
-                grad.theta[j] += if theta[j] >= 0.0 { d } else { -d };
+            for (&t, g) in theta.iter().zip(&mut grad.theta) {
+                let d = penalty(c, t.abs() - max, self.task.joint_slopes);
+                *g += if t >= 0.0 { d } else { -d };
                 c += 1;
             }
         }
