@@ -3,6 +3,7 @@
 
 mod backward;
 mod file;
+mod gemm;
 mod kernel;
 mod mlp;
 
