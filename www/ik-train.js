@@ -134,6 +134,13 @@ export class IkTrain extends Base {
     u.reset.addEventListener('click', () => this.reset());
   }
 
+  connectedCallback() {
+    // `task`: the panel's task to begin with (an id of the page's tasks; any other value keeps
+    // p-jl). Read once: the reader may change it in the panel.
+    const asked = this.getAttribute('task');
+    if (asked && TASKS.some((t) => t.id === asked) && !this.worker) this.ui.task.value = asked;
+  }
+
   disconnectedCallback() {
     this.worker?.terminate();
     this.worker = null;

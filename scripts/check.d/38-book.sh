@@ -13,6 +13,14 @@ bash scripts/dist.sh
 rm -rf target/book
 mdbook build docs/book -d "$PWD/target/book"
 cp -r dist target/book/ldl-ik
+# The Train panel (<ik-train>, its worker and the trainer's wasm) for the lessons that train in
+# the page: not in dist/ (a host embeds the demo, not the trainer), so the book adds it, with the
+# replay snapshots of our committed runs. Only files dist/ lacks are copied.
+for f in ik-train.js trainer-worker.js ik/train-history.js ik/train-plot.js ik/train-replay.js \
+         ik/replay.js ik/params.js ik/models.js ik/names.js pkg/ldl_ik_train.js pkg/ldl_ik_train_bg.wasm; do
+  [ -e "target/book/ldl-ik/$f" ] || cp "www/$f" "target/book/ldl-ik/$f"
+done
+cp -r www/models/ours/replay www/models/ours/*.metrics.jsonl target/book/ldl-ik/models/ours/
 mkdir -p target/book/images
 cp docs/*.png target/book/images/
 node scripts/doc-facts.mjs

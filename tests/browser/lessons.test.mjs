@@ -53,6 +53,19 @@ const data = (page, sel) => page.evaluate((s) => ({ ...document.querySelector(s)
 const dist = (x, y, gx, gy) => Math.hypot(Number(x) - Number(gx), Number(y) - Number(gy));
 
 // Each lesson's "try this", as a reader does it, and the outcome the lesson promises.
+/**
+ * Presses Start in the lesson's <ik-train>, trains until `enough(history)` holds in the page (or
+ * `ms`), pauses, and returns the panel's history (plain arrays) and the seconds it trained.
+ */
+async function trainInLesson(page, enough, ms) {
+  const press = (text) => page.evaluate((t) => [...document.querySelector('ik-train').shadowRoot.querySelectorAll('button')].find((b) => b.textContent === t).click(), text);
+  const t0 = Date.now();
+  await press('Start');
+  await page.waitForFunction(enough, null, { timeout: ms, polling: 500 }).catch(() => {});
+  await press('Pause');
+  return { h: await page.evaluate(() => document.querySelector('ik-train').history()), seconds: (Date.now() - t0) / 1000 };
+}
+
 const TRY = {
   async 'kinematics.html'(page) {
     const before = (await data(page, 'ik-forward')).hand.split(',').map(Number);
@@ -76,13 +89,17 @@ const TRY = {
       `many poses: “every hypothesis” draws ${d.hypotheses} arms, each within ${(Math.max(...arms.map((a) => a.miss)) * 1000).toFixed(1)} mm of the target, their first joints up to ${apart.toFixed(2)} m apart (elbow up and down)`);
   },
   async 'distal-loss.html'(page) {
-    for (const to of [null, [1.0, -1.5], [-2.2, -0.9]]) {
-      if (to) await dragGoal(page, 'ik-demo', to);
-      const d = await data(page, 'ik-demo');
-      const ours = Number(d.error);
-      const other = dist(d.compareEeX, d.compareEeY, d.goalX, d.goalY);
-      check(ours < 0.005 && other > 3 * ours, `distal loss: the large network misses by ${(ours * 1000).toFixed(1)} mm, the compared small one by ${(other * 1000).toFixed(1)} mm (at least 3× as much) at (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)})`);
-    }
+    // Start: a fresh network learns task P in the page; its mean error on fresh targets falls,
+    // and the arm shows the network being trained.
+    const task = await page.evaluate(() => document.querySelector('ik-train').task());
+    const { h, seconds } = await trainInLesson(page, () => {
+      const e = document.querySelector('ik-train').history().errCm;
+      return e.length >= 3 && e[e.length - 1] < e[0] / 4;
+    }, 30000);
+    const e = h.errCm;
+    const model = (await data(page, '#learner')).model;
+    check(task === 'p' && e.length >= 3 && e[e.length - 1] < e[0] / 4 && model === 'trained/p',
+      `distal loss: training ${task} in the page, the mean error falls ${e[0]?.toFixed(1)} → ${e[e.length - 1]?.toFixed(2)} cm in ${seconds.toFixed(0)} s (${e.length} records; at least 4× down), the arm showing ${model}`);
   },
   async 'penalties.html'(page) {
     await dragGoal(page, 'ik-demo', [0.25, 0.15]);
@@ -91,6 +108,17 @@ const TRY = {
     check(d.feasible === 'true' && said === 'all satisfied' && Number(d.error) < 0.01, `penalties: with the target dragged to (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)}) the arm folds within its limits: “${said}”, error ${(Number(d.error) * 1000).toFixed(1)} mm`);
   },
   async 'multipliers.html'(page) {
+    // Start: within 20 s a violated constraint's λ rises while its violation rate falls.
+    const rising = (h) => h.names.map((name, j) => ({ name, j, lam: h.multipliers[j], v: h.violationPct[j] }))
+      .filter((r) => r.j > 0 && r.lam.length >= 2)
+      .map((r) => ({ name: r.name, rise: r.lam[r.lam.length - 1] - r.lam[0], peak: Math.max(...r.v), last: r.v[r.v.length - 1] }))
+      .filter((r) => r.rise > 0 && r.peak > 0 && r.last < r.peak);
+    // Trained for 12 s (the lesson's reader watches the plots), then judged on the history.
+    const { h, seconds } = await trainInLesson(page, () => false, 12000);
+    const r = rising(h);
+    const fell = h.multipliers.slice(1).some((lam) => lam.some((x, i) => i > 0 && x < lam[i - 1]));
+    check(!fell, 'multipliers: no λ fell while training (the recipe raises λ by the violation rate)');
+    check(r.length > 0 && seconds <= 20, `multipliers: in ${seconds.toFixed(0)} s of training ${r.map((x) => `${x.name}'s λ +${x.rise.toFixed(3)} while its violations fell ${x.peak.toFixed(1)} → ${x.last.toFixed(1)} %`).join('; ') || 'no λ rose with its violations falling'}`);
     await page.locator('ik-demo summary', { hasText: 'Multipliers λ of this model' }).click();
     const bars = await page.locator('ik-demo .mult .bar').evaluateAll((els) => els.map((e) => e.getBoundingClientRect().width));
     const labels = await page.locator('ik-demo .mult > span:not(.bar)').allTextContents();
