@@ -288,6 +288,34 @@ fn constraint_names_label_every_multiplier() {
 }
 
 #[test]
+fn with_joint_at_walks_the_poses_that_keep_the_hand_on_the_goal() {
+    let s = solver(TaskId::PJl);
+    let (x, y) = (1.2, 0.8);
+    for k in 0..=8 {
+        let angle = -1.6 + 0.4 * k as f32;
+        let poses = s.with_joint_at(0, angle, x, y).unwrap();
+        assert!(poses.len() == 6 || poses.is_empty(), "{poses:?}");
+        for pose in poses.chunks(3) {
+            assert_eq!(pose[0], angle);
+            let points = s.pose(x, y, &[], pose).unwrap().points();
+            let hand = (points[4], points[5]);
+            assert!(
+                (hand.0 - x).hypot(hand.1 - y) < 1e-4,
+                "{angle}: {pose:?} puts the hand at {hand:?}"
+            );
+        }
+    }
+    // Pointing the base joint away from the goal leaves it out of the last two links' reach.
+    assert!(s
+        .with_joint_at(0, 0.588 + std::f32::consts::PI, 2.8, 1.9)
+        .unwrap()
+        .is_empty());
+    fails_with("joint", s.with_joint_at(3, 0.0, x, y), "joint 3");
+    fails_with("angle", s.with_joint_at(0, f32::NAN, x, y), "angle");
+    fails_with("goal", s.with_joint_at(0, 0.0, f32::INFINITY, y), "goal");
+}
+
+#[test]
 fn training_settings_are_the_files_own() {
     for task in TaskId::ALL {
         let s = solver(task);

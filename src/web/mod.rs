@@ -385,6 +385,36 @@ impl Solver {
         ))
     }
 
+    /// The exact poses that reach the goal with joint `joint` (0-based) at `angle` (radians):
+    /// the other two joints by the closed-form two-link solution, one pose per bend of that
+    /// two-link arm, as `2 × 3` angles (each pose θ0 θ1 θ2, wrapped into [-π, π]); empty where
+    /// the goal is out of that two-link arm's reach. Turning joint 0 through its range walks
+    /// the family of poses that keep the hand on the goal (the self-motion of a redundant arm).
+    /// A goal outside the page's bounds, a non-finite angle or a joint the arm does not have is
+    /// an `Error`.
+    #[wasm_bindgen(js_name = withJointAt)]
+    pub fn with_joint_at(
+        &self,
+        joint: usize,
+        angle: f32,
+        goal_x: f32,
+        goal_y: f32,
+    ) -> Result<Vec<f32>, JsError> {
+        let problem = self.problem(goal_x, goal_y, &[])?;
+        finite("joint angle", angle).map_err(js)?;
+        if joint >= DOF {
+            return Err(JsError::new(&format!(
+                "withJointAt: joint {joint}; the arm has joints 0 to {}",
+                DOF - 1
+            )));
+        }
+        Ok(self
+            .inner
+            .arm()
+            .with_joint_at(joint, angle, problem.goal)
+            .map_or_else(Vec::new, |poses| poses.concat()))
+    }
+
     /// Every hypothesis the network proposes for one goal, in head order: `heads × 6` values,
     /// each one's p1, p2 and end effector as x, y pairs (metres). The page draws them faintly,
     /// so the solution branches the network sees are visible.

@@ -47,7 +47,7 @@ function readySummary() {
     console.log(`ready: [${e}] ${ts.filter((t) => t[2] <= READY_MS).length} of ${ts.length} lessons within ${READY_MS} ms; slowest ${slow[1]} ${slow[2].toFixed(0)} ms; load average ${loadavg()[0].toFixed(1)} on ${os.availableParallelism()} cores`);
   }
 }
-const FIGURES = 'ik-demo, ik-forward';
+const FIGURES = 'ik-demo, ik-forward, ik-family';
 
 const data = (page, sel) => page.evaluate((s) => ({ ...document.querySelector(s).dataset }), sel);
 const dist = (x, y, gx, gy) => Math.hypot(Number(x) - Number(gx), Number(y) - Number(gy));
@@ -64,6 +64,27 @@ async function trainInLesson(page, enough, ms) {
   await page.waitForFunction(enough, null, { timeout: ms, polling: 500 }).catch(() => {});
   await press('Pause');
   return { h: await page.evaluate(() => document.querySelector('ik-train').history()), seconds: (Date.now() - t0) / 1000 };
+}
+
+/** Lesson 2's second figure, <ik-family>: its slider walked across θ1's range. */
+async function familyWalk(page) {
+  // The slider walks θ1 across its range: every pose the core gives keeps the hand on the
+  // target; the limits keep some poses and not others; somewhere no pose reaches.
+  const seen = await page.evaluate(() => {
+    const el = document.querySelector('ik-family');
+    const input = el.querySelector('input[name=theta1]');
+    const out = [];
+    for (let a = -3.1; a <= 3.1; a += 0.1) {
+      input.value = a.toFixed(2);
+      input.dispatchEvent(new Event('input'));
+      out.push({ a, poses: Number(el.dataset.poses), within: Number(el.dataset.within), miss: Number(el.dataset.miss) });
+    }
+    return out;
+  });
+  const reach = seen.filter((s) => s.poses > 0);
+  const count = (f) => seen.filter(f).length;
+  check(reach.length > 0 && reach.every((s) => s.miss < 1e-3) && count((s) => s.poses === 0) > 0 && count((s) => s.within > 0) > 0 && count((s) => s.poses > s.within) > 0,
+    `many poses, the family: over ${seen.length} angles of θ1, ${reach.length} reach the target (hand within ${(Math.max(...reach.map((s) => s.miss)) * 1000).toFixed(2)} mm), ${count((s) => s.poses === 0)} reach none, ${count((s) => s.within > 0)} have a pose within the limits, ${count((s) => s.poses > s.within)} one past a limit`);
 }
 
 const TRY = {
@@ -87,6 +108,7 @@ const TRY = {
     const apart = Math.max(...arms.flatMap((a) => arms.map((b) => Math.hypot(a.p1[0] - b.p1[0], a.p1[1] - b.p1[1]))));
     check(Number(d.hypotheses) === arms.length && arms.length >= 2 && arms.every((a) => a.miss < 0.01) && apart > 0.5,
       `many poses: “every hypothesis” draws ${d.hypotheses} arms, each within ${(Math.max(...arms.map((a) => a.miss)) * 1000).toFixed(1)} mm of the target, their first joints up to ${apart.toFixed(2)} m apart (elbow up and down)`);
+    await familyWalk(page);
   },
   async 'distal-loss.html'(page) {
     // Start: a fresh network learns task P in the page; its mean error on fresh targets falls,

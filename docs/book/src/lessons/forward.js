@@ -3,7 +3,7 @@
 // text reads out. Nothing of the arm's geometry is computed here: every point comes from wasm.
 // It loads the element's wasm and a model file only for the arm's link lengths and `pose`.
 import { loadModel } from '../ldl-ik/ik/models.js';
-import { VIEW } from '../ldl-ik/ik/names.js';
+import { drawArms } from './canvas.js';
 
 const MODEL = new URL('../ldl-ik/models/ours/p.safetensors', import.meta.url).href;
 const NONE = new Float32Array();
@@ -63,28 +63,7 @@ class IkForward extends (globalThis.HTMLElement ?? class {}) {
     const [hx, hy] = pts.slice(-2);
     this.dataset.hand = `${hx.toFixed(4)},${hy.toFixed(4)}`;
     this.text.textContent = `The hand is at x = ${hx.toFixed(2)} m, y = ${hy.toFixed(2)} m, ${Math.hypot(hx, hy).toFixed(2)} m from the base (the arm reaches ${this.solver.reach.toFixed(1)} m).`;
-    const c = this.canvas.getContext('2d');
-    const k = c.canvas.width / (2 * VIEW);
-    const X = (x) => c.canvas.width / 2 + x * k;
-    const Y = (y) => c.canvas.height / 2 - y * k;
-    c.fillStyle = '#f8fafc';
-    c.fillRect(0, 0, c.canvas.width, c.canvas.height);
-    c.setLineDash([6, 6]);
-    c.strokeStyle = '#64748b';
-    c.beginPath();
-    c.arc(X(0), Y(0), this.solver.reach * k, 0, 2 * Math.PI);
-    c.stroke();
-    c.setLineDash([]);
-    c.lineWidth = 8;
-    c.lineCap = 'round';
-    c.strokeStyle = '#1e293b';
-    c.beginPath();
-    for (let i = 0; i < pts.length; i += 2) (i ? c.lineTo : c.moveTo).call(c, X(pts[i]), Y(pts[i + 1]));
-    c.stroke();
-    c.fillStyle = '#ea580c';
-    c.beginPath();
-    c.arc(X(hx), Y(hy), 10, 0, 2 * Math.PI);
-    c.fill();
+    drawArms(this.canvas, this.solver.reach, [{ points: pts }]);
   }
 }
 

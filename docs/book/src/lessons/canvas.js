@@ -1,0 +1,38 @@
+// The lessons' small figures draw here: arms by the joint points the core (wasm) gives, on the
+// demo's workspace (VIEW metres either side of the base), with the reach circle and the target.
+import { VIEW } from '../ldl-ik/ik/names.js';
+
+/**
+ * Clears `canvas` and draws the reach circle (`reach`, metres), each arm of `arms`
+ * (`{ points: [x, y, …] from the base to the hand, faint }`), and the hand of the first arm
+ * as an orange dot (or `target`, `[x, y]`, where given).
+ */
+export function drawArms(canvas, reach, arms, target = null) {
+  const c = canvas.getContext('2d');
+  const k = canvas.width / (2 * VIEW);
+  const X = (x) => canvas.width / 2 + x * k;
+  const Y = (y) => canvas.height / 2 - y * k;
+  c.fillStyle = '#f8fafc';
+  c.fillRect(0, 0, canvas.width, canvas.height);
+  c.setLineDash([6, 6]);
+  c.lineWidth = 1;
+  c.strokeStyle = '#64748b';
+  c.beginPath();
+  c.arc(X(0), Y(0), reach * k, 0, 2 * Math.PI);
+  c.stroke();
+  c.setLineDash([]);
+  c.lineCap = 'round';
+  for (const { points, faint } of arms) {
+    c.lineWidth = faint ? 5 : 8;
+    c.strokeStyle = faint ? '#94a3b8' : '#1e293b';
+    c.beginPath();
+    for (let i = 0; i < points.length; i += 2) (i ? c.lineTo : c.moveTo).call(c, X(points[i]), Y(points[i + 1]));
+    c.stroke();
+  }
+  const dot = target ?? arms[0]?.points.slice(-2);
+  if (!dot) return;
+  c.fillStyle = '#ea580c';
+  c.beginPath();
+  c.arc(X(dot[0]), Y(dot[1]), 10, 0, 2 * Math.PI);
+  c.fill();
+}
