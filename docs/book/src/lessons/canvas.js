@@ -1,6 +1,34 @@
-// The lessons' small figures draw here: arms by the joint points the core (wasm) gives, on the
-// demo's workspace (VIEW metres either side of the base), with the reach circle and the target.
+// The lessons' small figures load and draw here: a model for its wasm solver, and arms by the
+// joint points the core (wasm) gives, on the demo's workspace (VIEW metres either side of the
+// base), with the reach circle and the target.
+import { loadModel } from '../ldl-ik/ik/models.js';
 import { VIEW } from '../ldl-ik/ik/names.js';
+
+/** An element `tag` with properties `props` and `children`. */
+export const make = (tag, props = {}, ...children) => {
+  const e = Object.assign(document.createElement(tag), props);
+  e.append(...children);
+  return e;
+};
+
+/**
+ * Loads the model at `url` for figure `el` (an element with `draw()` and a text node `el.text`):
+ * `data-state` loading, then ready with `el.solver` set and drawn once, or error with the reason
+ * as the figure's text.
+ */
+export function loadFigure(el, url) {
+  el.dataset.state = 'loading';
+  loadModel(url, undefined, { packed: true })
+    .then(({ solver }) => {
+      el.solver = solver;
+      el.draw();
+      el.dataset.state = 'ready';
+    })
+    .catch((err) => {
+      el.dataset.state = 'error';
+      el.text.textContent = `The figure could not load: ${err?.message ?? err}`;
+    });
+}
 
 /**
  * Clears `canvas` and draws the reach circle (`reach`, metres), each arm of `arms`

@@ -3,19 +3,12 @@
 // elbow, and scores each against the joint limits of task p-jl (`solver.pose`, `solver.jointLimit`). The hand stays
 // on the target while the arm moves: the family of poses that reach one point. Every angle and
 // point comes from wasm; this module only draws and reads out.
-import { loadModel } from '../ldl-ik/ik/models.js';
-import { drawArms } from './canvas.js';
+import { drawArms, loadFigure, make } from './canvas.js';
 
 const MODEL = new URL('../ldl-ik/models/ours/p-jl.safetensors', import.meta.url).href;
 const NONE = new Float32Array();
 const DEFAULT_GOAL = [1.2, 0.8];
 const ELBOWS = ['one way', 'the other way'];
-
-const make = (tag, props = {}, ...children) => {
-  const e = Object.assign(document.createElement(tag), props);
-  e.append(...children);
-  return e;
-};
 
 /** The `goal` attribute as `[x, y]` (metres, finite, within 3 m of the base), else the default. */
 export function goalOf(text) {
@@ -43,16 +36,7 @@ class IkFamily extends (globalThis.HTMLElement ?? class {}) {
     this.text = make('p');
     this.text.setAttribute('aria-live', 'polite');
     this.append(this.canvas, make('div', {}, label), this.text);
-    loadModel(MODEL, undefined, { packed: true })
-      .then(({ solver }) => {
-        this.solver = solver;
-        this.draw();
-        this.dataset.state = 'ready';
-      })
-      .catch((err) => {
-        this.dataset.state = 'error';
-        this.text.textContent = `The figure could not load: ${err?.message ?? err}`;
-      });
+    loadFigure(this, MODEL);
   }
 
   draw() {

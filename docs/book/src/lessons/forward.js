@@ -2,17 +2,10 @@
 // `solver.pose`) turns them into the joint points and the hand, which the canvas draws and the
 // text reads out. Nothing of the arm's geometry is computed here: every point comes from wasm.
 // It loads the element's wasm and a model file only for the arm's link lengths and `pose`.
-import { loadModel } from '../ldl-ik/ik/models.js';
-import { drawArms } from './canvas.js';
+import { drawArms, loadFigure, make } from './canvas.js';
 
 const MODEL = new URL('../ldl-ik/models/ours/p.safetensors', import.meta.url).href;
 const NONE = new Float32Array();
-
-const make = (tag, props = {}, ...children) => {
-  const e = Object.assign(document.createElement(tag), props);
-  e.append(...children);
-  return e;
-};
 
 class IkForward extends (globalThis.HTMLElement ?? class {}) {
   connectedCallback() {
@@ -36,16 +29,7 @@ class IkForward extends (globalThis.HTMLElement ?? class {}) {
     this.text = make('p', { className: 'hand' });
     this.text.setAttribute('aria-live', 'polite');
     this.append(this.canvas, ...this.sliders.map((s) => make('div', {}, s.label)), this.text);
-    loadModel(MODEL, undefined, { packed: true })
-      .then(({ solver }) => {
-        this.solver = solver;
-        this.draw();
-        this.dataset.state = 'ready';
-      })
-      .catch((err) => {
-        this.dataset.state = 'error';
-        this.text.textContent = `The figure could not load: ${err?.message ?? err}`;
-      });
+    loadFigure(this, MODEL);
   }
 
   /** The angles of the sliders (radians, each relative to the link before). */
