@@ -50,8 +50,8 @@ pub use error::{Error, Result};
 pub use geometry::{Arm, Circle, CollisionModel, Obstacle};
 pub use network::{Architecture, BaseAngle, Integrity, Kernel, Mlp, Model, ModelMeta, Precision};
 pub use solve::{
-    nearest_pose, refine, sample_path, solve_drag, solve_near, solve_path, Iterate, PathStep, Pick,
-    RefineOptions, Refined, Solution, Solver, Start, JUMP_RAD, REACH_M, SWING_RAD,
+    nearest_pose, refine, sample_path, solve_drag, solve_each, solve_near, solve_path, Iterate,
+    PathStep, Pick, RefineOptions, Refined, Solution, Solver, Start, JUMP_RAD, REACH_M, SWING_RAD,
 };
 pub use task::{
     encode, Constraint, Constraints, Instance, Outcome, Problem, Split, Summary, Task, TaskId,

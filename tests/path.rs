@@ -207,17 +207,6 @@ fn solving_near_a_pose_stays_on_its_branch() {
     }
 }
 
-/// Why a drag can flip with any choice made frame by frame: a branch can end. The page's
-/// 60-step circle drag on `p-jl-4d` (`tests/browser/demo.test.mjs`: centre (0.9, 0.9), radius
-/// 1 m, its obstacles, the last one moved by the test before) flipped at step 23 twice:
-/// - refined, with a `p-jl-4d` model trained longer (docs/training, "Every head a solver"),
-///   started on a branch where joint 3 rides its limit while p2 nears obstacle 2;
-/// - the network alone with today's model, started on the same branch, where the base joint
-///   reaches its limit.
-///
-/// These are each drag's poses at steps 21 and 22: from step 21 the branch goes on, from step
-/// 22 no feasible pose of the arm ([`nearest_pose`], the witness the page's row quotes) is
-/// within a jump, so no choice made frame by frame could have avoided the flip.
 /// Step `k` of the browser test's 60-step circle drag on `p-jl-4d`, with its first obstacle
 /// where that test had `moved` it.
 fn drag_circle(task: &ldl_ik::Task, k: usize, moved: (f32, f32)) -> ldl_ik::Problem {
@@ -233,6 +222,17 @@ fn drag_circle(task: &ldl_ik::Task, k: usize, moved: (f32, f32)) -> ldl_ik::Prob
         .unwrap()
 }
 
+/// Why a drag can flip with any choice made frame by frame: a branch can end. The page's
+/// 60-step circle drag on `p-jl-4d` (`tests/browser/demo.test.mjs`: centre (0.9, 0.9), radius
+/// 1 m, its obstacles, the last one moved by the test before) flipped at step 23 twice:
+/// - refined, with a `p-jl-4d` model trained longer (docs/training, "Every head a solver"),
+///   started on a branch where joint 3 rides its limit while p2 nears obstacle 2;
+/// - the network alone with today's model, started on the same branch, where the base joint
+///   reaches its limit.
+///
+/// These are each drag's poses at steps 21 and 22: from step 21 the branch goes on, from step
+/// 22 no feasible pose of the arm ([`nearest_pose`], the witness the page's row quotes) is
+/// within a jump, so no choice made frame by frame could have avoided the flip.
 #[test]
 fn a_branch_can_end_where_a_drag_must_flip() {
     let task = TaskId::PJl4d.task();
@@ -284,11 +284,6 @@ fn a_branch_can_end_where_a_drag_must_flip() {
     );
 }
 
-/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
-/// rides a joint limit, where a refined path went into a dead end that tracking from the
-/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
-/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
-/// 5146 (solved again over refined candidates with the poses at the joint limits).
 /// The page's circle drag through the branch end above, the arm swinging to the other branch
 /// ([`solve_drag`]) where [`solve_near`] would jump: no step above [`SWING_RAD`] while it swings,
 /// every swing free of violations, and the hand back on the goal once it arrives.
@@ -346,6 +341,69 @@ fn a_drag_swings_where_its_branch_ends() {
     }
 }
 
+/// Drags as a hand makes them, on the page's circle with its obstacles: each from a random pose
+/// settled on the first goal, then round the circle with a few millimetres of jitter and one to
+/// three frames a step. No frame moves a joint more than a jump ([`JUMP_RAD`]): where the answer
+/// is further, the arm swings there ([`solve_drag`]), stepping round violations where it can.
+#[test]
+fn random_drags_never_jump() {
+    let solver = ours(TaskId::PJl4d);
+    let task = solver.task();
+    let refined = RefineOptions::default();
+    let mut seed = 7u64;
+    let mut rnd = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 40) as f32 / (1u64 << 24) as f32
+    };
+    for moved in [(-0.356, -1.706), (1.36, -1.35)] {
+        for refine in [None, Some(&refined)] {
+            let (mut frames, mut largest, mut stepped_in) = (0, 0.0f32, 0);
+            for _ in 0..100 {
+                let first = drag_circle(task, 0, moved);
+                let mut pose: [f32; DOF] = std::array::from_fn(|_| (rnd() - 0.5) * 4.0);
+                let mut swinging = false;
+                for _ in 0..60 {
+                    let (s, to_go) = solve_drag(&solver, &first, &pose, swinging, refine).unwrap();
+                    (pose, swinging) = (s.theta, to_go.is_some());
+                }
+                let jitter = 0.004 * rnd();
+                for k in 0..=60 {
+                    let mut problem = drag_circle(task, k, moved);
+                    problem.goal += jitter * glam::Vec2::new(rnd() - 0.5, rnd() - 0.5);
+                    for _ in 0..1 + (rnd() * 3.0) as usize {
+                        let was = solver.solution(pose, &problem, 0).outcome.violations.none();
+                        let (s, to_go) =
+                            solve_drag(&solver, &problem, &pose, swinging, refine).unwrap();
+                        let change = joint_change(&pose, &s.theta);
+                        largest = largest.max(change);
+                        assert!(
+                            change <= JUMP_RAD + 1e-5,
+                            "moved {moved:?}, refine {}: step {k} jumped {change} rad from {pose:?}",
+                            refine.is_some()
+                        );
+                        if to_go.is_some() && was && !s.outcome.violations.none() {
+                            stepped_in += 1;
+                        }
+                        (pose, swinging) = (s.theta, to_go.is_some());
+                        frames += 1;
+                    }
+                }
+            }
+            report!(
+                "random drags (obstacle at {moved:?}, refine {}): 100 drags, {frames} frames, largest frame {largest:.3} rad, {stepped_in} swing frames stepping into a violation",
+                refine.is_some()
+            );
+        }
+    }
+}
+
+/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
+/// rides a joint limit, where a refined path went into a dead end that tracking from the
+/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
+/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
+/// 5146 (solved again over refined candidates with the poses at the joint limits).
 #[test]
 fn paths_that_ride_a_joint_limit_leave_no_jump() {
     for (id, seed, again) in [

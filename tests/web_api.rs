@@ -864,3 +864,112 @@ fn a_path_counts_its_own_jumps() {
     );
     assert_eq!(path.jumps(), counted);
 }
+
+/// A model of the committed files by its path (`www/models/<origin>/<task>.safetensors`).
+fn committed_model(path: &str) -> Solver {
+    let m = MODELS
+        .iter()
+        .find(|m| m.path == path)
+        .expect("a committed model");
+    load(m.bytes, None).unwrap()
+}
+
+/// Lesson 4's curves: the paper's bent line (a reward on the safe side) and our hinge with its
+/// margin, each the core's penalty of the rule; `"model"` is the recipe the file records.
+#[test]
+fn a_rule_s_penalty_is_plotted_as_the_recipe_trains_it() {
+    let ours = committed_model("www/models/ours/p-jl.safetensors");
+    let paper = committed_model("www/models/paper-recipe/p-jl.safetensors");
+    let task = TaskId::PJl.task();
+    let v = [-0.1, -0.02, 0.0, 0.1];
+    let bent = ours.penalty_curve("paper", 1, &v).unwrap();
+    let s = task.joint_slopes;
+    assert_eq!(bent, v.map(|x| s.apply(x)).to_vec());
+    assert!(
+        bent[0] < 0.0,
+        "the paper's line rewards the safe side: {bent:?}"
+    );
+    let hinge = ours.penalty_curve("ours", 1, &v).unwrap();
+    let margin = 0.02f32;
+    assert_eq!(hinge, v.map(|x| (x + margin).max(0.0)).to_vec());
+    assert_eq!(hinge[0], 0.0, "no reward for keeping clear");
+    assert!(
+        hinge[2] > 0.0,
+        "the hinge pushes already at the limit, by its margin"
+    );
+    for (model, recipe) in [(&ours, "ours"), (&paper, "paper")] {
+        assert_eq!(
+            model.penalty_curve("model", 2, &v).unwrap(),
+            model.penalty_curve(recipe, 2, &v).unwrap()
+        );
+    }
+    fails_with(
+        "the position term",
+        ours.penalty_curve("ours", 0, &v),
+        "rules are 1 to 3",
+    );
+    fails_with(
+        "no such rule",
+        ours.penalty_curve("ours", 4, &v),
+        "rules are 1 to 3",
+    );
+    fails_with("a bad recipe", ours.penalty_curve("mine", 1, &v), "mine");
+    fails_with(
+        "NaN",
+        ours.penalty_curve("ours", 1, &[f32::NAN]),
+        "violation amount",
+    );
+}
+
+/// The point lesson 4 puts on the curve: a pose's violation amounts, the core's.
+#[test]
+fn a_pose_s_violation_amounts_are_the_core_s() {
+    let s = solver(TaskId::PJl);
+    let max = s.joint_limit().unwrap();
+    let v = s
+        .violation_amounts(1.0, 1.0, &[], &[0.5, max + 0.25, -0.3])
+        .unwrap();
+    assert_eq!(v.len(), Constraints::of(&TaskId::PJl.task()).len());
+    assert!((v[1] - (0.5 - max)).abs() < 1e-6, "{v:?}");
+    assert!((v[2] - 0.25).abs() < 1e-6, "{v:?}");
+    assert!((v[3] - (0.3 - max)).abs() < 1e-6, "{v:?}");
+    fails_with(
+        "two angles",
+        s.violation_amounts(1.0, 1.0, &[], &[0.5, 0.1]),
+        "pose angles",
+    );
+}
+
+/// Lesson 8's path (the page's circle, www/ik/path.js, on p-jl), solved goal by goal and as
+/// a path: each waypoint alone switches branch (jumps), the path as one does not.
+#[test]
+fn goal_by_goal_the_lesson_s_circle_jumps_as_a_path_it_does_not() {
+    let s = solver(TaskId::PJl);
+    let n = 121;
+    let goals: Vec<f32> = (0..n)
+        .flat_map(|k| {
+            let a = std::f32::consts::TAU * k as f32 / (n - 1) as f32;
+            [1.5 + 0.8 * a.cos(), 1.0 + 0.8 * a.sin()]
+        })
+        .collect();
+    for refine in [false, true] {
+        let each = s.solve_each(&goals, &[], refine).unwrap();
+        let path = s.solve_path(&goals, &[], refine).unwrap();
+        let counted = each.change().iter().filter(|&&c| c > jump_rad()).count();
+        assert!(
+            each.jumps() > 0 && each.jumps() == counted,
+            "refine {refine}: {counted}"
+        );
+        assert_eq!(path.jumps(), 0, "refine {refine}");
+        assert!(each.unavoidable().iter().all(|&u| u == 0));
+        // Each waypoint's own answer is the solver's answer there.
+        let one = s.solve(goals[2], goals[3], &[]).unwrap();
+        assert!(refine || each.theta()[3..6] == one.theta()[..]);
+    }
+    fails_with(
+        "odd goals",
+        s.solve_each(&[1.0, 1.0, 2.0], &[], false),
+        "path goals",
+    );
+    fails_with("no goals", s.solve_each(&[], &[], false), "path goals");
+}

@@ -13,5 +13,10 @@ command -v node >/dev/null || { echo "js unit tests: node is missing (scripts/se
 mkdir -p target
 cargo build --release -p trainer --quiet  # the build 10-train-tiny.sh uses, done once
 target/release/trainer tasks --json > target/tasks.json
+# The page's task module is generated from the core; a stale copy fails here.
+if ! target/release/trainer tasks --js | diff -u www/ik/tasks.js - ; then
+  echo "error: www/ik/tasks.js is not the core's: run \`target/release/trainer tasks --js > www/ik/tasks.js\`" >&2
+  exit 1
+fi
 node --test tests/js/
 node scripts/doc-facts.mjs

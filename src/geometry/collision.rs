@@ -77,7 +77,7 @@ impl FromStr for CollisionModel {
 const SKIP_MARGIN: f32 = 1e-3;
 
 /// The three links' bounding circles (centre, radius: half the link plus the link radius), a
-/// cheap exact prefilter for scenes of many circles (the shelf's 21, see [`crate::Scene`]).
+/// cheap exact prefilter for scenes of many circles (the shelf's 21, see [`crate::task::Scene`]).
 ///
 /// Every point of a link's capsule lies within its bounding circle, so a circle that the
 /// bounding circle clears by more than [`SKIP_MARGIN`] is cleared by the capsule too: leaving

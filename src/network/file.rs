@@ -4,27 +4,18 @@ use std::collections::HashMap;
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::VarBuilder;
-use safetensors::tensor::{Dtype, SafeTensors, View};
-use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
+use safetensors::tensor::{SafeTensors, View};
 
 use crate::error::{Error, Result};
-use crate::geometry::Circle;
-use crate::geometry::CollisionModel;
-use crate::geometry::{Arm, Chain};
 use crate::network::{Architecture, BaseAngle, Mlp};
 use crate::task::Constraints;
-use crate::task::Summary;
 use crate::task::INPUT_DIM;
 use crate::task::{Task, TaskId};
 
-/// Metadata key under which our files keep their [`ModelMeta`] as JSON.
-pub const META_KEY: &str = "ldl_ik";
-/// Format tag of the current metadata: `ldl-ik/2` files carry a checksum under
-/// [`CHECKSUM_KEY`] and fail to load without a matching one.
-pub const FORMAT: &str = "ldl-ik/2";
-/// The format before checksums: still loads, as [`Integrity::Unchecked`].
-pub const LEGACY_FORMAT: &str = "ldl-ik/1";
+use super::digest::{content_digest, digest_entries, Integrity};
+use super::meta::{parse_meta, ModelMeta, ENCODING, FORMAT, LEGACY_FORMAT, META_KEY};
+use super::precision::{EncodedView, Precision};
+
 /// Metadata key of the SHA-256 (hex) over our metadata and every tensor (name, dtype, shape,
 /// bytes); see [`Integrity`].
 pub const CHECKSUM_KEY: &str = "ldl_ik_sha256";
@@ -39,179 +30,6 @@ pub const MAX_HEADER_BYTES: usize = 64 << 10;
 pub const MAX_TENSORS: usize = 64;
 /// Name of the final-multipliers tensor.
 pub const MULTIPLIERS: &str = "multipliers";
-/// Name of the encoding every model reads.
-pub const ENCODING: &str = "ldl20: gx,gy,jl_min,jl_max,(x,y,r,pad)x4";
-
-/// Everything a model file says about itself, so nothing needs a side file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ModelMeta {
-    /// Always [`FORMAT`].
-    pub format: String,
-    /// The task it was trained for.
-    pub task: TaskId,
-    /// The network's shape (checked against the tensors).
-    pub architecture: Architecture,
-    /// The input encoding (always [`ENCODING`]).
-    pub encoding: String,
-    /// The arm it was trained on.
-    pub arm: Arm,
-    /// The chain it was trained on: its links and joint limits. A file without one (every file
-    /// written before chains were recorded) is the paper's arm, [`Chain::paper`] at
-    /// `joint_limit` (π where the task enforces none).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub chain: Option<Chain>,
-    /// θmax (radians) if the task enforces limits.
-    pub joint_limit: Option<f32>,
-    /// The task's static obstacles.
-    pub static_obstacles: Vec<Circle>,
-    /// Which parts of the arm it was trained to keep out of the obstacles (`"joints"`, the
-    /// paper's check, when absent).
-    #[serde(default)]
-    pub collision: CollisionModel,
-    /// Capsule radius of the links (metres) under the whole-arm model (0 when absent).
-    #[serde(default)]
-    pub link_radius: f32,
-    /// The final Lagrange multipliers, in constraint order.
-    pub multipliers: Vec<f32>,
-    /// Where it came from: `ours`, `paper-recipe`, or `paper-checkpoint`.
-    pub origin: String,
-    /// Training settings, as the trainer recorded them.
-    #[serde(default)]
-    pub training: serde_json::Value,
-    /// The run seed, if trained here.
-    #[serde(default)]
-    pub seed: Option<u64>,
-    /// Metrics recorded at the end of training on fresh instances, if any.
-    #[serde(default)]
-    pub metrics: Option<Summary>,
-}
-
-impl ModelMeta {
-    /// Metadata for a model of `task` with the task's own geometry.
-    pub fn for_task(task: &Task, architecture: Architecture, origin: &str) -> Self {
-        Self {
-            format: FORMAT.to_owned(),
-            task: task.id,
-            architecture,
-            encoding: ENCODING.to_owned(),
-            arm: Arm::default(),
-            chain: Some(task.chain.clone()),
-            joint_limit: task.joint_limit(),
-            static_obstacles: task.static_obstacles.clone(),
-            collision: task.collision,
-            link_radius: task.link_radius,
-            multipliers: Vec::new(),
-            origin: origin.to_owned(),
-            training: serde_json::Value::Null,
-            seed: None,
-            metrics: None,
-        }
-    }
-
-    /// The chain the model was trained on: the recorded one, or the paper's arm.
-    pub fn chain(&self) -> Chain {
-        self.chain
-            .clone()
-            .unwrap_or_else(|| Chain::paper(self.joint_limit.unwrap_or(std::f32::consts::PI)))
-    }
-
-    fn check(&self, task: &Task) -> Result<()> {
-        let bad = |reason: String| Err(Error::BadMetadata { reason });
-        if self.format != FORMAT && self.format != LEGACY_FORMAT {
-            return bad(format!(
-                "format {:?}, expected {FORMAT:?} (or {LEGACY_FORMAT:?})",
-                self.format
-            ));
-        }
-        if self.encoding != ENCODING {
-            return bad(format!(
-                "encoding {:?}, expected {ENCODING:?}",
-                self.encoding
-            ));
-        }
-        // The task's fixed scene (the shelf) is named by the task and not repeated here: it
-        // would take the shelf model past the page's 300 KB budget per file.
-        if self.joint_limit != task.joint_limit() || self.static_obstacles != task.static_obstacles
-        {
-            return bad(format!(
-                "joint limit or static obstacles differ from task {}",
-                task.id
-            ));
-        }
-        let chain = self.chain();
-        if chain != task.chain {
-            return bad(format!(
-                "chain {:?} differs from task {}'s {:?}",
-                chain, task.id, task.chain
-            ));
-        }
-        if self.collision != task.collision {
-            return bad(format!(
-                "collision model {}, task {} uses {}",
-                self.collision, task.id, task.collision
-            ));
-        }
-        let constraints = Constraints::of(task).len();
-        if !self.multipliers.is_empty() && self.multipliers.len() != constraints {
-            return bad(format!(
-                "{} multipliers, task {} has {constraints} constraints",
-                self.multipliers.len(),
-                task.id,
-            ));
-        }
-        if self
-            .arm
-            .lengths
-            .iter()
-            .any(|l| !(l.is_finite() && *l > 0.0))
-        {
-            return bad(format!(
-                "arm lengths {:?} must be finite and positive",
-                self.arm.lengths
-            ));
-        }
-        // Every task is posed for the same arm; a model trained on another would be scored
-        // (and drawn) with the wrong kinematics.
-        let task_arm = Arm::default();
-        if self.arm != task_arm {
-            return bad(format!(
-                "arm lengths {:?} differ from task {}'s {:?}",
-                self.arm.lengths, task.id, task_arm.lengths
-            ));
-        }
-        if let Some((i, m)) = self
-            .multipliers
-            .iter()
-            .enumerate()
-            .find(|(_, m)| !(m.is_finite() && **m >= 0.0))
-        {
-            return bad(format!(
-                "multiplier {i} is {m}; multipliers must be finite and non-negative"
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// Whether a loaded file's content was checked against a recorded checksum.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Integrity {
-    /// The file records a SHA-256 under [`CHECKSUM_KEY`] and its content matches it.
-    Verified,
-    /// The file records none (the paper's checkpoints, `ldl-ik/1` files): its structure and
-    /// values were checked, but a changed weight would go unnoticed.
-    Unchecked,
-}
-
-impl Integrity {
-    /// `verified` or `unchecked`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Integrity::Verified => "verified",
-            Integrity::Unchecked => "unchecked",
-        }
-    }
-}
 
 /// A validated model: its metadata and its network.
 #[derive(Clone, Debug)]
@@ -580,67 +398,6 @@ fn check_foreign_metadata(
     Ok(())
 }
 
-fn digest_entries<'a>(
-    views: &'a [(String, safetensors::tensor::TensorView<'a>)],
-) -> Vec<(&'a str, Dtype, &'a [usize], &'a [u8])> {
-    views
-        .iter()
-        .map(|(n, v)| (n.as_str(), v.dtype(), v.shape(), v.data()))
-        .collect()
-}
-
-/// The checksum of a model file: [`field_digest`] over our metadata text and every tensor in
-/// name order (name, dtype, dimensions, bytes).
-fn content_digest(meta: Option<&str>, mut tensors: Vec<(&str, Dtype, &[usize], &[u8])>) -> String {
-    tensors.sort_by(|a, b| a.0.cmp(b.0));
-    let dtypes: Vec<String> = tensors.iter().map(|t| format!("{:?}", t.1)).collect();
-    let dims: Vec<Vec<u8>> = tensors.iter().map(|t| dims_bytes(t.2)).collect();
-    let mut fields: Vec<&[u8]> = vec![b"ldl-ik content v1", meta.unwrap_or("").as_bytes()];
-    for (k, (name, _, _, data)) in tensors.iter().enumerate() {
-        fields.extend([name.as_bytes(), dtypes[k].as_bytes(), &dims[k], data]);
-    }
-    field_digest(&fields)
-}
-
-/// A shape as the bytes a digest covers: each dimension as a little-endian u64.
-pub fn dims_bytes(shape: &[usize]) -> Vec<u8> {
-    shape
-        .iter()
-        .flat_map(|&d| (d as u64).to_le_bytes())
-        .collect()
-}
-
-/// SHA-256 (lower-case hex) over `fields`, each prefixed by its length, so no two field lists
-/// share a digest by concatenation. Model files and the trainer's checkpoints use it.
-pub fn field_digest(fields: &[&[u8]]) -> String {
-    let mut h = Sha256::new();
-    for f in fields {
-        h.update((f.len() as u64).to_le_bytes());
-        h.update(f);
-    }
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// Parses our metadata, with a typed error for an unknown collision model.
-fn parse_meta(json: &str) -> Result<ModelMeta> {
-    let bad = |e: serde_json::Error| Error::BadMetadata {
-        reason: format!("{META_KEY}: {e}"),
-    };
-    let value: serde_json::Value = serde_json::from_str(json).map_err(bad)?;
-    match value.get("collision") {
-        None => {}
-        Some(serde_json::Value::String(name)) => {
-            name.parse::<CollisionModel>()?;
-        }
-        Some(other) => {
-            return Err(Error::UnknownCollisionModel {
-                found: other.to_string(),
-            })
-        }
-    }
-    serde_json::from_value(value).map_err(bad)
-}
-
 fn expect_shape(tensor: &str, found: Vec<usize>, expected: &[usize]) -> Result<()> {
     if found != expected {
         return Err(Error::ShapeMismatch {
@@ -690,88 +447,4 @@ fn infer_architecture(tensors: &Tensors) -> Result<Architecture> {
         // Not in the tensors: an `ldl-ik` file's metadata names it (see `Model::from_bytes`).
         base_angle: BaseAngle::Absolute,
     })
-}
-
-/// How a model file stores its values: F32 (the trained models) or F16 (the replay's weight
-/// snapshots, half the size; loaded back as f32).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Precision {
-    /// IEEE single precision, little-endian.
-    F32,
-    /// IEEE half precision, little-endian.
-    F16,
-}
-
-impl Precision {
-    fn of(dtype: Dtype) -> Option<Self> {
-        match dtype {
-            Dtype::F32 => Some(Self::F32),
-            Dtype::F16 => Some(Self::F16),
-            _ => None,
-        }
-    }
-
-    fn dtype(self) -> Dtype {
-        match self {
-            Self::F32 => Dtype::F32,
-            Self::F16 => Dtype::F16,
-        }
-    }
-
-    /// The values of little-endian `bytes` (a trailing partial value is ignored; safetensors
-    /// has checked the length against the shape).
-    fn decode(self, bytes: &[u8]) -> Vec<f32> {
-        match self {
-            Self::F32 => bytes
-                .chunks_exact(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                .collect(),
-            Self::F16 => bytes
-                .chunks_exact(2)
-                .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
-                .collect(),
-        }
-    }
-
-    fn encode(self, values: &[f32]) -> Vec<u8> {
-        match self {
-            Self::F32 => values.iter().flat_map(|v| v.to_le_bytes()).collect(),
-            Self::F16 => values
-                .iter()
-                .flat_map(|v| half::f16::from_f32(*v).to_le_bytes())
-                .collect(),
-        }
-    }
-}
-
-/// A little-endian tensor for `safetensors::serialize`.
-struct EncodedView {
-    precision: Precision,
-    shape: Vec<usize>,
-    bytes: Vec<u8>,
-}
-
-impl EncodedView {
-    fn new(precision: Precision, shape: Vec<usize>, values: &[f32]) -> Self {
-        Self {
-            precision,
-            shape,
-            bytes: precision.encode(values),
-        }
-    }
-}
-
-impl View for EncodedView {
-    fn dtype(&self) -> Dtype {
-        self.precision.dtype()
-    }
-    fn shape(&self) -> &[usize] {
-        &self.shape
-    }
-    fn data(&self) -> std::borrow::Cow<'_, [u8]> {
-        std::borrow::Cow::Borrowed(&self.bytes)
-    }
-    fn data_len(&self) -> usize {
-        self.bytes.len()
-    }
 }

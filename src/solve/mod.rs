@@ -12,7 +12,7 @@ pub(crate) use aim::{better, reaim};
 pub use cost::REACH_M;
 pub(crate) use cost::{node_cost, SCORE_WEIGHT};
 pub use path::{
-    nearest_pose, sample_path, solve_drag, solve_near, solve_path, PathStep, JUMP_RAD,
+    nearest_pose, sample_path, solve_drag, solve_each, solve_near, solve_path, PathStep, JUMP_RAD,
     MAX_WAYPOINTS, NEAREST_POSE_STEPS, SWING_RAD,
 };
 pub use refine::{mirrored, refine, Iterate, RefineOptions, Refined, Start, HOME_POSE};

@@ -390,7 +390,7 @@ const LANES: usize = 16;
 /// by lane, on the poses gathered sixteen at a time into one array per coordinate, so the
 /// loops over them vectorise (`pulp` compiles them for the widest SIMD the CPU has). Where
 /// `scored_at` skips a part its bounds clear, this computes its clearance and adds nothing: the
-/// bounds clear it by a margin ([`crate::collision`]), so the clearance is positive there. A
+/// bounds clear it by a margin (`geometry::collision`), so the clearance is positive there. A
 /// task with a scene (the shelf) keeps `scored_at`, whose bounds skip whole runs of circles.
 /// The path solver scores every candidate of every waypoint this way.
 pub(crate) fn scored_many(

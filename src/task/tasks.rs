@@ -123,6 +123,22 @@ impl TaskId {
         }
     }
 
+    /// What the task asks, in a few words, for menus beside [`TaskId::label`] ("4 moving
+    /// obstacles"; the whole-arm tasks say that no link may cross).
+    pub fn summary(self) -> &'static str {
+        match self {
+            TaskId::P => "reach only",
+            TaskId::PJl => "joint limits",
+            TaskId::PJl1s => "1 fixed obstacle",
+            TaskId::PJl4s => "4 fixed obstacles",
+            TaskId::PJl4d => "4 moving obstacles",
+            TaskId::PJl1sArm => "whole arm, 1 fixed obstacle",
+            TaskId::PJl4sArm => "whole arm, 4 fixed obstacles",
+            TaskId::PJl4dArm => "whole arm, 4 moving obstacles",
+            TaskId::PJlShelfArm => "whole arm, a U-shaped shelf",
+        }
+    }
+
     /// The paper's task with the same scene, for ours (`p-jl-4d` for `p-jl-4d-arm`).
     pub fn scene_of(self) -> TaskId {
         match self {

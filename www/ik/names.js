@@ -1,21 +1,25 @@
 // The names a page may choose among, and the fixed sizes of the drawn workspace. A URL parameter or
 // attribute selects one of these by id; nothing else picks a task, a model folder or a file.
 
+import { CORE_TASKS } from './tasks.js';
+
 const WHOLE_ARM_ORIGINS = ['ours', 'compact'];
 
-export const TASKS = [
-  { id: 'p', label: 'P — reach only' },
-  { id: 'p-jl', label: 'P + JL — joint limits' },
-  { id: 'p-jl-1s', label: 'P + JL + 1S — 1 fixed obstacle' },
-  { id: 'p-jl-4s', label: 'P + JL + 4S — 4 fixed obstacles' },
-  { id: 'p-jl-4d', label: 'P + JL + 4D — 4 moving obstacles' },
-  // Whole arm: no link may cross an obstacle (the paper checks only the joints and the hand).
-  // Only our recipes were trained for these, so only `ours` and `compact` are offered.
-  { id: 'p-jl-1s-arm', label: 'P + JL + 1S, whole arm — no link through the obstacle', origins: WHOLE_ARM_ORIGINS },
-  { id: 'p-jl-4s-arm', label: 'P + JL + 4S, whole arm — 4 fixed obstacles', origins: WHOLE_ARM_ORIGINS },
-  { id: 'p-jl-4d-arm', label: 'P + JL + 4D, whole arm — 4 moving obstacles', origins: WHOLE_ARM_ORIGINS },
-  { id: 'p-jl-shelf-arm', label: 'P + JL + shelf, whole arm — a U-shaped shelf', origins: WHOLE_ARM_ORIGINS },
-];
+/**
+ * The tasks, as the core lists them (tasks.js is generated from it): id and menu label
+ * (the paper's label and what the task asks). Only our recipes were trained for the whole-arm
+ * tasks (no link may cross an obstacle; the paper checks only the joints and the hand), so only
+ * `ours` and `compact` are offered there.
+ */
+export const TASKS = Object.freeze(
+  CORE_TASKS.map((t) =>
+    Object.freeze({
+      id: t.id,
+      label: `${t.label} — ${t.summary}`,
+      ...(t.collision === 'arm' ? { origins: WHOLE_ARM_ORIGINS } : {}),
+    }),
+  ),
+);
 
 /** Model folders under `models/`; `optional` ones are offered only when asked for (`origins`). */
 export const ORIGINS = [

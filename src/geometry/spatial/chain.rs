@@ -162,7 +162,7 @@ impl SpatialChain {
     }
 
     /// The position Jacobian of the tip origin: one column per joint (3 × dof), column `i`
-    /// being d(tip position)/d(theta[i]) in metres per radian, in the base frame.
+    /// being d(tip position)/d(theta\[i\]) in metres per radian, in the base frame.
     pub fn jacobian(&self, theta: &[f64]) -> Result<Vec<DVec3>> {
         let segments = self.segment_poses(theta)?;
         let tip = &self.links[self.links.len() - 1];
