@@ -61,7 +61,7 @@ const simd = {};
 // Every target ran tests/forward_bench.rs, so every log has the same lines.
 const envs = ["native", "node", "chromium", "firefox", "webkit"];
 for (const env of envs) {
-  results[env] = { candle: {}, kernel: {}, compact: {} };
+  results[env] = { candle: {}, kernel: {}, kernel2: {}, compact: {} };
   for (const line of fs.readFileSync(path.join(out, `${env}.log`), "utf8").split("\n")) {
     // Natively the test runner may print "test … ... " before the first line on the same line.
     const m = line.match(/\b(BENCH|PEAK|SIMD|MACS) .*/);
@@ -110,6 +110,18 @@ for (const env of ["native", "chromium"]) {
   const b1 = k[1].median, b512 = k[512].median / 512;
   console.log(`| ${label[env]} batch 1 ≤ ${targets[env][1]} µs/call | ${fmt(b1)} µs | ${b1 <= targets[env][1] ? "yes" : "no"} |`);
   console.log(`| ${label[env]} batch 512 ≤ ${targets[env][512]} µs/ex | ${fmt(b512)} µs | ${b512 <= targets[env][512] ? "yes" : "no"} |`);
+}
+// Natively, two threads against one in this run (issue 41: at batch 512 ≥ 1.7× and ≤ 0.5 µs/ex).
+{
+  const one = results.native.kernel, two = results.native.kernel2;
+  if (!two[512]) throw new Error("missing result: native kernel2 batch 512");
+  console.log("\n| native kernel, two threads | µs/call median (p25–p75) | µs/ex | × one thread | target |");
+  console.log("|---|---:|---:|---:|---|");
+  for (const b of [64, 512]) {
+    const speedup = one[b].median / two[b].median, perEx = two[b].median / b;
+    const target = b === 512 ? `≥ 1.7× and ≤ 0.5 µs/ex: ${speedup >= 1.7 && perEx <= 0.5 ? "met" : "not met"}` : "–";
+    console.log(`| batch ${b} | ${fmt(two[b].median)} (${fmt(two[b].lo)}–${fmt(two[b].hi)}) | ${fmt(perEx)} | ${speedup.toFixed(2)}× | ${target} |`);
+  }
 }
 console.log(`\nMultiply-adds per example: ${MACS} (8 × 100 network, one head). % of peak = achieved ` +
   "multiply-adds/s ÷ the measured single-thread peak of a tight loop of independent vector " +

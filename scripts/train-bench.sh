@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Training throughput, native against wasm (Node), same network, batch and recipe
-# (tests/train_bench.rs: the page's 4 × 64, 4 heads, batch 256), one thread; prints both and
-# the ratio (the issue's target: wasm ≥ 1/2 of native).
+# (tests/train_bench.rs: the page's 4 × 64, 4 heads, batch 256), one thread, on both engines
+# (candle's autograd, the packed kernel); prints every rate and the ratios, among them the
+# issue's target: the page's engine in wasm (the kernel) ≥ 1.0 × native candle.
 #
 #   scripts/train-bench.sh            # 10 s per task and target
 #   scripts/train-bench.sh --quick    # every path briefly
@@ -17,9 +18,15 @@ cargo test --release --test train_bench -- --include-ignored --nocapture --exact
 cargo test --release --target wasm32-unknown-unknown --test train_bench -- --include-ignored --nocapture --exact "$test" >"$out/wasm.log" 2>&1 ||
   { cat "$out/wasm.log" >&2; exit 1; }
 grep -h "^BENCH train" "$out/native.log" "$out/wasm.log"
+rate() { grep -h "^BENCH $1 $2 $3 " "$out/$2.log" | awk '{print $5}'; }
 for task in p-jl p-jl-4d; do
-  n=$(grep -h "^BENCH train native $task " "$out/native.log" | awk '{print $5}')
-  w=$(grep -h "^BENCH train wasm $task " "$out/wasm.log" | awk '{print $5}')
-  [ -n "$n" ] && [ -n "$w" ] || { echo "train-bench: missing BENCH lines for $task" >&2; exit 1; }
-  awk -v t="$task" -v n="$n" -v w="$w" 'BEGIN { printf "RATIO train %s wasm/native %.2f (target >= 0.50)\n", t, w / n }'
+  nc=$(rate train native "$task"); nk=$(rate train-kernel native "$task")
+  wc=$(rate train wasm "$task"); wk=$(rate train-kernel wasm "$task")
+  [ -n "$nc" ] && [ -n "$nk" ] && [ -n "$wc" ] && [ -n "$wk" ] ||
+    { echo "train-bench: missing BENCH lines for $task" >&2; exit 1; }
+  awk -v t="$task" -v nc="$nc" -v nk="$nk" -v wc="$wc" -v wk="$wk" 'BEGIN {
+    printf "RATIO train %s wasm-kernel/native-candle %.2f (target >= 1.00)\n", t, wk / nc
+    printf "RATIO train %s wasm-kernel/wasm-candle %.2f, native-kernel/native-candle %.2f\n", t, wk / wc, nk / nc
+    printf "RATIO train %s wasm/native candle %.2f, kernel %.2f\n", t, wc / nc, wk / nk
+  }'
 done

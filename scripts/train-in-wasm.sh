@@ -5,6 +5,7 @@
 #
 #   scripts/train-in-wasm.sh                 # both targets (~5 minutes)
 #   scripts/train-in-wasm.sh p-jl 90         # one task and budget
+#   scripts/train-in-wasm.sh p-jl 10,60      # the page's defaults, scored at each time
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export RAYON_NUM_THREADS=1
@@ -20,6 +21,10 @@ for run in "${runs[@]}"; do
   read -r task secs <<<"$run"
   file="$out/$task.safetensors"
   node scripts/train-in-wasm.mjs "$out/pkg" "$task" "$secs" "$file"
-  echo "eval ($task, trainer eval --model $file --task $task --instances 4000 --seed 15):"
-  target/release/trainer eval --model "$file" --task "$task" --instances 4000 --seed 15
+  files=("$file")
+  [[ $secs == *,* ]] && { IFS=, read -ra marks <<<"$secs"; files=(); for s in "${marks[@]}"; do files+=("$out/$task-${s}s.safetensors"); done; }
+  for f in "${files[@]}"; do
+    echo "eval ($task, trainer eval --model $f --task $task --instances 4000 --seed 15):"
+    target/release/trainer eval --model "$f" --task "$task" --instances 4000 --seed 15
+  done
 done

@@ -1,6 +1,7 @@
 //! The forward pass natively and in wasm (release, simd128; Node and the browser engines of
 //! `scripts/engines.sh`), one harness for every target: candle against the packed kernel at
-//! batch 1, 8, 64 and 512, the compact network, and the measured multiply-add peak.
+//! batch 1, 8, 64 and 512, natively also the kernel on two threads at 64 and 512, the compact
+//! network, and the measured multiply-add peak.
 //!
 //! Benchmarks, not tests: both are `#[ignore]`d so `cargo test` skips them, and
 //! `scripts/bench.sh` runs them with `--include-ignored`. Each result is one `BENCH …` /
@@ -113,6 +114,22 @@ fn run(plan: Plan) {
         });
         console_log!(
             "BENCH kernel {batch} {:.3} {:.3} {:.3} {}",
+            us(m),
+            us(lo),
+            us(hi),
+            plan.samples
+        );
+    }
+    // Natively, the same batches on two threads (`Kernel::forward_threads`), in this run.
+    #[cfg(not(target_arch = "wasm32"))]
+    for batch in [64, 512] {
+        let x = rows(batch);
+        let mut out = vec![0.0; batch * kernel.outputs()];
+        let [m, lo, hi] = measure(plan, || {
+            kernel.forward_threads(black_box(&x), &mut out, 2).unwrap()
+        });
+        console_log!(
+            "BENCH kernel2 {batch} {:.3} {:.3} {:.3} {}",
             us(m),
             us(lo),
             us(hi),

@@ -1,8 +1,9 @@
 //! Training, one test body natively and in wasm (Node and the browser engines,
 //! scripts/check.d/20-wasm-tests.sh): the first 100 steps of the core's run give the losses and
 //! multipliers native code recorded in `tests/fixtures/train.json` (regenerated natively with
-//! `LDL_IK_BLESS=1 cargo test --release --test train`), and the model file of a run loads and
-//! solves. In wasm also the JS-facing `Trainer`: bad settings throw, `modelBytes()` loads.
+//! `LDL_IK_BLESS=1 cargo test --release --test train`), the kernel engine's run follows
+//! candle's, and the model file of a run on either engine loads and solves. In wasm also the
+//! JS-facing `Trainer`: bad settings throw, `modelBytes()` loads.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::{console_log, wasm_bindgen_test as test};
@@ -47,7 +48,15 @@ fn settings(task: TaskId, preset: Preset) -> Settings {
 }
 
 fn run(task: TaskId, preset: Preset) -> (Case, Training) {
+    run_on(task, preset, false)
+}
+
+/// [`run`] on candle's autograd or (`kernel`) on the packed kernel.
+fn run_on(task: TaskId, preset: Preset, kernel: bool) -> (Case, Training) {
     let mut t = Training::new(task, settings(task, preset)).expect("valid settings");
+    if kernel {
+        t = t.on_kernel().expect("a fresh run");
+    }
     let mut losses = Vec::new();
     for _ in 0..100 {
         losses.push(t.step().expect("a finite step").0);
@@ -68,6 +77,23 @@ fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-6)
 }
 
+/// The largest relative differences of `got`'s losses and of its multipliers from `want`'s.
+fn differences(got: &Case, want: &Case) -> (f64, f64) {
+    let loss = got
+        .losses
+        .iter()
+        .zip(&want.losses)
+        .map(|(&a, &b)| relative(a, b))
+        .fold(0.0, f64::max);
+    let lambda = got
+        .multipliers
+        .iter()
+        .zip(&want.multipliers)
+        .map(|(&a, &b)| relative(a as f64, b as f64))
+        .fold(0.0, f64::max);
+    (loss, lambda)
+}
+
 #[test]
 fn the_first_100_steps_give_the_native_losses_and_multipliers() {
     let cases: Vec<Case> = CASES.iter().map(|&(t, p)| run(t, p).0).collect();
@@ -81,18 +107,7 @@ fn the_first_100_steps_give_the_native_losses_and_multipliers() {
     assert_eq!(fixture.len(), cases.len(), "regenerate: LDL_IK_BLESS=1");
     for (got, want) in cases.iter().zip(&fixture) {
         assert_eq!((&got.task, &got.recipe), (&want.task, &want.recipe));
-        let loss = got
-            .losses
-            .iter()
-            .zip(&want.losses)
-            .map(|(&a, &b)| relative(a, b))
-            .fold(0.0, f64::max);
-        let lambda = got
-            .multipliers
-            .iter()
-            .zip(&want.multipliers)
-            .map(|(&a, &b)| relative(a as f64, b as f64))
-            .fold(0.0, f64::max);
+        let (loss, lambda) = differences(got, want);
         console_log!(
             "train {} {}: max relative |diff| of 100 losses {loss:.2e}, of multipliers {lambda:.2e}",
             got.task, got.recipe
@@ -114,9 +129,77 @@ fn the_first_100_steps_give_the_native_losses_and_multipliers() {
     }
 }
 
+/// Largest relative difference allowed between the kernel engine's losses and multipliers and
+/// candle's over [`run`]'s 100 steps (two dual updates), and between their weights in units of
+/// the learning rate (measured natively: 2.1e-7 and 0 relative, 8.6e-4 lr). The weight bound is
+/// `src/train/fast_tests.rs`'s (Adam turns a gradient's rounding into up to a whole lr where
+/// it nearly cancels); a run that steps on other batches, rates or multipliers is off by far
+/// more.
+const ENGINE_TOLERANCE: f64 = 1e-4;
+/// See [`ENGINE_TOLERANCE`].
+const ENGINE_WEIGHT_TOLERANCE: f32 = 0.1;
+
+#[test]
+fn the_kernel_engine_follows_candles_run() {
+    for (task, preset) in CASES {
+        let (want, candle) = run(task, preset);
+        let (got, kernel) = run_on(task, preset, true);
+        assert_eq!((candle.engine(), kernel.engine()), ("candle", "kernel"));
+        let (loss, lambda) = differences(&got, &want);
+        let lr = candle.settings().lr as f32;
+        let (a, b) = (
+            kernel.tensors().expect("tensors"),
+            candle.tensors().expect("tensors"),
+        );
+        let mut weights = 0.0f32;
+        for ((name, x), (other, y)) in a.iter().zip(&b) {
+            assert_eq!(name, other);
+            let (x, y): (Vec<f32>, Vec<f32>) = (
+                x.flatten_all().unwrap().to_vec1().unwrap(),
+                y.flatten_all().unwrap().to_vec1().unwrap(),
+            );
+            for (x, y) in x.iter().zip(&y) {
+                weights = weights.max((x - y).abs() / lr);
+            }
+        }
+        console_log!(
+            "kernel vs candle {task} {}: 100 losses {loss:.2e}, multipliers {lambda:.2e}, \
+             weights {weights:.2e} × lr",
+            got.recipe
+        );
+        assert!(
+            loss <= ENGINE_TOLERANCE,
+            "{task}: losses differ by {loss:e}"
+        );
+        assert!(
+            lambda <= ENGINE_TOLERANCE,
+            "{task}: multipliers differ by {lambda:e}"
+        );
+        assert!(
+            weights <= ENGINE_WEIGHT_TOLERANCE,
+            "{task}: weights differ by {weights:e} × lr"
+        );
+        // The validation sees the kernel's weights, not the initial ones.
+        let (v, w) = (kernel.validate().unwrap(), candle.validate().unwrap());
+        assert!(
+            relative(v.pos_err_cm_mean, w.pos_err_cm_mean) <= 1e-2,
+            "{task}"
+        );
+    }
+}
+
 #[test]
 fn a_runs_model_file_is_sealed_and_solves() {
-    let (_, t) = run(TaskId::PJl, Preset::Ours);
+    a_model_file_is_sealed_and_solves(false);
+}
+
+#[test]
+fn a_kernel_runs_model_file_is_sealed_and_solves() {
+    a_model_file_is_sealed_and_solves(true);
+}
+
+fn a_model_file_is_sealed_and_solves(kernel: bool) {
+    let (_, t) = run_on(TaskId::PJl, Preset::Ours, kernel);
     let bytes = t.model_bytes(&t.meta("browser")).expect("model bytes");
     let model = Model::from_bytes(&bytes, None).expect("loads");
     assert_eq!(model.integrity(), ldl_ik::Integrity::Verified);
@@ -234,6 +317,14 @@ mod js {
             (object(&[("batch", n(2.5))]), "batch must be an integer"),
             (object(&[("lr", s("fast"))]), "lr must be a number"),
             (object(&[("speed", n(1.0))]), "unknown setting"),
+            (
+                object(&[("engine", s("gpu"))]),
+                "engine must be 'kernel' or 'candle'",
+            ),
+            (
+                object(&[("engine", n(1.0))]),
+                "engine must be 'kernel' or 'candle'",
+            ),
             (JsValue::from_f64(3.0), "plain object"),
         ] {
             let e = Trainer::new(&task, &settings).map(|_| ()).map_err(message);
@@ -259,6 +350,14 @@ mod js {
             ("stepsPerIteration", JsValue::from_f64(20.0)),
         ]);
         let mut t = Trainer::new(&JsValue::from_str("p-jl"), &settings).unwrap();
+        // The page's Start trains on the kernel; candle's autograd on request.
+        assert_eq!(t.engine(), "kernel");
+        let candle = Trainer::new(
+            &JsValue::from_str("p-jl"),
+            &object(&[("engine", JsValue::from_str("candle"))]),
+        )
+        .unwrap();
+        assert_eq!(candle.engine(), "candle");
         let m = t.step(40.0).unwrap();
         assert_eq!(get(&m, "steps").as_f64(), Some(40.0));
         assert!(get(&m, "loss").as_f64().unwrap().is_finite());
@@ -271,14 +370,36 @@ mod js {
         let solver = Solver::from_bytes(&bytes.into(), &JsValue::UNDEFINED).unwrap();
         assert_eq!(solver.integrity(), "verified");
         assert_eq!(solver.multipliers(), lambda.to_vec());
+        // The loaded network's answer, scored by the core: its error is the hand's distance to
+        // the goal, and the hand is where the angles put it.
         let s = solver.solve(0.6, 0.4, &[]).unwrap();
-        assert!(s.error().is_finite() && s.theta().iter().all(|a| a.is_finite()));
+        let p = s.points();
+        let hand = (p[p.len() - 2], p[p.len() - 1]);
+        let theta = s.theta();
+        let turn = [
+            theta[0],
+            theta[0] + theta[1],
+            theta[0] + theta[1] + theta[2],
+        ];
+        let fk = turn
+            .iter()
+            .fold((0.0f32, 0.0f32), |(x, y), &a| (x + a.cos(), y + a.sin()));
+        assert!((hand.0 - fk.0).abs() < 1e-5 && (hand.1 - fk.1).abs() < 1e-5);
+        let distance = ((hand.0 - 0.6).powi(2) + (hand.1 - 0.4).powi(2)).sqrt();
+        assert!(
+            (s.error() - distance).abs() < 1e-5,
+            "{} vs {distance}",
+            s.error()
+        );
     }
 }
 
 #[test]
 fn every_task_trains_validates_and_writes_a_model_file() {
-    for task in TaskId::ALL {
+    for (task, kernel) in TaskId::ALL
+        .into_iter()
+        .flat_map(|t| [(t, false), (t, true)])
+    {
         let s = Settings {
             steps_per_iteration: 2,
             train_instances: 64,
@@ -287,14 +408,21 @@ fn every_task_trains_validates_and_writes_a_model_file() {
             ..Settings::interactive(Preset::Ours, task)
         };
         let mut t = Training::new(task, s).expect("valid settings");
+        if kernel {
+            t = t.on_kernel().expect("a fresh run");
+        }
+        let engine = t.engine();
         for _ in 0..4 {
-            assert!(t.step().expect("a step").0.is_finite(), "{task}");
+            // `step` refuses a non-finite loss; ours (distance² plus λ times hinges, λ ≥ 0)
+            // is never negative either.
+            let (loss, _) = t.step().expect("a step");
+            assert!(loss >= 0.0, "{task} {engine}: loss {loss}");
             if t.at_iteration_end() {
                 let v = t.end_iteration().expect("finite weights");
-                assert_eq!(v.violation_pct.len(), t.lambda.len(), "{task}");
+                assert_eq!(v.violation_pct.len(), t.lambda.len(), "{task} {engine}");
             }
         }
         let bytes = t.model_bytes(&t.meta("browser")).expect("model bytes");
-        Model::from_bytes(&bytes, None).unwrap_or_else(|e| panic!("{task}: {e}"));
+        Model::from_bytes(&bytes, None).unwrap_or_else(|e| panic!("{task} {engine}: {e}"));
     }
 }

@@ -7,18 +7,28 @@
 // keep } (the ArrayBuffer transferred), { type: 'error', message }.
 import init, { Trainer } from './pkg/ldl_ik_train.js';
 
-const CHUNK = 25; // steps per chunk: ~0.3 s at the default size, so pause answers at once
+const CHUNK = 25; // steps of a single step, and the first chunk of a run
+// A running chunk's length: short enough that pause answers at once, long enough that the
+// validation every chunk ends with (4,000 instances) stays a small share of the time: at the
+// kernel's ~700 steps/s a chunk of 25 steps spent about as long validating as stepping.
+const CHUNK_SECONDS = 0.2;
+const MAX_CHUNK = 2000;
 const MODEL_EVERY = 4; // chunks between model files sent to the arm
 
 const ready = init();
 let trainer = null;
 let running = false;
 let chunks = 0;
+let size = CHUNK; // steps of the next running chunk, sized to CHUNK_SECONDS by the last one
 
-function chunk() {
-  const m = trainer.step(CHUNK);
+/** `n` steps, their metrics posted; returns the seconds they took. */
+function chunk(n = CHUNK) {
+  const t0 = performance.now();
+  const m = trainer.step(n);
+  const seconds = (performance.now() - t0) / 1000;
   self.postMessage({ type: 'metrics', m });
   if (++chunks % MODEL_EVERY === 0) sendModel();
+  return seconds;
 }
 
 function sendModel(keep = false) {
@@ -29,7 +39,9 @@ function sendModel(keep = false) {
 function loop() {
   if (!running || !trainer) return;
   try {
-    chunk();
+    const seconds = chunk(size);
+    const next = Math.round((size * CHUNK_SECONDS) / Math.max(seconds, 1e-3));
+    size = Math.min(MAX_CHUNK, Math.max(CHUNK, next));
   } catch (err) {
     running = false;
     self.postMessage({ type: 'error', message: String(err?.message ?? err) });
@@ -48,6 +60,7 @@ self.onmessage = async (event) => {
       trainer = null;
       trainer = new Trainer(msg.task, msg.settings);
       chunks = 0;
+      size = CHUNK;
       self.postMessage({ type: 'reset', names: trainer.constraintNames });
     } else if (msg.type === 'run') {
       if (!trainer) throw new Error('no run: reset first');

@@ -273,7 +273,10 @@ impl WithSimd for Forward<'_> {
             gemm(simd, m, layer.k, x, xs, 1, &layer.wt, np, &mut layer.z, np);
             if layer.relu {
                 layer.h.clear();
-                layer.h.extend(layer.z.iter().map(|&z| z.max(0.0)));
+                // A comparison, not `f32::max`, which wasm calls out to `fmaxf` for.
+                layer
+                    .h
+                    .extend(layer.z.iter().map(|&z| if z > 0.0 { z } else { 0.0 }));
             }
         }
     }

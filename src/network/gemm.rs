@@ -86,10 +86,17 @@ fn tile<S: Simd, const R: usize, const NV: usize>(
     c: &mut [S::f32s],
     ldc: usize,
 ) {
-    let mut acc: [[S::f32s; NV]; R] =
-        std::array::from_fn(|r| std::array::from_fn(|j| c[(r0 + r) * ldc + v0 + j]));
+    // Plain loops, no `array::from_fn`: its closures are not inlined in wasm (a call per
+    // depth step, the tile's vectors through memory; the profile in docs/book/src/lab-speed.md),
+    // and natively a closure that is not inlined into `with_simd` loses pulp's target features.
+    let zero = simd.splat_f32s(0.0);
+    let mut acc = [[zero; NV]; R];
+    for (r, acc) in acc.iter_mut().enumerate() {
+        acc.copy_from_slice(&c[(r0 + r) * ldc + v0..][..NV]);
+    }
     for i in 0..depth {
-        let bv: [S::f32s; NV] = std::array::from_fn(|j| b[i * ldb + v0 + j]);
+        let mut bv = [zero; NV];
+        bv.copy_from_slice(&b[i * ldb + v0..][..NV]);
         for (r, acc) in acc.iter_mut().enumerate() {
             let av = simd.splat_f32s(a[(r0 + r) * ars + i * acs]);
             for j in 0..NV {

@@ -23,6 +23,12 @@ pub struct Slopes {
 }
 
 impl Slopes {
+    /// Unit slopes: g is then the raw violation amount `v` itself.
+    pub const RAW: Slopes = Slopes {
+        satisfied: 1.0,
+        violated: 1.0,
+    };
+
     /// g(v) for a violation amount `v`.
     pub fn apply(self, v: f32) -> f32 {
         if v > 0.0 {

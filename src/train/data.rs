@@ -1,6 +1,6 @@
 //! Instances as tensors: encoded rows, goals and obstacle circles, batched by index.
 
-use candle_core::{DType, Device, Tensor};
+use candle_core::{DType, Device, Storage, Tensor};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -98,6 +98,74 @@ impl Data {
             },
         })
     }
+}
+
+/// One batch as flat values, what the kernel's training step reads: the same three arrays as
+/// [`Batch`], row-major (`B × INPUT_DIM`, `B × 2`, `B × K × 3`). Reused across steps.
+#[derive(Clone, Debug, Default)]
+pub struct FlatBatch {
+    /// `B × INPUT_DIM` encoded rows.
+    pub rows: Vec<f32>,
+    /// `B × 2` goals (metres).
+    pub goal: Vec<f32>,
+    /// `B × K × 3` obstacle circles (empty when the task has none).
+    pub obstacles: Vec<f32>,
+}
+
+impl FlatBatch {
+    /// `batch`'s values (candle copies them out).
+    pub fn from_batch(batch: &Batch) -> Result<Self> {
+        Ok(Self {
+            rows: batch.rows.flatten_all()?.to_vec1()?,
+            goal: batch.goal.flatten_all()?.to_vec1()?,
+            obstacles: batch.obstacles.flatten_all()?.to_vec1()?,
+        })
+    }
+}
+
+impl Data {
+    /// Overwrites `out` with the rows at `index`, read in place from this set's tensors (no
+    /// candle op: the kernel's step gathers its batch with this).
+    pub fn gather(&self, index: &[u32], out: &mut FlatBatch) -> Result<()> {
+        if let Some(&i) = index.iter().find(|&&i| i as usize >= self.len) {
+            return Err(crate::Error::OutOfRange {
+                what: "batch index",
+                value: i as f32,
+                min: 0.0,
+                max: self.len as f32 - 1.0,
+            });
+        }
+        gather_rows(&self.rows, index, &mut out.rows)?;
+        gather_rows(&self.goal, index, &mut out.goal)?;
+        match &self.obstacles {
+            Some(o) => gather_rows(o, index, &mut out.obstacles)?,
+            None => out.obstacles.clear(),
+        }
+        Ok(())
+    }
+}
+
+/// Overwrites `out` with the rows (first-dimension slices) of the f32 tensor `t` at `index`
+/// (each below `t`'s first dimension): read in place when `t` is contiguous on the CPU, as
+/// [`Data::new`] makes it, else through candle.
+fn gather_rows(t: &Tensor, index: &[u32], out: &mut Vec<f32>) -> Result<()> {
+    let n = t.dims().first().copied().unwrap_or(0);
+    let width = t.elem_count().checked_div(n).unwrap_or(0);
+    out.clear();
+    {
+        let (storage, layout) = t.storage_and_layout();
+        if let (Storage::Cpu(cpu), Some((start, end))) = (&*storage, layout.contiguous_offsets()) {
+            let values = &cpu.as_slice::<f32>()?[start..end];
+            for &i in index {
+                let i = i as usize;
+                out.extend_from_slice(&values[i * width..(i + 1) * width]);
+            }
+            return Ok(());
+        }
+    }
+    let idx = Tensor::from_slice(index, index.len(), &Device::Cpu)?;
+    *out = t.index_select(&idx, 0)?.flatten_all()?.to_vec1()?;
+    Ok(())
 }
 
 /// Sampler seed of epoch `epoch`'s training instances: epoch 0 is the run's training split;

@@ -12,7 +12,7 @@ use crate::task::Task;
 use crate::Result;
 
 use super::adam::{BETA1, BETA2, EPS};
-use super::data::Batch;
+use super::data::{Batch, Data, FlatBatch};
 use super::lagrangian::Lagrangian;
 use super::settings::Settings;
 
@@ -27,9 +27,7 @@ pub struct KernelStep {
     /// Adam steps taken.
     t: u64,
     /// The batch as flat values, and the loss's gradient in the angles.
-    rows: Vec<f32>,
-    goal: Vec<f32>,
-    obstacles: Vec<f32>,
+    batch: FlatBatch,
     d_out: Vec<f32>,
 }
 
@@ -47,9 +45,7 @@ impl KernelStep {
             m,
             v,
             t: 0,
-            rows: Vec::new(),
-            goal: Vec::new(),
-            obstacles: Vec::new(),
+            batch: FlatBatch::default(),
             d_out: Vec::new(),
         })
     }
@@ -57,9 +53,25 @@ impl KernelStep {
     /// The batch loss at multipliers `lambda` (one per constraint) and its gradient in every
     /// parameter (left in the network for [`KernelStep::gradients`] or a step).
     pub fn loss(&mut self, batch: &Batch, lambda: &[f32]) -> Result<f64> {
-        self.rows = batch.rows.flatten_all()?.to_vec1()?;
-        self.goal = batch.goal.flatten_all()?.to_vec1()?;
-        self.obstacles = batch.obstacles.flatten_all()?.to_vec1()?;
+        self.batch = FlatBatch::from_batch(batch)?;
+        self.flat_loss(lambda)
+    }
+
+    /// One gradient step of the Lagrangian at `lambda` and learning rate `lr`: returns the
+    /// batch loss (before the step), as [`super::Training::step`] does.
+    pub fn step(&mut self, batch: &Batch, lambda: &[f32], lr: f64) -> Result<f64> {
+        self.batch = FlatBatch::from_batch(batch)?;
+        self.flat_step(lambda, lr)
+    }
+
+    /// [`KernelStep::step`] on the instances of `data` at `index`, gathered without a candle
+    /// op into the step's own buffers (what [`super::Training`] steps with).
+    pub fn step_on(&mut self, data: &Data, index: &[u32], lambda: &[f32], lr: f64) -> Result<f64> {
+        data.gather(index, &mut self.batch)?;
+        self.flat_step(lambda, lr)
+    }
+
+    fn flat_loss(&mut self, lambda: &[f32]) -> Result<f64> {
         if lambda.len() != self.loss.constraints() {
             return Err(crate::Error::BadLength {
                 what: "multipliers",
@@ -67,19 +79,18 @@ impl KernelStep {
                 found: lambda.len(),
             });
         }
-        let theta = self.net.forward(&self.rows)?;
+        let b = &self.batch;
+        let theta = self.net.forward(&b.rows)?;
         self.d_out.resize(theta.len(), 0.0);
         let loss = self
             .loss
-            .loss(theta, &self.goal, &self.obstacles, lambda, &mut self.d_out);
-        self.net.backward(&self.rows, &self.d_out)?;
+            .loss(theta, &b.goal, &b.obstacles, lambda, &mut self.d_out);
+        self.net.backward(&b.rows, &self.d_out)?;
         Ok(loss)
     }
 
-    /// One gradient step of the Lagrangian at `lambda` and learning rate `lr`: returns the
-    /// batch loss (before the step), as [`super::Training::step`] does.
-    pub fn step(&mut self, batch: &Batch, lambda: &[f32], lr: f64) -> Result<f64> {
-        let loss = self.loss(batch, lambda)?;
+    fn flat_step(&mut self, lambda: &[f32], lr: f64) -> Result<f64> {
+        let loss = self.flat_loss(lambda)?;
         self.t += 1;
         for ((p, g), (m, v)) in self
             .net

@@ -6,7 +6,7 @@
 //! pass the gradient, as `x ≥ 0`), this does too; the tests hold both to each other.
 
 use crate::geometry::{Arm, CollisionModel, DOF};
-use crate::task::{Constraint, Constraints, Slopes, Task};
+use crate::task::{Constraints, Slopes, Task};
 
 use super::settings::{Penalty, PositionLoss, Reduce, Settings};
 
@@ -38,11 +38,7 @@ impl Lagrangian {
     pub fn new(task: &Task, settings: &Settings) -> Self {
         let margins = Constraints::of(task)
             .iter()
-            .map(|c| match c {
-                Constraint::Position => 0.0,
-                Constraint::JointLimit { .. } => settings.margin_joint,
-                Constraint::Collision { .. } => settings.margin_obstacle,
-            })
+            .map(|c| settings.margin(c))
             .collect();
         Self {
             task: task.clone(),

@@ -13,7 +13,7 @@ mod run;
 mod settings;
 
 pub use adam::{Adam, BETA1, BETA2, EPS};
-pub use data::{epoch_order, train_instances, train_seed, Batch, Data};
+pub use data::{epoch_order, train_instances, train_seed, Batch, Data, FlatBatch};
 pub use fast::KernelStep;
 pub use objective::{Objective, Validation};
 pub use run::{initial_weights, Training};

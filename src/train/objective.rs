@@ -15,10 +15,7 @@ use super::data::{Batch, Data};
 use super::settings::{DualRule, Penalty, PositionLoss, Reduce, Settings};
 
 /// Unit slopes: the core's constraint values then are the raw violation amounts `v`.
-const RAW: Slopes = Slopes {
-    satisfied: 1.0,
-    violated: 1.0,
-};
+const RAW: Slopes = Slopes::RAW;
 
 /// Keeps the gradient of ‖Δ‖ = √(2·0.5‖Δ‖²) finite at the goal (m²).
 const DISTANCE_EPS: f64 = 1e-10;
@@ -62,14 +59,7 @@ impl Objective {
     /// The objective of `task` under `settings`.
     pub fn new(task: Task, settings: Settings) -> Self {
         let constraints = Constraints::of(&task);
-        let margins = constraints
-            .iter()
-            .map(|c| match c {
-                Constraint::Position => 0.0,
-                Constraint::JointLimit { .. } => settings.margin_joint,
-                Constraint::Collision { .. } => settings.margin_obstacle,
-            })
-            .collect();
+        let margins = constraints.iter().map(|c| settings.margin(c)).collect();
         Self {
             task,
             arm: Arm::default(),
@@ -181,14 +171,19 @@ impl Objective {
 
     /// Scores the current network on `data` and computes the dual rule's signal.
     pub fn validate(&self, mlp: &Mlp, data: &Data) -> Result<Validation> {
+        self.validate_outputs(&mlp.forward(&data.rows)?, data)
+    }
+
+    /// [`Objective::validate`] from the network's `[N, heads × DOF]` angles `out` on `data`
+    /// (computed by any forward pass: candle's or the kernel's).
+    pub fn validate_outputs(&self, out: &Tensor, data: &Data) -> Result<Validation> {
         let batch = data.all()?;
-        let out = mlp.forward(&batch.rows)?;
         let heads = out.dim(D::Minus1)? / DOF;
         let c = self.constraints();
-        let raw: Vec<f32> = self.values(&out, &batch, None)?.flatten_all()?.to_vec1()?;
+        let raw: Vec<f32> = self.values(out, &batch, None)?.flatten_all()?.to_vec1()?;
         let signed: Vec<f32> = self
             .values(
-                &out,
+                out,
                 &batch,
                 Some((self.task.joint_slopes, self.task.obstacle_slopes)),
             )?

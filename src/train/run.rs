@@ -1,6 +1,7 @@
 //! A training run that steps: the network's variables, Adam, the multipliers, the epochs'
 //! instances and the validation set, advanced one gradient step at a time.
 
+use std::cell::Cell;
 use std::collections::BTreeMap;
 
 use candle_core::{DType, Device, Tensor, Var};
@@ -9,11 +10,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::adam::Adam;
-use super::data::{epoch_order, train_instances, Batch, Data};
+use super::data::{epoch_order, train_instances, Data};
+use super::fast::KernelStep;
 use super::objective::{Objective, Validation};
 use super::settings::Settings;
 use crate::geometry::Arm;
-use crate::network::{Architecture, Mlp};
+use crate::network::{Architecture, Kernel, Mlp};
 use crate::network::{Model, ModelMeta, MULTIPLIERS};
 use crate::task::{Split, Task, TaskId};
 use crate::{Error, Result};
@@ -48,8 +50,15 @@ struct Epochs {
 }
 
 impl Epochs {
-    /// The batch of gradient step `step` (0-based over the whole run).
-    fn batch(&mut self, task: &Task, arm: &Arm, s: &Settings, step: usize) -> Result<Batch> {
+    /// The instances of gradient step `step` (0-based over the whole run): the epoch's data
+    /// and the batch's indices into it.
+    fn batch(
+        &mut self,
+        task: &Task,
+        arm: &Arm,
+        s: &Settings,
+        step: usize,
+    ) -> Result<(&Data, &[u32])> {
         let spe = s.steps_per_epoch();
         let epoch = (step / spe) as u64;
         if self.order.as_ref().is_none_or(|(e, _)| *e != epoch) {
@@ -63,12 +72,34 @@ impl Epochs {
         let (_, order) = self.order.as_ref().expect("invariant: epoch order set");
         let data = self.data.as_ref().expect("invariant: epoch data set");
         let pos = (step % spe) * s.batch;
-        data.batch(&order[pos..pos + s.batch])
+        Ok((data, &order[pos..pos + s.batch]))
     }
+}
+
+/// What takes a run's gradient steps.
+#[derive(Debug)]
+enum Engine {
+    /// candle's autograd and [`Adam`] on [`Training::vars`].
+    Candle,
+    /// The packed kernel ([`KernelStep`]), which owns the current weights and moments;
+    /// `stale` while [`Training::vars`] lag behind them.
+    Kernel {
+        step: Box<KernelStep>,
+        stale: Cell<bool>,
+        /// The validation instances' encoded rows, flat, for the forward kernel.
+        validation_rows: Vec<f32>,
+    },
 }
 
 /// One run: fresh from the seeded initial weights ([`Training::new`]), or with its weights,
 /// moments, multipliers and step count set from a checkpoint by the caller.
+///
+/// Two engines take the same steps (the same batches, learning rates and multipliers):
+/// candle's autograd (the default, the committed recipes' reference) and the packed kernel
+/// ([`Training::on_kernel`], several times faster, equal to candle's only statistically:
+/// `fast.rs`). On the kernel, the weights live in the [`KernelStep`] and are copied into
+/// [`Training::vars`] when read through this type ([`Training::sync_vars`]: validation,
+/// [`Training::check_weights`], [`Training::tensors`], [`Training::mlp`]), not every step.
 #[derive(Debug)]
 pub struct Training {
     task: Task,
@@ -76,9 +107,10 @@ pub struct Training {
     settings: Settings,
     objective: Objective,
     mlp: Mlp,
-    /// The network's variables by name (`fc1.weight`, …).
+    /// The network's variables by name (`fc1.weight`, …); on the kernel engine as of the last
+    /// [`Training::sync_vars`] (call it before reading them directly).
     pub vars: BTreeMap<String, Var>,
-    /// The optimiser and its moments.
+    /// The optimiser and its moments (the candle engine's; the kernel keeps its own).
     pub adam: Adam,
     /// The multipliers, in constraint order.
     pub lambda: Vec<f32>,
@@ -86,6 +118,7 @@ pub struct Training {
     pub steps: usize,
     epochs: Epochs,
     validation: Data,
+    engine: Engine,
 }
 
 impl Training {
@@ -135,7 +168,60 @@ impl Training {
             task,
             arm,
             settings,
+            engine: Engine::Candle,
         })
+    }
+
+    /// The same run stepped on the packed kernel from now on: its current weights, zero Adam
+    /// moments. Only a run that has not stepped (Adam's moments are not carried over; a
+    /// checkpoint resumes on candle) — else [`Error::BadSetting`].
+    pub fn on_kernel(mut self) -> Result<Self> {
+        if self.adam.t != 0 {
+            return Err(Error::BadSetting {
+                setting: "engine",
+                expected: "the kernel engine chosen before the first step",
+                found: format!("a run at Adam step {}", self.adam.t),
+            });
+        }
+        if matches!(self.engine, Engine::Kernel { .. }) {
+            return Ok(self);
+        }
+        let step = KernelStep::new(&self.mlp, &self.task, &self.settings)?;
+        self.engine = Engine::Kernel {
+            step: Box::new(step),
+            stale: Cell::new(false),
+            validation_rows: self.validation.rows.flatten_all()?.to_vec1()?,
+        };
+        Ok(self)
+    }
+
+    /// The engine's name: `"candle"` or `"kernel"`.
+    pub fn engine(&self) -> &'static str {
+        match self.engine {
+            Engine::Candle => "candle",
+            Engine::Kernel { .. } => "kernel",
+        }
+    }
+
+    /// Copies the kernel's current weights into [`Training::vars`] (and so [`Training::mlp`])
+    /// if they lag behind; nothing on the candle engine, whose steps write them.
+    pub fn sync_vars(&self) {
+        let Engine::Kernel { step, stale, .. } = &self.engine else {
+            return;
+        };
+        if !stale.replace(false) {
+            return;
+        }
+        for (name, w) in step.weights() {
+            let var = self
+                .vars
+                .get(&name)
+                .expect("invariant: the kernel has the network's tensors");
+            let t = Tensor::from_vec(w, var.dims(), &Device::Cpu)
+                .expect("invariant: the kernel's tensors have the network's shapes");
+            var.set(&t)
+                .expect("invariant: the kernel's tensors have the network's shapes");
+        }
     }
 
     /// The run's settings.
@@ -148,8 +234,9 @@ impl Training {
         &self.task
     }
 
-    /// The network being trained.
+    /// The network being trained, with its current weights.
     pub fn mlp(&self) -> &Mlp {
+        self.sync_vars();
         &self.mlp
     }
 
@@ -167,14 +254,23 @@ impl Training {
     /// and the learning rate used. A non-finite loss is [`Error::Diverged`].
     pub fn step(&mut self) -> Result<(f64, f64)> {
         let step = self.steps;
-        let batch = self
+        let lr = self.settings.lr_at(step);
+        let (data, index) = self
             .epochs
             .batch(&self.task, &self.arm, &self.settings, step)?;
-        let loss = self.objective.loss(&self.mlp, &batch, &self.lambda)?;
-        let grads = loss.backward()?;
-        let lr = self.settings.lr_at(step);
-        self.adam.step(&grads, lr)?;
-        let l = loss.to_scalar::<f32>()? as f64;
+        let l = match &mut self.engine {
+            Engine::Candle => {
+                let batch = data.batch(index)?;
+                let loss = self.objective.loss(&self.mlp, &batch, &self.lambda)?;
+                let grads = loss.backward()?;
+                self.adam.step(&grads, lr)?;
+                loss.to_scalar::<f32>()? as f64
+            }
+            Engine::Kernel { step, stale, .. } => {
+                stale.set(true);
+                step.step_on(data, index, &self.lambda, lr)?
+            }
+        };
         if !l.is_finite() {
             return Err(Error::Diverged { step, loss: l });
         }
@@ -184,6 +280,7 @@ impl Training {
 
     /// Every weight finite, or [`Error::NonFiniteWeight`] naming the first that is not.
     pub fn check_weights(&self) -> Result<()> {
+        self.sync_vars();
         for (name, var) in &self.vars {
             let values = var.as_tensor().flatten_all()?.to_vec1::<f32>()?;
             if let Some(index) = values.iter().position(|v| !v.is_finite()) {
@@ -196,9 +293,21 @@ impl Training {
         Ok(())
     }
 
-    /// Scores the current network on the validation instances (nothing changes).
+    /// Scores the current network on the validation instances (nothing changes); on the
+    /// kernel engine through the forward kernel.
     pub fn validate(&self) -> Result<Validation> {
-        self.objective.validate(&self.mlp, &self.validation)
+        match &self.engine {
+            Engine::Candle => self.objective.validate(&self.mlp, &self.validation),
+            Engine::Kernel {
+                validation_rows, ..
+            } => {
+                let kernel = Kernel::from_mlp(self.mlp())?;
+                let out = kernel.forward(validation_rows)?;
+                let out =
+                    Tensor::from_vec(out, (self.validation.len, kernel.outputs()), &Device::Cpu)?;
+                self.objective.validate_outputs(&out, &self.validation)
+            }
+        }
     }
 
     /// The end of a dual iteration: weights checked finite, a validation pass, and the
@@ -212,6 +321,7 @@ impl Training {
 
     /// The model file's tensors: every layer's weight and bias, then the multipliers.
     pub fn tensors(&self) -> Result<Vec<(String, Tensor)>> {
+        self.sync_vars();
         let mut tensors = Vec::new();
         for (name, _) in self.settings.architecture.layer_shapes() {
             for part in ["weight", "bias"] {

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::network::{Architecture, BaseAngle};
-use crate::task::TaskId;
+use crate::task::{Constraint, Task, TaskId};
 use crate::{Error, Result};
 
 /// A named set of defaults.
@@ -93,7 +93,7 @@ pub enum Reduce {
     Mean,
 }
 
-/// Defines [`Settings`] and its command-line [`Overrides`] (one optional flag per setting,
+/// Defines [`Settings`] and its command-line `Overrides` (one optional flag per setting,
 /// its help the setting's doc) from one list, so a setting is written once.
 macro_rules! settings {
     ($($(#[doc = $doc:literal])* $field:ident: $ty:ty,)*) => {
@@ -308,6 +308,32 @@ impl Settings {
             iterations: INTERACTIVE_ITERATIONS,
             ..base
         }
+    }
+
+    /// The hinge margin of `constraint` (radians for a joint limit, metres for an obstacle; 0
+    /// for the position term, which has none).
+    pub fn margin(&self, constraint: Constraint) -> f32 {
+        match constraint {
+            Constraint::Position => 0.0,
+            Constraint::JointLimit { .. } => self.margin_joint,
+            Constraint::Collision { .. } => self.margin_obstacle,
+        }
+    }
+
+    /// What rule `constraint` of `task` adds to the loss per unit of its λ at violation amount
+    /// `v` (positive where broken, as [`Slopes`](crate::task::Slopes) takes it): the paper's bent line
+    /// `g(v)` with the task's slopes (negative, a reward, on the safe side), or the hinge
+    /// `max(0, v + margin)`. `None` for the position term, which is not a rule's penalty.
+    pub fn penalty_at(&self, task: &Task, constraint: Constraint, v: f32) -> Option<f32> {
+        let slopes = match constraint {
+            Constraint::Position => return None,
+            Constraint::JointLimit { .. } => task.joint_slopes,
+            Constraint::Collision { .. } => task.obstacle_slopes,
+        };
+        Some(match self.penalty {
+            Penalty::Paper => slopes.apply(v),
+            Penalty::Hinge => (v + self.margin(constraint)).max(0.0),
+        })
     }
 
     /// Total gradient steps.

@@ -1,6 +1,7 @@
 //! The wasm `Trainer`: the core's training run ([`crate::train::Training`]) stepped from JS,
-//! for the page's worker. Settings come as a plain object and are checked here and in the core;
-//! every failure is a thrown `Error`.
+//! for the page's worker, on the packed kernel's training step unless the settings ask for
+//! candle's autograd (`engine: 'candle'`). Settings come as a plain object and are checked here
+//! and in the core; every failure is a thrown `Error`.
 
 use js_sys::{Array, Float32Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
@@ -35,15 +36,20 @@ impl Trainer {
     /// `recipe` (`'ours'`, default, or `'paper'`: the paper's signed ascent), `depth`, `width`,
     /// `heads`, `batch`, `learningRate` (or `lr`), `learningRateFinal`, `dualStep`, `lambda0`,
     /// `seed`, `iterations` (length of the schedule), `stepsPerIteration`, `trainInstances`,
-    /// `validationInstances`. An unknown key, a wrong type, a non-positive rate or a NaN throws.
+    /// `validationInstances`, `engine` (`'kernel'`, default: the packed SIMD step, or
+    /// `'candle'`: candle's autograd, the reference). An unknown key, a wrong type, a
+    /// non-positive rate or a NaN throws.
     #[wasm_bindgen(constructor)]
     pub fn new(task: &JsValue, settings: &JsValue) -> Result<Trainer, JsError> {
         let name = task.as_string().ok_or_else(|| {
             JsError::new("Trainer: the task must be a task name string such as 'p-jl'")
         })?;
         let id: TaskId = name.parse().map_err(js)?;
-        let settings = parse_settings(id, settings)?;
-        let run = Training::new(id, settings).map_err(js)?;
+        let (settings, kernel) = parse_settings(id, settings)?;
+        let mut run = Training::new(id, settings).map_err(js)?;
+        if kernel {
+            run = run.on_kernel().map_err(js)?;
+        }
         Ok(Trainer {
             names: Constraints::of(run.task()).names(),
             run,
@@ -94,6 +100,7 @@ impl Trainer {
         let mut meta = self.run.meta(BROWSER_ORIGIN);
         meta.training = serde_json::json!({
             "command": "wasm Trainer",
+            "engine": self.run.engine(),
             "settings": self.run.settings(),
             "steps": self.run.steps,
         });
@@ -117,6 +124,12 @@ impl Trainer {
     #[wasm_bindgen(getter)]
     pub fn recipe(&self) -> String {
         self.run.settings().preset.name().to_owned()
+    }
+
+    /// The engine that takes the steps: `'kernel'` or `'candle'`.
+    #[wasm_bindgen(getter)]
+    pub fn engine(&self) -> String {
+        self.run.engine().to_owned()
     }
 
     /// The constraints in multiplier order.
@@ -178,10 +191,11 @@ impl Trainer {
     }
 }
 
-/// The settings of a run from the JS object (or `undefined`/`null` for the defaults).
-fn parse_settings(task: TaskId, value: &JsValue) -> Result<Settings, JsError> {
+/// The settings of a run from the JS object (or `undefined`/`null` for the defaults), and
+/// whether it steps on the kernel.
+fn parse_settings(task: TaskId, value: &JsValue) -> Result<(Settings, bool), JsError> {
     if value.is_undefined() || value.is_null() {
-        return Ok(Settings::interactive(Preset::Ours, task));
+        return Ok((Settings::interactive(Preset::Ours, task), true));
     }
     if !value.is_object() || Array::is_array(value) {
         return Err(JsError::new(
@@ -206,11 +220,30 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<Settings, JsError> {
             }
         }
     };
+    let engine = Reflect::get(value, &JsValue::from_str("engine"))
+        .map_err(|_| JsError::new("Trainer: reading settings.engine"))?;
+    let kernel = if engine.is_undefined() {
+        true
+    } else {
+        match engine.as_string().as_deref() {
+            Some("kernel") => true,
+            Some("candle") => false,
+            _ => {
+                return Err(JsError::new(&format!(
+                    "Trainer: settings.engine must be 'kernel' or 'candle', found {}",
+                    engine.as_string().map_or_else(
+                        || engine.js_typeof().as_string().unwrap_or_default(),
+                        |n| format!("{n:?}")
+                    )
+                )))
+            }
+        }
+    };
     let mut s = Settings::interactive(preset, task);
     let keys = Object::keys(value.unchecked_ref::<Object>());
     for key in keys.iter() {
         let key = key.as_string().expect("invariant: object keys are strings");
-        if key == "recipe" {
+        if key == "recipe" || key == "engine" {
             continue;
         }
         let raw = Reflect::get(value, &JsValue::from_str(&key))
@@ -282,13 +315,13 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<Settings, JsError> {
             }
             _ => {
                 return Err(JsError::new(&format!(
-                    "Trainer: unknown setting {key:?}; expected recipe, depth, width, heads, \
-                     batch, learningRate, learningRateFinal, dualStep, lambda0, seed, \
+                    "Trainer: unknown setting {key:?}; expected recipe, engine, depth, width, \
+                     heads, batch, learningRate, learningRateFinal, dualStep, lambda0, seed, \
                      iterations, stepsPerIteration, trainInstances, validationInstances"
                 )))
             }
         }
     }
     s.validate().map_err(js)?;
-    Ok(s)
+    Ok((s, kernel))
 }
