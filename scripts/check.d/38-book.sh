@@ -21,6 +21,10 @@ for f in ik-train.js trainer-worker.js ik/train-history.js ik/train-plot.js ik/t
   [ -e "target/book/ldl-ik/$f" ] || cp "www/$f" "target/book/ldl-ik/$f"
 done
 cp -r www/models/ours/replay www/models/ours/*.metrics.jsonl target/book/ldl-ik/models/ours/
+# Lesson 5 replays the paper-recipe run beside ours from its training log (<ik-lambda>): the
+# paper-recipe models stay out of dist/, their logs come here.
+mkdir -p target/book/ldl-ik/models/paper-recipe
+cp www/models/paper-recipe/*.metrics.jsonl target/book/ldl-ik/models/paper-recipe/
 mkdir -p target/book/images
 cp docs/*.png target/book/images/
 node scripts/doc-facts.mjs

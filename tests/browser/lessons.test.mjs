@@ -3,7 +3,7 @@
 // the doc-facts step runs on the book's top folder only). Then in Chromium, each lesson at 390 px
 // wide (a phone): every figure ready (its time from navigation printed against the 2 s target),
 // the page no wider than the window, every model-dependent sentence filled from the model its
-// figure shows, axe-core 0 violations in the lesson's content (light and navy themes), no console
+// figure shows, axe-core 0 violations on the whole page, mdBook's chrome included (light and navy themes), no console
 // error, Tab reaches the figure; then the lesson's "try this", driven as a reader would, and its
 // outcome checked (a picture of each: target/browser/lesson-<name>.png). Then the demo page
 // (www/index.html): for every task × origin it offers, the explanation shown names that model's
@@ -47,7 +47,7 @@ function readySummary() {
     console.log(`ready: [${e}] ${ts.filter((t) => t[2] <= READY_MS).length} of ${ts.length} lessons within ${READY_MS} ms; slowest ${slow[1]} ${slow[2].toFixed(0)} ms; load average ${loadavg()[0].toFixed(1)} on ${os.availableParallelism()} cores`);
   }
 }
-const FIGURES = 'ik-demo, ik-forward, ik-family';
+const FIGURES = 'ik-demo, ik-forward, ik-family, ik-penalty, ik-lambda, ik-paths';
 
 const data = (page, sel) => page.evaluate((s) => ({ ...document.querySelector(s).dataset }), sel);
 const dist = (x, y, gx, gy) => Math.hypot(Number(x) - Number(gx), Number(y) - Number(gy));
@@ -96,6 +96,29 @@ const TRY = {
     const moved = Math.hypot(after[0] - before[0], after[1] - before[1]);
     const r = [Math.hypot(...before), Math.hypot(...after)];
     check(moved > 0.1 && Math.abs(r[0] - r[1]) < 1e-3, `kinematics: θ1 +0.4 rad moves the hand ${moved.toFixed(3)} m and keeps its distance from the base (${r[0].toFixed(4)} → ${r[1].toFixed(4)} m)`);
+    // Drag the hand with the mouse a quarter turn about the third joint: only θ3 turns, the hand
+    // stays 1 m (the last link) from that joint, and the slider follows.
+    const f = await data(page, 'ik-forward');
+    const pts = f.points.split(',').map(Number);
+    const [px, py, hx, hy] = pts.slice(4);
+    const a0 = Math.atan2(hy - py, hx - px);
+    const theta = () => page.evaluate(() => [...document.querySelectorAll('ik-forward input[type=range]')].map((i) => Number(i.value)));
+    const t0 = await theta();
+    const at = (a) => page.evaluate(([x, y]) => document.querySelector('ik-forward').toClient(x, y), [px + Math.cos(a), py + Math.sin(a)]);
+    const start = await at(a0);
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 20; k++) {
+      const q = await at(a0 + (k / 20) * (Math.PI / 2));
+      await page.mouse.move(q.x, q.y);
+    }
+    await page.mouse.up();
+    const g = await data(page, 'ik-forward');
+    const t1 = await theta();
+    const [qx, qy, nx, ny] = g.points.split(',').map(Number).slice(4);
+    const turned = t1[2] - t0[2];
+    check(Math.abs(turned - Math.PI / 2) < 0.05 && t1[0] === t0[0] && t1[1] === t0[1] && qx === px && qy === py && Math.abs(Math.hypot(nx - qx, ny - qy) - 1) < 1e-3 && g.dragging === undefined,
+      `kinematics: dragging the hand a quarter turn about joint 3 turns θ3 by ${turned.toFixed(3)} rad (θ1, θ2 unchanged), the hand now ${Math.hypot(nx - qx, ny - qy).toFixed(4)} m from that joint`);
   },
   async 'many-poses.html'(page) {
     await page.locator('ik-demo input[name=hypotheses]').check();
@@ -114,9 +137,11 @@ const TRY = {
     // Start: a fresh network learns task P in the page; its mean error on fresh targets falls,
     // and the arm shows the network being trained.
     const task = await page.evaluate(() => document.querySelector('ik-train').task());
+    // Waits for both outcomes: the worker sends the arm a model file every few chunks, so the
+    // error can fall 4x before the arm shows the trained network.
     const { h, seconds } = await trainInLesson(page, () => {
       const e = document.querySelector('ik-train').history().errCm;
-      return e.length >= 3 && e[e.length - 1] < e[0] / 4;
+      return e.length >= 3 && e[e.length - 1] < e[0] / 4 && document.querySelector('#learner').dataset.model === 'trained/p';
     }, 30000);
     const e = h.errCm;
     const model = (await data(page, '#learner')).model;
@@ -124,10 +149,23 @@ const TRY = {
       `distal loss: training ${task} in the page, the mean error falls ${e[0]?.toFixed(1)} → ${e[e.length - 1]?.toFixed(2)} cm in ${seconds.toFixed(0)} s (${e.length} records; at least 4× down), the arm showing ${model}`);
   },
   async 'penalties.html'(page) {
+    const before = await data(page, 'ik-penalty');
     await dragGoal(page, 'ik-demo', [0.25, 0.15]);
     const d = await data(page, 'ik-demo');
     const said = await page.locator('ik-demo dd[data-r=violations]').textContent();
     check(d.feasible === 'true' && said === 'all satisfied' && Number(d.error) < 0.01, `penalties: with the target dragged to (${Number(d.goalX).toFixed(2)}, ${Number(d.goalY).toFixed(2)}) the arm folds within its limits: “${said}”, error ${(Number(d.error) * 1000).toFixed(1)} mm`);
+    // The plot: the paper's line dips below 0 (its reward), the hinge never does; the dot, the
+    // joint nearest its limit, moved toward the limit and stays on the hinge's zero, where the
+    // core's penalty of the model's recipe puts it.
+    await page.waitForFunction((v) => document.querySelector('ik-penalty').dataset.v !== v, before.v, { timeout: 5000 }).catch(() => {});
+    const p = await data(page, 'ik-penalty');
+    const hinge = await page.evaluate(([v, name]) => {
+      const s = document.querySelector('ik-demo').primary.solver;
+      return s.penaltyCurve('ours', s.constraintNames.indexOf(name), new Float32Array([Number(v)]))[0];
+    }, [p.v, p.constraint]);
+    check(Number(p.paperMin) < 0 && Number(p.hingeMin) === 0 && p.recipe === 'hinge', `penalties: the paper's bent line reaches ${p.paperMin} (a reward on the safe side), the hinge ${p.hingeMin}; the model shown trained with the ${p.recipe}`);
+    check(Number(p.v) > Number(before.v) && Number(p.v) < 0 && Number(p.y) === 0 && Math.abs(hinge - Number(p.y)) < 1e-6,
+      `penalties: the dot (${p.constraint}) moved toward its limit, v ${Number(before.v).toFixed(3)} → ${Number(p.v).toFixed(3)} rad, and sits on the hinge's zero (${p.y}; the core's hinge there ${hinge})`);
   },
   async 'multipliers.html'(page) {
     // Start: within 20 s a violated constraint's λ rises while its violation rate falls.
@@ -145,6 +183,21 @@ const TRY = {
     const bars = await page.locator('ik-demo .mult .bar').evaluateAll((els) => els.map((e) => e.getBoundingClientRect().width));
     const labels = await page.locator('ik-demo .mult > span:not(.bar)').allTextContents();
     check(bars.length >= 4 && bars.every((w) => w > 0) && labels.includes('joint 1 limit'), `multipliers: ${bars.length} bars shown once opened, labelled (${labels.filter((_, i) => i % 2 === 0).slice(0, 3).join(', ')}, …)`);
+    // The paper's signed ascent on the replay of its committed run: the slider to the end, where
+    // the λ of the rule it let fall furthest is ~0 while ours of the same rule only rose.
+    const slider = page.locator('ik-lambda input[name=iteration]');
+    await slider.focus();
+    await page.keyboard.press('End');
+    const l = await data(page, 'ik-lambda');
+    const ours = await page.evaluate(async (rule) => {
+      const el = document.querySelector('ik-lambda');
+      const j = el.solver.constraintNames.indexOf(rule);
+      const lam = (await el.logs)[1].multipliers[j];
+      return { first: lam[0], last: lam[lam.length - 1], fell: lam.some((x, i) => i > 0 && x < lam[i - 1]) };
+    }, l.rule);
+    const said = await page.locator('ik-lambda p[aria-live]').textContent();
+    check(Number(l.iteration) >= 400 && Number(l.paperLambda) < 0.01 && Number(l.paperViolationPct) > 0 && Number(l.oursLambda) > 0.5 && !ours.fell,
+      `multipliers, the paper's replay: at iteration ${l.iteration} the paper's λ of ${l.rule} is ${Number(l.paperLambda).toFixed(4)} while ${l.paperViolationPct} % still break it; ours ${ours.first.toFixed(3)} → ${Number(l.oursLambda).toFixed(3)}, never falling (“${said.slice(0, 90)}…”)`);
   },
   async 'whole-arm.html'(page) {
     const p = await data(page, '#points');
@@ -169,6 +222,18 @@ const TRY = {
       `refinement: ${last.refineSteps} iterates; the first misses by ${(Number(first.stepError) * 1000).toFixed(1)} mm, the last by ${(Number(last.stepError) * 1000).toFixed(3)} mm (“${text.slice(0, 70)}…”)`);
   },
   async 'paths.html'(page) {
+    // Goal by goal the circle jumps, as a path it does not: the core's counts, and the slider
+    // walked round finds a waypoint the goal-by-goal arm jumps onto.
+    const p = await data(page, 'ik-paths');
+    const slider = page.locator('ik-paths input[name=waypoint]');
+    await slider.focus();
+    let onto = -1;
+    for (let k = 0; k < 120 && onto < 0; k++) {
+      await page.keyboard.press('ArrowRight');
+      if ((await data(page, 'ik-paths')).eachJumpHere === 'true') onto = k + 1;
+    }
+    const caption = await page.locator('ik-paths figcaption').allTextContents();
+    check(Number(p.eachJumps) > 0 && p.pathJumps === '0' && onto > 0, `paths: goal by goal ${p.eachJumps} jumps, as a path ${p.pathJumps}; the first jump met at waypoint ${onto + 1} (“${caption.join('” / “')}”)`);
     await page.waitForFunction(() => document.querySelector('ik-demo').dataset.pathJumps !== undefined, null, { timeout: 10000 });
     const at = (await data(page, 'ik-demo')).pathAt;
     await page.locator('ik-demo button[name=play]').click();
@@ -229,8 +294,8 @@ async function lessons(browser, dir) {
       await TRY[f](page);
       await page.screenshot({ path: path.join(OUT, `lesson-${f.replace('.html', '')}.png`), fullPage: true });
       await page.addScriptTag({ path: AXE });
-      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
-      check(v.length === 0, `${f}: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      const v = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}: axe-core on the whole page (mdBook's chrome and the lesson): ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
       const real = problems.filter((p) => !/favicon[^ ]*\.(png|svg) net::ERR_ABORTED$/.test(p));
       check(real.length === 0, `${f}: ${real.length} console error(s) or failed request(s)${real.length ? ': ' + real.slice(0, 3).join('; ') : ''}`);
       await page.close();
@@ -243,8 +308,8 @@ async function lessons(browser, dir) {
       await page.goto(`${origin}/lessons/${f}`);
       await page.waitForFunction((sel) => [...document.querySelectorAll(sel)].every((e) => ['ready', 'error'].includes(e.dataset.state)) && document.querySelector(sel), FIGURES, { timeout: 30000 });
       await page.addScriptTag({ path: AXE });
-      const v = await page.evaluate(async () => (await window.axe.run({ include: [['main']] }, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
-      check(v.length === 0, `${f}, navy theme: axe-core in the lesson: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
+      const v = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations.map((x) => `${x.id}: ${x.nodes.length} node(s), e.g. ${x.nodes[0]?.target.join(' ')}`));
+      check(v.length === 0, `${f}, navy theme: axe-core on the whole page: ${v.length} violation(s)${v.length ? ': ' + v.join('; ') : ''}`);
       await page.close();
     }
     await navy.close();
@@ -304,7 +369,7 @@ async function otherEngine(name, dir) {
     for (const f of Object.keys(TRY)) {
       await s.navigate(`${origin}/lessons/${f}`);
       const r = await waitFor(s, `const all = [...document.querySelectorAll('${FIGURES}')];
-        const done = all.length > 0 && all.every((e) => e.dataset.state === 'error' || (e.dataset.state === 'ready' && (e.dataset.eeX !== undefined || e.dataset.hand !== undefined)));
+        const done = all.length > 0 && all.every((e) => e.dataset.state === 'error' || (e.dataset.state === 'ready' && (e.dataset.eeX !== undefined || e.dataset.hand !== undefined || e.dataset.v !== undefined || e.dataset.iteration !== undefined || e.dataset.pathJumps !== undefined)));
         return done && { states: all.map((e) => e.localName + ' ' + e.dataset.state), ms: performance.now() };`, 30000, `the figures of ${f}`);
       const { states, ms } = r.value;
       readyCheck(`${name} ${s.capabilities.browserVersion}, polled every 100 ms`, f, states, ms);

@@ -49,8 +49,22 @@ test('a file without recorded settings gets no recipe sentence, only that it is 
 /** The text of an HTML fragment, tags dropped. */
 const text = (html) => html.replace(/<[^>]*>/g, ' ').replace(/\s+/g, ' ');
 
-/** The models a lesson's <ik-demo> figures show ([task, origin], the element's defaults where an attribute is absent). */
+/**
+ * The models a lesson's figures show ([task, origin]): each <ik-demo>'s (the element's defaults
+ * where an attribute is absent); and the two recipes side by side of an <ik-penalty> (the paper's
+ * and ours, for the task of the <ik-demo> it is `for`) and of an <ik-lambda> (the committed
+ * paper-recipe and ours runs of its `task`).
+ */
 function figureModels(md) {
+  const demos = new Map([...md.matchAll(/<ik-demo\b([^>]*)>/g)].map((m) => [m[1].match(/\bid="([^"]+)"/)?.[1], m[1].match(/\btask="([^"]+)"/)?.[1] ?? 'p-jl-4d-arm']));
+  const both = (task) => [[task, 'paper-recipe'], [task, 'ours']];
+  const penalty = [...md.matchAll(/<ik-penalty\b[^>]*\bfor="([^"]+)"/g)].flatMap((m) => both(demos.get(m[1])));
+  const lambda = [...md.matchAll(/<ik-lambda\b[^>]*\btask="([^"]+)"/g)].flatMap((m) => both(m[1]));
+  return [...demoModels(md), ...penalty, ...lambda];
+}
+
+/** The models a lesson's <ik-demo> figures show ([task, origin], the element's defaults where an attribute is absent). */
+function demoModels(md) {
   return [...md.matchAll(/<ik-demo\b([^>]*)>/g)].flatMap((m) => {
     const task = m[1].match(/\btask="([^"]+)"/)?.[1] ?? 'p-jl-4d-arm';
     const compare = m[1].match(/\bcompare="([^"]+)"/)?.[1];

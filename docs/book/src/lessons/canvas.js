@@ -30,6 +30,20 @@ export function loadFigure(el, url) {
     });
 }
 
+/** The workspace point (metres, `[x, y]`) under client pixel `(cx, cy)` of `canvas`, as drawArms draws it. */
+export function toWorld(canvas, cx, cy) {
+  const r = canvas.getBoundingClientRect();
+  const k = r.width / (2 * VIEW);
+  return [(cx - r.left - r.width / 2) / k, (r.top + r.height / 2 - cy) / k];
+}
+
+/** The client pixel (`{ x, y }`) of workspace point `(x, y)` (metres) on `canvas`: toWorld's inverse. */
+export function toClient(canvas, x, y) {
+  const r = canvas.getBoundingClientRect();
+  const k = r.width / (2 * VIEW);
+  return { x: r.left + r.width / 2 + x * k, y: r.top + r.height / 2 - y * k };
+}
+
 /**
  * Clears `canvas` and draws the reach circle (`reach`, metres), each arm of `arms`
  * (`{ points: [x, y, …] from the base to the hand, faint }`), and the hand of the first arm
