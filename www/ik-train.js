@@ -68,6 +68,9 @@ function el(tag, props = {}, children = []) {
   return e;
 }
 
+/** A rate as typed in its field: `1e-3` rather than `0.001`. */
+const rateText = (x) => (x >= 0.01 ? String(x) : x.toExponential());
+
 function select(options, value) {
   const s = el('select');
   for (const o of options) s.append(el('option', { value: o.id, text: o.label, selected: o.id === value }));
@@ -83,8 +86,8 @@ export class IkTrain extends Base {
     this.ui = {
       task: select(TASKS, 'p-jl'),
       recipe: select(RECIPES, 'ours'),
-      lr: el('input', { type: 'text', value: '1e-3', inputMode: 'decimal' }),
-      dual: el('input', { type: 'text', value: '1', inputMode: 'decimal' }),
+      lr: el('input', { type: 'text', value: rateText(RECIPES[0].learningRate), inputMode: 'decimal' }),
+      dual: el('input', { type: 'text', value: rateText(RECIPES[0].dualStep), inputMode: 'decimal' }),
       start: el('button', { type: 'button', text: 'Start' }),
       pause: el('button', { type: 'button', text: 'Pause' }),
       step: el('button', { type: 'button', text: 'Single step' }),
@@ -99,7 +102,8 @@ export class IkTrain extends Base {
     u.recipe.addEventListener('change', () => {
       // The recipes' own defaults, so switching shows what each really uses; except the paper's
       // dual step, 1e-4, which moves λ too slowly to see here (PAPER_DUAL_NOTE).
-      [u.lr.value, u.dual.value] = u.recipe.value === 'paper' ? ['5e-5', PAPER_PAGE_DUAL_STEP] : ['1e-3', '1'];
+      const r = RECIPES.find((x) => x.id === u.recipe.value);
+      [u.lr.value, u.dual.value] = [rateText(r.learningRate), r.id === 'paper' ? PAPER_PAGE_DUAL_STEP : rateText(r.dualStep)];
       u.dualNote.hidden = u.recipe.value !== 'paper';
     });
     const controls = el('div', { className: 'controls' }, [
@@ -184,12 +188,7 @@ export class IkTrain extends Base {
   /** A fresh run with the panel's settings; resolves to whether it started. */
   reset() {
     const u = this.ui;
-    const { settings, error } = trainSettings({ recipe: u.recipe.value, lr: u.lr.value, dualStep: u.dual.value });
-    if (error) {
-      this.status(error, true);
-      this.dataset.state = 'error';
-      return Promise.resolve(false);
-    }
+    const settings = trainSettings({ recipe: u.recipe.value, lr: u.lr.value, dualStep: u.dual.value });
     this.spawn();
     this.hist = new History();
     Object.assign(this.dataset, { records: '0', steps: '0' });

@@ -32,6 +32,19 @@ impl Preset {
             Preset::Compact => "compact",
         }
     }
+
+    /// The recipe in a few words, for the page's Train panel: what its rules and multipliers do.
+    pub fn summary(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper's signed ascent",
+            Preset::Ours => "ours (hinge, λ up by the violation rate)",
+            Preset::Compact => "ours on a compact network",
+        }
+    }
+
+    /// The recipes the page's wasm `Trainer` takes by name (`recipe: 'ours' | 'paper'`), ours
+    /// first.
+    pub const IN_PAGE: [Preset; 2] = [Preset::Ours, Preset::Paper];
 }
 
 /// What each constraint contributes to the loss.

@@ -210,15 +210,14 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<(Settings, bool), JsE
         let name = recipe
             .as_string()
             .ok_or_else(|| JsError::new("Trainer: settings.recipe must be 'ours' or 'paper'"))?;
-        match name.as_str() {
-            "ours" => Preset::Ours,
-            "paper" => Preset::Paper,
-            _ => {
-                return Err(JsError::new(&format!(
+        Preset::IN_PAGE
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| {
+                JsError::new(&format!(
                     "Trainer: unknown recipe {name:?}; expected 'ours' or 'paper'"
-                )))
-            }
-        }
+                ))
+            })?
     };
     let engine = Reflect::get(value, &JsValue::from_str("engine"))
         .map_err(|_| JsError::new("Trainer: reading settings.engine"))?;

@@ -180,7 +180,9 @@ run('train', async (browser, url) => {
   // Bad settings: a text notice, no run.
   await setField(page, 2, '-1');
   await click(page, 'Reset');
+  // The wasm Trainer checks the settings (the page keeps no second copy of its rules).
+  await page.waitForFunction(() => document.querySelector('ik-train').dataset.state === 'error', null, { timeout: 30000 }).catch(() => {});
   const bad = await state(page);
-  check(bad.state === 'error' && /learning rate/.test(bad.error ?? ''), `a negative learning rate is refused: ${bad.error}`);
+  check(bad.state === 'error' && /learningRate must be positive/.test(bad.error ?? ''), `a negative learning rate is refused: ${bad.error}`);
   check(problems.length === 0, `no console errors or failed requests${problems.length ? `: ${problems.join('; ')}` : ''}`);
 }, failures);

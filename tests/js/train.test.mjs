@@ -1,21 +1,21 @@
-// Training in the page, the pure part: the controls' checks, the history, the plots' scaling.
+// Training in the page, the pure part: the fields read as settings, the history, the plots' scaling.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { History, scaleSeries, trainSettings } from '../../www/ik/train-history.js';
+import { History, RECIPES, scaleSeries, trainSettings } from '../../www/ik/train-history.js';
 
-test('settings: recipe checked, rates positive numbers, blanks left to the recipe', () => {
-  assert.deepEqual(trainSettings({ recipe: 'ours', lr: '1e-3', dualStep: '2' }), { settings: { recipe: 'ours', learningRate: 1e-3, dualStep: 2 } });
-  assert.deepEqual(trainSettings({ recipe: 'paper', lr: '', dualStep: '' }), { settings: { recipe: 'paper' } });
-  for (const [fields, needle] of [
-    [{ recipe: 'adam', lr: '1', dualStep: '1' }, 'unknown recipe'],
-    [{ recipe: 'ours', lr: '0', dualStep: '1' }, 'learning rate'],
-    [{ recipe: 'ours', lr: '-1', dualStep: '1' }, 'learning rate'],
-    [{ recipe: 'ours', lr: 'fast', dualStep: '1' }, 'learning rate'],
-    [{ recipe: 'ours', lr: '1e-3', dualStep: 'NaN' }, 'dual step'],
-    [{ recipe: 'ours', lr: '1e-3', dualStep: 'Infinity' }, 'dual step'],
-  ]) {
-    const { error } = trainSettings(fields);
-    assert.ok(error?.includes(needle), `${JSON.stringify(fields)}: ${error}`);
+test('settings: the fields as numbers, blanks left to the recipe; the checks are the Trainer\'s', () => {
+  assert.deepEqual(trainSettings({ recipe: 'ours', lr: '1e-3', dualStep: '2' }), { recipe: 'ours', learningRate: 1e-3, dualStep: 2 });
+  assert.deepEqual(trainSettings({ recipe: 'paper', lr: '', dualStep: '' }), { recipe: 'paper' });
+  // Not checked here: the wasm Trainer refuses these with its own message (tests/train.rs).
+  assert.ok(Number.isNaN(trainSettings({ recipe: 'ours', lr: 'fast', dualStep: '' }).learningRate));
+  assert.equal(trainSettings({ recipe: 'adam', lr: '-1', dualStep: '' }).learningRate, -1);
+});
+
+test('recipes: the core\'s, ours first, each with the rates its run starts from', () => {
+  assert.deepEqual(RECIPES.map((r) => r.id), ['ours', 'paper']);
+  for (const r of RECIPES) {
+    assert.ok(typeof r.label === 'string' && r.label.length > 0, r.id);
+    assert.ok(r.learningRate > 0 && r.dualStep > 0, r.id);
   }
 });
 

@@ -94,34 +94,26 @@ export function solveWith(solver, goal, obstacles, refined, previous = null, swi
   return plainSolution(s);
 }
 
-/** A wasm Solution's values as a plain object (what drawing and the readout read); frees it. */
+/** The getters of a wasm class's prototype: the facts its Rust side exposes, named once there. */
+const gettersOf = new WeakMap();
+function getters(proto) {
+  let names = gettersOf.get(proto);
+  if (!names) {
+    names = Object.entries(Object.getOwnPropertyDescriptors(proto)).filter(([, d]) => d.get).map(([name]) => name);
+    gettersOf.set(proto, names);
+  }
+  return names;
+}
+
+/**
+ * A wasm Solution's values as a plain object (what drawing and the readout read), every getter
+ * the core's `Solution` has (src/web/solution.rs), with `head` given where the caller knows
+ * better (a path's pose is no one network pick); frees it.
+ */
 export function plainSolution(s, head = s.head) {
-  const out = {
-    theta: s.theta,
-    points: s.points,
-    error: s.error,
-    jointLimit: s.jointLimit,
-    collision: s.collision,
-    pointCollision: s.pointCollision,
-    linkCollision: s.linkCollision,
-    crossings: s.crossings,
-    wholeArmFree: s.wholeArmFree,
-    obstacleHits: s.obstacleHits,
-    feasible: s.feasible,
-    head,
-    start: s.start,
-    pick: s.pick,
-    mirror: s.mirror,
-    fold: s.fold,
-    aimOffset: s.aimOffset,
-    atLimit: s.atLimit,
-    cleared: s.cleared,
-    change: s.change,
-    jumped: s.jumped,
-    nearestPoseChange: s.nearestPoseChange,
-    branchEnded: s.branchEnded,
-    swing: s.swing,
-  };
+  const out = {};
+  for (const name of getters(Object.getPrototypeOf(s))) out[name] = s[name];
+  out.head = head;
   s.free();
   return out;
 }

@@ -1,26 +1,27 @@
 // Training in the page, the pure part: the metrics history the plots draw, the controls'
-// checks, and the plots' scaling. No DOM, no wasm (tests/js/train.test.mjs).
+// fields read as settings, and the plots' scaling. No DOM, no wasm (tests/js/train.test.mjs).
 
-/** The recipes the Train panel offers (the wasm Trainer's `recipe` setting). */
-export const RECIPES = [
-  { id: 'ours', label: 'ours (hinge, λ up by the violation rate)' },
-  { id: 'paper', label: "paper's signed ascent" },
-];
+import { CORE_RECIPES } from './tasks.js';
 
 /**
- * The Trainer settings from the panel's text fields, or `{ error }` naming the first bad one
- * (the wasm Trainer checks again; this gives the message before a worker round trip).
+ * The recipes the Train panel offers, the core's (`Preset::IN_PAGE`): `{ id, label,
+ * learningRate, dualStep }`, the id the wasm Trainer's `recipe` setting, the rates those its
+ * run starts from.
+ */
+export const RECIPES = CORE_RECIPES;
+
+/**
+ * The Trainer settings from the panel's text fields: the recipe, and each rate typed as a number
+ * (blank: the recipe's own). The wasm Trainer checks them; its message comes back from the
+ * worker.
  */
 export function trainSettings({ recipe, lr, dualStep }) {
-  if (!RECIPES.some((r) => r.id === recipe)) return { error: `unknown recipe ${JSON.stringify(String(recipe))}` };
-  const out = { recipe };
-  for (const [key, text, label] of [['learningRate', lr, 'learning rate'], ['dualStep', dualStep, 'dual step']]) {
+  const out = { recipe: String(recipe) };
+  for (const [key, text] of [['learningRate', lr], ['dualStep', dualStep]]) {
     if (text === '' || text === undefined || text === null) continue;
-    const x = Number(text);
-    if (!Number.isFinite(x) || x <= 0) return { error: `${label} must be a positive number, found ${JSON.stringify(String(text))}` };
-    out[key] = x;
+    out[key] = Number(text);
   }
-  return { settings: out };
+  return out;
 }
 
 /** The records of one run, as series over steps. */
