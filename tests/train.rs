@@ -37,9 +37,11 @@ struct Case {
 /// The cases: our recipe on p-jl, the paper's signed ascent on p-jl-4d (obstacles).
 const CASES: [(TaskId, Preset); 2] = [(TaskId::PJl, Preset::Ours), (TaskId::PJl4d, Preset::Paper)];
 
-/// The page's settings for `preset`, a smaller training set and two dual iterations in 100 steps.
+/// The page's settings for `preset`, a smaller training set and two dual iterations in 100 steps,
+/// the last step's weights shown (candle's engine keeps no average; the kernel's runs the same).
 fn settings(task: TaskId, preset: Preset) -> Settings {
     Settings {
+        average: 0.0,
         steps_per_iteration: 50,
         train_instances: 4096,
         validation_instances: 500,
@@ -325,6 +327,11 @@ mod js {
                 object(&[("engine", n(1.0))]),
                 "engine must be 'kernel' or 'candle'",
             ),
+            (object(&[("average", n(1.0))]), "average must be 0 (none)"),
+            (
+                object(&[("engine", s("candle")), ("average", n(0.9))]),
+                "kernel engine only",
+            ),
             (JsValue::from_f64(3.0), "plain object"),
         ] {
             let e = Trainer::new(&task, &settings).map(|_| ()).map_err(message);
@@ -406,6 +413,11 @@ fn every_task_trains_validates_and_writes_a_model_file() {
             validation_instances: 32,
             batch: 16,
             ..Settings::interactive(Preset::Ours, task)
+        };
+        // The kernel shows the page's averaged weights; candle's engine keeps none.
+        let s = Settings {
+            average: if kernel { s.average } else { 0.0 },
+            ..s
         };
         let mut t = Training::new(task, s).expect("valid settings");
         if kernel {

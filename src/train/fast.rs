@@ -26,6 +26,8 @@ pub struct KernelStep {
     v: Vec<Vec<f32>>,
     /// Adam steps taken.
     t: u64,
+    /// The running average the step shows, where [`Settings::average`] asks for one.
+    average: Option<Average>,
     /// The batch as flat values, and the loss's gradient in the angles.
     batch: FlatBatch,
     d_out: Vec<f32>,
@@ -39,12 +41,17 @@ impl KernelStep {
             .parameters_mut()
             .map(|(p, _)| (vec![0.0; p.len()], vec![0.0; p.len()]))
             .unzip();
+        let average = (settings.average > 0.0).then(|| Average {
+            beta: settings.average as f32,
+            sums: m.clone(),
+        });
         Ok(Self {
             net,
             loss: Lagrangian::new(task, settings),
             m,
             v,
             t: 0,
+            average,
             batch: FlatBatch::default(),
             d_out: Vec::new(),
         })
@@ -99,13 +106,34 @@ impl KernelStep {
         {
             adam(p, g, m, v, self.t, lr);
         }
+        if let Some(a) = &mut self.average {
+            for ((p, _), sum) in self.net.parameters_mut().zip(&mut a.sums) {
+                for (s, &p) in sum.iter_mut().zip(p.iter()) {
+                    *s = *s * a.beta + p * (1.0 - a.beta);
+                }
+            }
+        }
         self.net.sync();
         Ok(loss)
     }
 
-    /// `(name, values)` of every weight and bias in candle's layout (`fc1.weight` `[n, k]`, …).
+    /// `(name, values)` of every weight and bias in candle's layout (`fc1.weight` `[n, k]`, …):
+    /// the network the run shows. That is the last step's weights, or where the settings ask
+    /// for an average ([`Settings::average`], β) and a step was taken, the weights averaged
+    /// with weight (1 − β) β^(t − s) on step s's, divided by the weights' sum 1 − β^t.
     pub fn weights(&self) -> Vec<(String, Vec<f32>)> {
-        self.net.tensors(false)
+        let Some(a) = self.average.as_ref().filter(|_| self.t > 0) else {
+            return self.net.tensors(false);
+        };
+        let scale = 1.0 / (1.0 - (a.beta as f64).powi(self.t.min(i32::MAX as u64) as i32)) as f32;
+        let mut shown = self.net.clone();
+        for ((p, _), sum) in shown.parameters_mut().zip(&a.sums) {
+            for (p, &s) in p.iter_mut().zip(sum) {
+                *p = s * scale;
+            }
+        }
+        shown.sync();
+        shown.tensors(false)
     }
 
     /// The gradients of the last [`KernelStep::loss`] or step, named and laid out as
@@ -113,6 +141,14 @@ impl KernelStep {
     pub fn gradients(&self) -> Vec<(String, Vec<f32>)> {
         self.net.tensors(true)
     }
+}
+
+/// A running average of the parameters: `sums` in [`Backprop::parameters_mut`] order, each
+/// step's weights added with weight 1 − `beta` after the sums decay by `beta`.
+#[derive(Clone, Debug)]
+struct Average {
+    beta: f32,
+    sums: Vec<Vec<f32>>,
 }
 
 /// One Adam step of `w` with gradient `g` and moments `m`, `v` at step `t` (1-based), the same

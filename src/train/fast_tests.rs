@@ -31,7 +31,11 @@ const GRADIENT_FLOOR: f32 = 1.0;
 /// winner-takes-all), the paper's recipe (signed penalties, squared distance, sum; its 8 × 100
 /// network), and ours with the squared hinge, three heads in the mixed frame.
 fn variants(task: TaskId) -> Vec<(&'static str, Settings)> {
-    let page = Settings::interactive(Preset::Ours, task);
+    // The last step's weights: the average shown is tested on its own below.
+    let page = Settings {
+        average: 0.0,
+        ..Settings::interactive(Preset::Ours, task)
+    };
     let mut quadratic = page.clone();
     quadratic.quadratic = 0.5;
     quadratic.architecture.heads = 3;
@@ -206,6 +210,7 @@ fn steps_of_both_trainers_agree() {
         let settings = Settings::interactive(Preset::Ours, task);
         let batch_size = 64;
         let s = Settings {
+            average: 0.0,
             seed: 5,
             train_instances: 512,
             validation_instances: 1,
@@ -254,5 +259,100 @@ fn steps_of_both_trainers_agree() {
             worst.0,
             worst.1
         );
+    }
+}
+
+/// With an average asked for, the step's weights go on as without one (the average only
+/// shows), and [`KernelStep::weights`] is the bias-corrected running average of the steps'
+/// weights; before the first step, the network as it started.
+#[test]
+fn the_average_shown_is_the_corrected_running_average() {
+    let task = TaskId::PJl4d;
+    let beta = 0.9;
+    let s = Settings {
+        seed: 3,
+        train_instances: 512,
+        validation_instances: 1,
+        ..Settings::interactive(Preset::Ours, task)
+    };
+    let run = Training::new(
+        task,
+        Settings {
+            average: 0.0,
+            ..s.clone()
+        },
+    )
+    .unwrap();
+    let instances = train_instances(run.task(), &Arm::default(), 32 * 8, 3, 0, false);
+    let data = Data::new(run.task(), &instances).unwrap();
+    let lambda = random_lambda(run.objective().constraints(), 3);
+    let mut last = KernelStep::new(run.mlp(), run.task(), run.settings()).unwrap();
+    let averaged = Settings { average: beta, ..s };
+    let mut shown = KernelStep::new(run.mlp(), run.task(), &averaged).unwrap();
+    assert_eq!(
+        shown.weights(),
+        last.weights(),
+        "before a step, the starting network"
+    );
+    let mut sums: Vec<Vec<f64>> = Vec::new();
+    for step in 0..8usize {
+        let index: Vec<u32> = (step * 32..(step + 1) * 32).map(|i| i as u32).collect();
+        let batch = data.batch(&index).unwrap();
+        let a = last.step(&batch, &lambda, 1e-2).unwrap();
+        let b = shown.step(&batch, &lambda, 1e-2).unwrap();
+        assert_eq!(a, b, "step {step}: the average does not change the steps");
+        let now = last.weights();
+        if sums.is_empty() {
+            sums = now.iter().map(|(_, w)| vec![0.0; w.len()]).collect();
+        }
+        for (sum, (_, w)) in sums.iter_mut().zip(&now) {
+            for (s, &w) in sum.iter_mut().zip(w) {
+                *s = *s * beta + w as f64 * (1.0 - beta);
+            }
+        }
+        let scale = 1.0 / (1.0 - beta.powi(step as i32 + 1));
+        let mut worst = 0.0f64;
+        for ((name, got), sum) in shown.weights().iter().zip(&sums) {
+            for (g, s) in got.iter().zip(sum) {
+                let d = (*g as f64 - s * scale).abs();
+                assert!(d.is_finite(), "{name}: {g}");
+                worst = worst.max(d);
+            }
+        }
+        assert!(
+            worst < 1e-5,
+            "step {step}: the shown weights are {worst:e} off the average"
+        );
+        if step > 0 {
+            assert_ne!(
+                shown.weights(),
+                last.weights(),
+                "step {step}: the average lags the last weights"
+            );
+        }
+    }
+}
+
+/// candle's engine keeps no average, so a run that asks for one there is refused, typed.
+#[test]
+fn candle_refuses_an_average() {
+    let s = Settings {
+        train_instances: 512,
+        validation_instances: 1,
+        ..Settings::interactive(Preset::Ours, TaskId::PJl)
+    };
+    assert!(s.average > 0.0);
+    let mut run = Training::new(TaskId::PJl, s).unwrap();
+    assert!(matches!(
+        run.step(),
+        Err(crate::Error::BadSetting {
+            setting: "average",
+            ..
+        })
+    ));
+    let mut bad = Settings::interactive(Preset::Ours, TaskId::PJl);
+    for x in [1.0, -0.1, f64::NAN] {
+        bad.average = x;
+        assert!(bad.validate().is_err(), "average {x}");
     }
 }

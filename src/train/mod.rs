@@ -20,6 +20,6 @@ pub use run::{initial_weights, Training};
 #[cfg(feature = "cli")]
 pub use settings::Overrides;
 pub use settings::{
-    DualRule, Penalty, PositionLoss, Preset, Reduce, Schedule, Settings, INTERACTIVE_ITERATIONS,
-    MAX_DEPTH, MAX_HEADS, MAX_INSTANCES, MAX_WIDTH,
+    DualRule, Penalty, PositionLoss, Preset, Reduce, Schedule, Settings, INTERACTIVE_AVERAGE,
+    INTERACTIVE_ITERATIONS, INTERACTIVE_LR, MAX_DEPTH, MAX_HEADS, MAX_INSTANCES, MAX_WIDTH,
 };

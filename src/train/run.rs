@@ -259,6 +259,13 @@ impl Training {
             .epochs
             .batch(&self.task, &self.arm, &self.settings, step)?;
         let l = match &mut self.engine {
+            Engine::Candle if self.settings.average > 0.0 => {
+                return Err(Error::BadSetting {
+                    setting: "average",
+                    expected: "0 on candle's engine (the kernel's keeps the average)",
+                    found: self.settings.average.to_string(),
+                });
+            }
             Engine::Candle => {
                 let batch = data.batch(index)?;
                 let loss = self.objective.loss(&self.mlp, &batch, &self.lambda)?;

@@ -117,6 +117,12 @@ macro_rules! settings {
             pub preset: Preset,
             /// Network shape.
             pub architecture: Architecture,
+            /// Decay β of the running average of the weights that a run on the kernel shows
+            /// ([`KernelStep::weights`](super::KernelStep::weights): validation, the multipliers'
+            /// updates, model files) while it steps the last ones: 0 for none, else in (0, 1), an
+            /// average over about 1 / (1 − β) steps. Records written without it read as 0.
+            #[serde(default, skip_serializing_if = "is_zero")]
+            pub average: f64,
             $($(#[doc = $doc])* pub $field: $ty,)*
         }
 
@@ -229,6 +235,7 @@ impl Settings {
             Preset::Paper => Self {
                 preset,
                 architecture: Architecture::PAPER,
+                average: 0.0,
                 batch: 8,
                 lr: 5e-5,
                 lr_final: 5e-5,
@@ -254,6 +261,7 @@ impl Settings {
             },
             Preset::Ours => Self {
                 preset,
+                average: 0.0,
                 // Several heads (winner-takes-all) cut collisions 4x on p-jl-4d; on p, with no
                 // constraint to choose between branches, one head measured better (ablation).
                 // p's base angle is relative to the goal's direction: success@1cm 96.2 → 100 %
@@ -310,8 +318,11 @@ impl Settings {
     /// The page's defaults (the wasm `Trainer`): `preset`'s recipe on a 4 × 64 network (heads
     /// as the preset gives them) that learns in a minute or two of one thread, its schedule
     /// over [`INTERACTIVE_ITERATIONS`] iterations (a run may go on past them at the final rate).
+    /// Our recipe also starts at [`INTERACTIVE_LR`] and shows the weights averaged
+    /// ([`INTERACTIVE_AVERAGE`]); the paper's stays as the paper ran it.
     pub fn interactive(preset: Preset, task: TaskId) -> Self {
         let base = Self::preset(preset, task);
+        let ours = preset != Preset::Paper;
         Self {
             architecture: Architecture {
                 depth: 4,
@@ -319,6 +330,8 @@ impl Settings {
                 ..base.architecture
             },
             iterations: INTERACTIVE_ITERATIONS,
+            lr: if ours { INTERACTIVE_LR } else { base.lr },
+            average: if ours { INTERACTIVE_AVERAGE } else { 0.0 },
             ..base
         }
     }
@@ -441,13 +454,33 @@ impl Settings {
         if self.checkpoint_every < 1 {
             return bad("checkpoint_every", "at least 1 iteration", "0".into());
         }
+        if !(self.average >= 0.0 && self.average < 1.0) {
+            return bad(
+                "average",
+                "0 (none) or a decay below 1",
+                self.average.to_string(),
+            );
+        }
         Ok(())
     }
 }
 
-/// Iterations of [`Settings::interactive`]: with our recipe 60 × 200 = 12,000 steps, the
-/// schedule's length for the page's minute or two of training.
-pub const INTERACTIVE_ITERATIONS: usize = 60;
+/// Iterations of [`Settings::interactive`]: with our recipe 150 × 200 = 30,000 steps, the
+/// schedule's length for the page's minute of training on the kernel.
+pub const INTERACTIVE_ITERATIONS: usize = 150;
+
+/// Our recipe's starting learning rate in [`Settings::interactive`]: twice the committed runs',
+/// which the averaged weights ([`INTERACTIVE_AVERAGE`]) make usable from the first seconds.
+pub const INTERACTIVE_LR: f64 = 2e-3;
+
+/// The weights' average in [`Settings::interactive`] for our recipe: over about 500 steps, under
+/// a second of the page's training, so the network shown is smooth at any time of a run whose
+/// length nobody knows, while the rate stays high enough to keep learning.
+pub const INTERACTIVE_AVERAGE: f64 = 0.998;
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
 
 /// Largest hidden-layer count [`Settings::validate`] accepts.
 pub const MAX_DEPTH: usize = 64;

@@ -37,8 +37,10 @@ impl Trainer {
     /// `heads`, `batch`, `learningRate` (or `lr`), `learningRateFinal`, `dualStep`, `lambda0`,
     /// `seed`, `iterations` (length of the schedule), `stepsPerIteration`, `trainInstances`,
     /// `validationInstances`, `engine` (`'kernel'`, default: the packed SIMD step, or
-    /// `'candle'`: candle's autograd, the reference). An unknown key, a wrong type, a
-    /// non-positive rate or a NaN throws.
+    /// `'candle'`: candle's autograd, the reference), `average` (the decay of the weights'
+    /// running average the run shows, kernel only; our recipe's default
+    /// `INTERACTIVE_AVERAGE`, 0 for none). An unknown key, a wrong type, a non-positive rate
+    /// or a NaN throws.
     #[wasm_bindgen(constructor)]
     pub fn new(task: &JsValue, settings: &JsValue) -> Result<Trainer, JsError> {
         let name = task.as_string().ok_or_else(|| {
@@ -239,6 +241,9 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<(Settings, bool), JsE
         }
     };
     let mut s = Settings::interactive(preset, task);
+    if !kernel {
+        s.average = 0.0; // candle's engine, the reference, shows its last weights
+    }
     let keys = Object::keys(value.unchecked_ref::<Object>());
     for key in keys.iter() {
         let key = key.as_string().expect("invariant: object keys are strings");
@@ -303,6 +308,15 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<(Settings, bool), JsE
                 }
                 s.seed = x as u64;
             }
+            "average" => {
+                if !(0.0..1.0).contains(&x) || (x > 0.0 && !kernel) {
+                    return Err(JsError::new(&format!(
+                        "Trainer: settings.average must be 0 (none) or a decay below 1, on the \
+                         kernel engine only; found {x}"
+                    )));
+                }
+                s.average = x;
+            }
             "iterations" => s.iterations = count("iterations", 1e6)?,
             "stepsPerIteration" => s.steps_per_iteration = count("stepsPerIteration", 1e6)?,
             "trainInstances" => {
@@ -316,7 +330,7 @@ fn parse_settings(task: TaskId, value: &JsValue) -> Result<(Settings, bool), JsE
                 return Err(JsError::new(&format!(
                     "Trainer: unknown setting {key:?}; expected recipe, engine, depth, width, \
                      heads, batch, learningRate, learningRateFinal, dualStep, lambda0, seed, \
-                     iterations, stepsPerIteration, trainInstances, validationInstances"
+                     average, iterations, stepsPerIteration, trainInstances, validationInstances"
                 )))
             }
         }

@@ -13,6 +13,6 @@ export const CORE_TASKS = Object.freeze([
   {"name":"p-jl-shelf-arm","id":"p-jl-shelf-arm","label":"P + JL + shelf + arm","summary":"whole arm, a U-shaped shelf","paper":false,"chain":{"links":[1.0,1.0,1.0],"lower":[-2.0943952,-2.0943952,-2.0943952],"upper":[2.0943952,2.0943952,2.0943952]},"limits_enforced":true,"static_obstacles":[],"dynamic_obstacles":null,"scene":[[1.9,-0.6,0.12],[1.9,-0.45000002,0.12],[1.9,-0.3,0.12],[1.9,-0.15,0.12],[1.9,0.0,0.12],[1.9,0.14999998,0.12],[1.9,0.3,0.12],[1.9,0.45000005,0.12],[1.9,0.6,0.12],[1.0,0.6,0.12],[1.15,0.6,0.12],[1.3,0.6,0.12],[1.45,0.6,0.12],[1.6,0.6,0.12],[1.75,0.6,0.12],[1.0,-0.6,0.12],[1.15,-0.6,0.12],[1.3,-0.6,0.12],[1.45,-0.6,0.12],[1.6,-0.6,0.12],[1.75,-0.6,0.12]],"collision":"arm","link_radius":0.05},
 ]);
 export const CORE_RECIPES = Object.freeze([
-  {"id":"ours","label":"ours (hinge, λ up by the violation rate)","learningRate":0.001,"dualStep":1.0},
+  {"id":"ours","label":"ours (hinge, λ up by the violation rate)","learningRate":0.002,"dualStep":1.0},
   {"id":"paper","label":"paper's signed ascent","learningRate":0.00005,"dualStep":0.0001},
 ]);
