@@ -25,9 +25,12 @@ macro_rules! console_log {
 }
 
 /// A run of the page's settings on `task` after 50 warm-up steps (the first epoch's instances
-/// drawn), on the kernel or on candle.
+/// drawn), on the kernel (with the page's average of the weights) or on candle (which keeps
+/// none).
 fn warm_run(task: TaskId, kernel: bool) -> Training {
-    let mut t = Training::new(task, Settings::interactive(Preset::Ours, task)).expect("settings");
+    let page = Settings::interactive(Preset::Ours, task);
+    let average = if kernel { page.average } else { 0.0 };
+    let mut t = Training::new(task, Settings { average, ..page }).expect("settings");
     if kernel {
         t = t.on_kernel().expect("a fresh run");
     }
