@@ -18,5 +18,9 @@ if ! target/release/trainer tasks --js | diff -u www/ik/tasks.js - ; then
   echo "error: www/ik/tasks.js is not the core's: run \`target/release/trainer tasks --js > www/ik/tasks.js\`" >&2
   exit 1
 fi
+if ! target/release/trainer tasks --recipes-js | diff -u www/ik/recipes.js - ; then
+  echo "error: www/ik/recipes.js is not the core's: run \`target/release/trainer tasks --recipes-js > www/ik/recipes.js\`" >&2
+  exit 1
+fi
 node --test tests/js/
 node scripts/doc-facts.mjs

@@ -17,7 +17,7 @@ cp -r dist target/book/ldl-ik
 # the page: not in dist/ (a host embeds the demo, not the trainer), so the book adds it, with the
 # replay snapshots of our committed runs. Only files dist/ lacks are copied.
 for f in ik-train.js trainer-worker.js ik/train-history.js ik/train-plot.js ik/train-replay.js \
-         ik/replay.js ik/params.js ik/models.js ik/names.js pkg/ldl_ik_train.js pkg/ldl_ik_train_bg.wasm; do
+         ik/replay.js ik/recipes.js ik/params.js ik/models.js ik/names.js pkg/ldl_ik_train.js pkg/ldl_ik_train_bg.wasm; do
   [ -e "target/book/ldl-ik/$f" ] || cp "www/$f" "target/book/ldl-ik/$f"
 done
 cp -r www/models/ours/replay www/models/ours/*.metrics.jsonl target/book/ldl-ik/models/ours/

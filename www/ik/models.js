@@ -94,7 +94,7 @@ export function solveWith(solver, goal, obstacles, refined, previous = null, swi
   return plainSolution(s);
 }
 
-/** The getters of a wasm class's prototype: the facts its Rust side exposes, named once there. */
+/** A wasm class's getters (named once, in Rust). */
 const gettersOf = new WeakMap();
 function getters(proto) {
   let names = gettersOf.get(proto);
@@ -105,11 +105,7 @@ function getters(proto) {
   return names;
 }
 
-/**
- * A wasm Solution's values as a plain object (what drawing and the readout read), every getter
- * the core's `Solution` has (src/web/solution.rs), with `head` given where the caller knows
- * better (a path's pose is no one network pick); frees it.
- */
+/** A wasm Solution's getters as a plain object, `head` as given (a path's: -1); frees it. */
 export function plainSolution(s, head = s.head) {
   const out = {};
   for (const name of getters(Object.getPrototypeOf(s))) out[name] = s[name];

@@ -1,7 +1,7 @@
 // Training in the page, the pure part: the metrics history the plots draw, the controls'
 // fields read as settings, and the plots' scaling. No DOM, no wasm (tests/js/train.test.mjs).
 
-import { CORE_RECIPES } from './tasks.js';
+import { CORE_RECIPES } from './recipes.js';
 
 /**
  * The recipes the Train panel offers, the core's (`Preset::IN_PAGE`): `{ id, label,
