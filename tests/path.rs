@@ -399,11 +399,9 @@ fn random_drags_never_jump() {
     }
 }
 
-/// Paths (from a 200-path sample, `trainer path-bench --paths 200 --seed 5000`) whose motion
-/// rides a joint limit, where a refined path went into a dead end that tracking from the
-/// neighbours' poses or the mirror could not leave: 2 jumps each on the shelf's 5005 and 5124
-/// (bridged from the network's candidates either side), 1 on its 5182 and 2 on `p-jl-4s`'s
-/// 5146 (solved again over refined candidates with the poses at the joint limits).
+/// Paths whose motion rides a joint limit, where a refined path can go into a dead end that
+/// tracking from the neighbours' poses or the mirror cannot leave: each is solved without a
+/// jump (which paths, and the jumps they had before, in docs/book/src/lab-paths.md).
 #[test]
 fn paths_that_ride_a_joint_limit_leave_no_jump() {
     for (id, seed, again) in [
