@@ -45,7 +45,7 @@ pub struct Solution {
     pub aim: Option<Vec2>,
     /// `Some(max)` where the network alone's answer is that candidate (hypothesis `head`'s,
     /// mirrored, folded) with its joints near a limit `±max` put at it and, where that is one
-    /// joint, the other two re-closed on the goal ([`Arm::at_limits_on`]): a candidate the path
+    /// joint, the other two re-closed on the goal ([`Family::at_limits_on`](crate::geometry::Family::at_limits_on)): a candidate the path
     /// programme and [`solve_near`](crate::solve_near) try only where the others would miss or
     /// jump.
     pub at_limit: Option<f32>,
@@ -63,7 +63,7 @@ impl Solution {
     /// `aim` when that is set: `problem` with its goal replaced), its mirrored pose across the
     /// base–goal line (`problem`'s goal) when `mirror`, then folded by `fold`, then its joints
     /// near a limit put at it (where that is one joint, the other two re-closed on the goal:
-    /// [`Arm::at_limits_on`]) when `at_limit`, or its base turned until its first joint is out
+    /// [`Family::at_limits_on`](crate::geometry::Family::at_limits_on)) when `at_limit`, or its base turned until its first joint is out
     /// of the obstacle it was in ([`Task::turned_clear`]) when `cleared`. A network-alone
     /// answer's `theta` is this candidate; a refined one started from it or from `start`.
     pub fn candidate(&self, task: &Task, arm: &Arm, hyps: &[f32], problem: &Problem) -> [f32; DOF] {
@@ -80,7 +80,7 @@ impl Solution {
         };
         let theta = self
             .at_limit
-            .and_then(|max| arm.at_limits_on(&theta, max, goal))
+            .and_then(|max| arm.family().at_limits_on(&theta, max, goal))
             .unwrap_or(theta);
         if self.cleared {
             task.turned_clear(arm, &theta, problem).unwrap_or(theta)

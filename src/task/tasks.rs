@@ -325,7 +325,7 @@ impl Task {
     /// `theta` with its base joint turned until p1, the first joint, is out of the first of
     /// `problem`'s circles ([`Task::circles`]) it is in, by [`CLEAR_MARGIN_M`] more than this
     /// task's check needs (the link's capsule radius under [`CollisionModel::Arm`]), and the
-    /// other two joints re-closed on the goal ([`Arm::turned_clear`]); `None` where p1 is in
+    /// other two joints re-closed on the goal ([`Family::turned_clear`](crate::geometry::Family::turned_clear)); `None` where p1 is in
     /// none, or that turn finds no pose. A candidate the path programme and
     /// [`solve_near`](crate::solve_near) try, without refinement, where the others miss or jump.
     pub fn turned_clear(
@@ -340,7 +340,8 @@ impl Task {
         };
         let p1 = arm.joint_positions(theta)[0];
         let circle = self.circles(problem).find(|c| c.clearance(p1) < capsule)?;
-        arm.turned_clear(theta, circle, capsule + CLEAR_MARGIN_M, problem.goal)
+        arm.family()
+            .turned_clear(theta, circle, capsule + CLEAR_MARGIN_M, problem.goal)
     }
 
     /// The circles of [`Task::circles`] that a pose with link bounds `bounds` may overlap, in

@@ -75,7 +75,7 @@ pub(super) fn slot(c: usize, heads: usize) -> Slot {
 }
 
 /// A candidate with its joints near a limit put at it (where that is one joint, the other two
-/// re-closed on `goal`: [`Arm::at_limits_on`]), and its points; `None` where no joint is near one, or the task has
+/// re-closed on `goal`: [`Family::at_limits_on`](crate::geometry::Family::at_limits_on)), and its points; `None` where no joint is near one, or the task has
 /// no limits.
 pub(super) fn limited(
     task: &Task,
@@ -84,7 +84,7 @@ pub(super) fn limited(
     goal: Vec2,
 ) -> Option<Candidate> {
     let max = task.joint_limit()?;
-    let theta = arm.at_limits_on(theta, max, goal)?;
+    let theta = arm.family().at_limits_on(theta, max, goal)?;
     Some((theta, arm.joint_positions(&theta)))
 }
 

@@ -14,7 +14,7 @@
 //! way, the end effector where it was) where the other candidates would jump or, on a path,
 //! miss: other branches at no cost of the network's; then each of those with its joints near a
 //! limit put at it and, where that is one joint, the other two re-closed on the goal
-//! ([`Arm::at_limits_on`]: the network holds its joints a margin inside their limits), or else,
+//! ([`Family::at_limits_on`](crate::geometry::Family::at_limits_on): the network holds its joints a margin inside their limits), or else,
 //! where a candidate's first joint is inside an obstacle, its base turned until that joint is
 //! out and the other two re-closed on the goal ([`Task::turned_clear`]); and the heads that miss
 //! asked again ([`crate::solve::reaim_head`]). A path's jump left after all that is spread over the

@@ -26,7 +26,7 @@ use super::step::{JUMP_RAD, SWING_RAD};
 /// nothing is feasible does it fall back to the best score ([`Solver::solve`] or
 /// [`Solver::solve_refined`]). Without `refine`, where no feasible candidate is within
 /// [`JUMP_RAD`] of `previous`, their [`Fold`](crate::geometry::Fold)s compete too, then those poses mended (their joints
-/// near a limit put at it, [`Arm::at_limits_on`](crate::geometry::Arm::at_limits_on), or else turned out of an obstacle,
+/// near a limit put at it, [`Family::at_limits_on`](crate::geometry::Family::at_limits_on), or else turned out of an obstacle,
 /// [`Task::turned_clear`]), then re-aimed heads. The answer's [`Solution::pick`] says which
 /// happened ([`Pick::Nearest`] or [`Pick::Best`]), and [`Solution::mirror`], [`Solution::fold`],
 /// [`Solution::at_limit`], [`Solution::cleared`] and [`Solution::aim`] how the network alone's

@@ -201,7 +201,7 @@ pub(super) fn reprogramme_with_folds(
 /// waypoints either side ([`SPREAD_WAYPOINTS`]), as `bridge_jumps` does when refining: at each
 /// waypoint of the stretch one joint turns a share of what is left of its way from the pose
 /// before the stretch to the pose after, and the other two are re-closed on the goal
-/// ([`Arm::with_joint_at`], the bend nearer the last pose). That is where the goals leave a joint
+/// ([`Arm::with_joint_at`]: the pose projected onto the goal's [`Family`](crate::geometry::Family), the bend nearer the last pose). That is where the goals leave a joint
 /// free and every candidate turns it at once: a goal passing the base with the links folded,
 /// where the base may point anywhere. Each
 /// pose must reach its goal within [`REACH_M`] without a violation and move at most
