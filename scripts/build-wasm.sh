@@ -10,7 +10,9 @@ shopt -s nullglob
 cd "$(dirname "$0")/.."
 
 nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown --no-default-features
-wasm-bindgen --target web --out-dir www/pkg \
+# The page's module ships without its name section (function names for stack traces: 88 KB raw,
+# a tenth of the module); the training worker's keeps it.
+wasm-bindgen --target web --out-dir www/pkg --remove-name-section \
   target/wasm32-unknown-unknown/release/ldl_ik.wasm
 nice -n 10 cargo build --lib --release --target wasm32-unknown-unknown
 wasm-bindgen --target web --out-dir www/pkg --out-name ldl_ik_train \
