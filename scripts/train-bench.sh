@@ -4,8 +4,8 @@
 # (candle's autograd, the packed kernel); prints every rate and the ratios, among them the
 # issue's target: the page's engine in wasm (the kernel) ≥ 1.0 × native candle.
 #
-#   scripts/train-bench.sh            # 10 s per task and target
-#   scripts/train-bench.sh --quick    # every path briefly
+#   scripts/train-bench.sh            # 10 s per task and target, then the peer (scripts/peer-train.sh)
+#   scripts/train-bench.sh --quick    # every path briefly, no peer
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export RAYON_NUM_THREADS=1
@@ -30,3 +30,4 @@ for task in p-jl p-jl-4d; do
     printf "RATIO train %s wasm/native candle %.2f, kernel %.2f\n", t, wc / nc, wk / nk
   }'
 done
+[ "${1:-}" = "--quick" ] || bash scripts/peer-train.sh 5 | grep -E "^(PEER|RATIO)"
