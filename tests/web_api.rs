@@ -316,6 +316,52 @@ fn with_joint_at_walks_the_poses_that_keep_the_hand_on_the_goal() {
 }
 
 #[test]
+fn project_keeps_the_base_and_re_closes_the_last_two_on_the_goal() {
+    let s = solver(TaskId::PJl4d);
+    let (x, y) = (1.2, 0.8);
+    let obstacles = [0.4, 1.2, 0.3];
+    let mut reached = 0;
+    let mut violated = 0;
+    for k in 0..=40 {
+        let base = -3.0 + 0.15 * k as f32;
+        let Some(p) = s.project(x, y, &obstacles, &[base, 0.5, -0.5]).unwrap() else {
+            continue;
+        };
+        let theta = p.theta();
+        assert!((theta[0] - base).abs() < 1e-6, "{base}: {theta:?}");
+        assert!(p.error() < 1e-4, "{base}: the hand {} m off", p.error());
+        // The same pose scored by `pose`: the same facts.
+        let q = s.pose(x, y, &obstacles, &theta).unwrap();
+        assert_eq!((p.feasible(), p.points()), (q.feasible(), q.points()));
+        reached += 1;
+        violated += usize::from(!p.feasible());
+    }
+    assert!(
+        reached > 10,
+        "most base angles leave the goal in reach: {reached}"
+    );
+    assert!(
+        violated > 0 && violated < reached,
+        "some poses violate: {violated}"
+    );
+    // Out of the last two links' reach: nothing.
+    assert!(s
+        .project(2.8, 1.9, &[], &[0.588 + std::f32::consts::PI, 0.0, 0.0])
+        .unwrap()
+        .is_none());
+    fails_with(
+        "angles",
+        s.project(x, y, &[], &[0.0, 0.0]),
+        "projected angles",
+    );
+    fails_with(
+        "angle",
+        s.project(x, y, &[], &[f32::NAN, 0.0, 0.0]),
+        "angle",
+    );
+}
+
+#[test]
 fn training_settings_are_the_files_own() {
     for task in TaskId::ALL {
         let s = solver(task);

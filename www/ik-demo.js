@@ -209,6 +209,10 @@ export class IkDemo extends Loading(Trained(Base)) {
       this.stepIndex = Number(ui.steps.range.value);
       this.schedule();
     });
+    ui.self.range.addEventListener('input', () => {
+      this.selfAngle = Number(ui.self.range.value);
+      this.schedule();
+    });
     ui.add.addEventListener('click', () => scene.add() && this.changed(true));
     ui.remove.addEventListener('click', () => scene.removeSelected() && this.changed(true));
     ui.radius.addEventListener('input', () => scene.setRadius(Number(ui.radius.value)) && this.changed(true));
@@ -249,6 +253,7 @@ export class IkDemo extends Loading(Trained(Base)) {
 
   /** Something moved: redraw next frame; obstacles moved: the heat map is stale too. */
   changed(obstaclesMoved) {
+    this.selfAngle = null; // a moved goal or obstacle: the network's answer again, from this pose
     if (obstaclesMoved && this.settings?.heatmap) this.heat.request();
     timeWhenRested(this);
     this.schedule();

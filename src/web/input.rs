@@ -5,7 +5,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use super::js;
-use crate::error::Error;
+use crate::error::{finite, Error};
 use crate::geometry::Circle;
 use crate::geometry::DOF;
 
@@ -63,4 +63,17 @@ pub(super) fn pose_of(what: &'static str, angles: &[f32]) -> Result<[f32; DOF], 
             found: angles.len(),
         })
     })
+}
+
+/// [`pose_of`] of `angles` (`what`: their name), each angle finite (`one`: an angle's name).
+pub(super) fn finite_pose(
+    what: &'static str,
+    one: &'static str,
+    angles: &[f32],
+) -> Result<[f32; DOF], JsError> {
+    let theta = pose_of(what, angles)?;
+    for v in theta {
+        finite(one, v).map_err(js)?;
+    }
+    Ok(theta)
 }

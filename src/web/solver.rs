@@ -6,7 +6,7 @@ use js_sys::{ArrayBuffer, Uint8Array};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-use super::input::{f32s, pose_of, type_name};
+use super::input::{f32s, finite_pose, pose_of, type_name};
 use super::outputs::{Grid, Path, RefineSteps};
 use super::solution::Solution;
 use super::{js, MAX_ROWS};
@@ -323,10 +323,7 @@ impl Solver {
         theta: &[f32],
     ) -> Result<Solution, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
-        let theta = pose_of("pose angles", theta)?;
-        for v in theta {
-            finite("pose angle", v).map_err(js)?;
-        }
+        let theta = finite_pose("pose angles", "pose angle", theta)?;
         Ok(Solution::new(
             self.inner.solution(theta, &problem, 0),
             self.inner.task(),
@@ -362,6 +359,36 @@ impl Solver {
             .arm()
             .with_joint_at(joint, angle, problem.goal)
             .map_or_else(Vec::new, |poses| poses.concat()))
+    }
+
+    /// `theta` (3 angles, radians) projected onto the family of poses that reach the goal: its
+    /// first joint kept, the last two re-closed on the goal by the closed-form two-link solution,
+    /// the bend nearer `theta` (`ldl_ik::geometry::Family::project`), scored as `pose` scores it
+    /// (joint points, error, violations); `undefined` where the last two links cannot reach the
+    /// goal from there. Turning `theta[0]` through its range moves the arm through every pose
+    /// that keeps the hand on the goal (the page's self-motion control), each pose checked.
+    /// A goal outside the page's bounds, bad obstacles or non-finite angles are an `Error`.
+    pub fn project(
+        &self,
+        goal_x: f32,
+        goal_y: f32,
+        obstacles: &[f32],
+        theta: &[f32],
+    ) -> Result<Option<Solution>, JsError> {
+        let problem = self.problem(goal_x, goal_y, obstacles)?;
+        let theta = finite_pose("projected angles", "projected angle", theta)?;
+        let arm = self.inner.arm();
+        let Some(pose) = arm
+            .family()
+            .project(&theta, [DOF - 2, DOF - 1], problem.goal)
+        else {
+            return Ok(None);
+        };
+        Ok(Some(Solution::new(
+            self.inner.solution(pose, &problem, 0),
+            self.inner.task(),
+            &problem,
+        )))
     }
 
     /// Every hypothesis the network proposes for one goal, in head order: `heads × 6` values,

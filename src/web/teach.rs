@@ -5,7 +5,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::input::pose_of;
+use super::input::finite_pose;
 use super::outputs::Path;
 use super::{js, Solver};
 use crate::error::finite;
@@ -85,10 +85,7 @@ impl Solver {
         theta: &[f32],
     ) -> Result<Vec<f32>, JsError> {
         let problem = self.problem(goal_x, goal_y, obstacles)?;
-        let theta = pose_of("pose angles", theta)?;
-        for v in theta {
-            finite("pose angle", v).map_err(js)?;
-        }
+        let theta = finite_pose("pose angles", "pose angle", theta)?;
         let (task, arm) = (self.inner.task(), self.inner.arm());
         Ok(constraint_values(
             task,

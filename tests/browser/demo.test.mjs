@@ -208,6 +208,38 @@ async function demo(browser, url) {
     check(Math.abs(after.goalX - before.goalX - 0.1) < 1e-3, `arrow keys move the target: x ${before.goalX} → ${after.goalX}`);
   }
 
+  // 2b. Self-motion: the slider turns the base joint through its whole range while the hand stays
+  // on the target (wasm `project`), each pose checked; a moved target gives the network's answer.
+  {
+    const goal = await data(page, EL);
+    let reached = 0, checked = 0, off = 0, untrue = 0;
+    for (let k = 0; k <= 36; k++) {
+      const angle = -Math.PI + (2 * Math.PI * k) / 36;
+      await page.evaluate((a) => {
+        const r = document.querySelector('ik-demo').shadowRoot.querySelector('input[name=self-motion]');
+        r.value = String(a);
+        r.dispatchEvent(new Event('input'));
+      }, angle);
+      await frames(page);
+      const d = await data(page, EL);
+      const row = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
+      const value = Number(await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('input[name=self-motion]').value));
+      if (!/^self-motion: /.test(row)) untrue += 1;
+      if (/re-closed on the target/.test(row)) {
+        reached += 1;
+        if (Math.abs(Number(d.theta.split(',')[0]) - value) > 1e-3 || Number(d.error) > 1e-3) off += 1;
+        if (d.feasible === 'true' || d.feasible === 'false') checked += 1;
+      }
+    }
+    check(reached >= 10 && off === 0, `self-motion: across the base's range the hand stays within 1 mm of the target (${reached} of 37 angles reach it, ${off} off)`);
+    check(checked === reached && untrue === 0, `self-motion: every pose shown is checked and the hypothesis row says what it is (${untrue} rows say otherwise)`);
+    await page.locator('ik-demo canvas').focus();
+    await page.keyboard.press('ArrowLeft');
+    await frames(page);
+    const row = await page.evaluate(() => document.querySelector('ik-demo').shadowRoot.querySelector('[data-r=head]').textContent);
+    check(!/^self-motion/.test(row), `a moved target ends self-motion: "${row}" (target ${goal.goalX}, ${goal.goalY})`);
+  }
+
   // 3. Task p-jl-4d: dragging an obstacle changes the solution; the keyboard moves an obstacle.
   await select(page, 'task', 'p-jl-4d');
   await waitReady(page, EL, `${ORIGIN}/p-jl-4d`);

@@ -19,7 +19,7 @@ const { check, failures } = checker();
 const require = createRequire(import.meta.url);
 const AXE = require.resolve('axe-core/axe.min.js');
 const AXE_VERSION = require('axe-core/package.json').version;
-const IFRAME_SNIPPET_HEIGHT = 1120; // the <iframe> snippet of the book's Embedding chapter (docs/book/src/embedding.md)
+const IFRAME_SNIPPET_HEIGHT = 1200; // the <iframe> snippet of the book's Embedding chapter (docs/book/src/embedding.md)
 async function violationsOf(page) {
   const seen = [];
   await page.exposeFunction('__cspViolation', (v) => seen.push(v));
@@ -297,7 +297,7 @@ async function main() {
       const lastH = heights.at(-1);
       check(heights.length > 0 && lastH[0] && lastH[1] === inner, `the iframe page posts its height to the host: ${heights.map((x) => x[1]).join(' → ')} px (its document: ${inner} px)`);
       await context.close();
-      // The Embedding chapter's iframe snippet (900 wide, 1120 tall, heatmap and refine) holds the page.
+      // The Embedding chapter's iframe snippet (900 wide, 1200 tall, heatmap and refine) holds the page.
       for (const q of ['', '?controls=none', '?task=p-jl-4d&model=ours&heatmap=1&refine=1&goal=1.5,1']) {
         const p = await browser.newPage({ viewport: { width: 900, height: 900 } });
         await p.goto(`${url}embed.html${q}`);

@@ -8,6 +8,7 @@ import { emit, errorDetail, readyDetail, solveDetail, solveKey } from './events.
 import { solveFrame } from './models.js';
 import { drawOverlay } from './overlay.js';
 import { renderFrame, writeHooks } from './readout.js';
+import { selfMotionPose, selfMotionText } from './selfmotion.js';
 import { renderSteps, stepsOf } from './steps.js';
 
 const WORK_KEPT = 2000; // frame times and moves kept for the test hooks
@@ -52,6 +53,13 @@ function solve(el, t0) {
       el.movesSeen += 1;
     }
     if (el.moves.length > WORK_KEPT) el.moves.splice(0, WORK_KEPT / 2);
+    // Self-motion: the slider holds the base joint, the hand stays on the goal.
+    el.selfReached = null;
+    if (el.selfAngle != null && !el.stepping()) {
+      const held = selfMotionPose(primary.solver, scene.goal, scene.obstacles(), el.sol, el.selfAngle);
+      el.selfReached = !!held;
+      if (held) el.sol = held;
+    }
     // An arm on its way to another branch goes on over the next frames (`solveDrag`).
     if ([el.sol, el.netSol, el.ghostSol].some((s) => s?.swing !== undefined)) el.schedule();
     el.lastModels = models;
@@ -108,6 +116,13 @@ export function frame(el) {
     compactAlone: primary.origin === 'compact' && !el.refining,
     radiusFocused: el.shadowRoot.activeElement === ui.radius,
   });
+  if (el.selfReached !== null) {
+    ui.headRows.forEach((e) => (e.hidden = false));
+    ui.r.head.textContent = selfMotionText(el.selfAngle, el.selfReached);
+  } else if (ui.self.range !== el.shadowRoot.activeElement) {
+    ui.self.range.value = String(el.sol.theta[0]); // the slider follows the arm
+  }
+  ui.self.root.hidden = !!view;
   path.render(ui);
   if (said !== el.said) ui.live.textContent = el.said = said; // polite, and only on a change
   writeHooks(el.dataset, { sol: el.sol, netSol: el.netSol, ghostSol: el.ghostSol, scene, timed: el.timed });

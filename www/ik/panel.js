@@ -2,6 +2,7 @@
 // value (attribute, URL parameter, file, error message) is ever parsed as markup.
 import { h } from './dom.js';
 import { MAX_R, MIN_R } from './names.js';
+import { buildSelfMotion } from './selfmotion.js';
 import { buildSteps } from './steps.js';
 
 // readout.js and pathmode.js build their parts with h() from here.
@@ -90,6 +91,7 @@ export function buildPanel(root) {
     row(h('label', {}, 'Compare with (dashed purple arm) ', ui.compare)),
     (ui.checksRow = row(h('label', { className: 'check' }, ui.heatmap, ' error heat map'), ui.refineRow)),
     (ui.steps = buildSteps()).root,
+    (ui.self = buildSelfMotion()).root,
     row(ui.add, ui.remove),
     row(h('label', {}, 'Radius of the selected obstacle: ', ui.radiusOut, ui.radius)),
     h(
@@ -109,7 +111,7 @@ export function buildPanel(root) {
         { className: 'help' },
         'Drag the target or an obstacle; drag an obstacle’s rim to resize it; click anywhere to move the target. Keys on the canvas: ',
         kbd('Tab'), ' selects, arrows move (', kbd('Shift'), ' faster), ', kbd('+'), '/', kbd('−'), ' resize, ',
-        kbd('Delete'), ' removes, ', kbd('A'), ' adds.',
+        kbd('Delete'), ' removes, ', kbd('A'), ' adds. Self-motion turns the base, the hand held on the target.',
       ),
     )),
   );
