@@ -22,6 +22,7 @@ use crate::task::INPUT_DIM;
 mod facts;
 mod input;
 mod outputs;
+mod poses;
 mod solution;
 mod solver;
 mod teach;
